@@ -1,0 +1,18 @@
+# The `talkinghead` executable: the only target that links engine, calibrate and faps.
+# Library part: face folders and shared CLI helpers (also used by tests).
+add_library(th_app STATIC
+  face_folder.cpp
+  frame_range.cpp
+  play_options.cpp
+)
+target_include_directories(th_app PUBLIC .)
+target_link_libraries(th_app PUBLIC th_faps th_calibrate th_common CLI11::CLI11 PRIVATE th_warnings)
+
+# Subcommands register themselves (commands.h); compile them into the executable directly so
+# the linker keeps every registrar.
+file(GLOB TH_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+add_executable(talkinghead main.cpp ${TH_COMMAND_SOURCES})
+target_link_libraries(talkinghead PRIVATE th_app th_warnings)
+if(TARGET th_engine)
+  target_link_libraries(talkinghead PRIVATE th_engine)
+endif()

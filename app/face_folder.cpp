@@ -1,0 +1,91 @@
+#include "face_folder.h"
+
+#include "common/error.h"
+#include "common/json_file.h"
+#include "common/obj_io.h"
+
+namespace app {
+namespace fs = std::filesystem;
+using th::InputError;
+
+FaceManifest readFaceManifest(const fs::path& folderOrManifest) {
+  fs::path manifestPath = folderOrManifest;
+  std::error_code ec;
+  if (fs::is_directory(folderOrManifest, ec)) manifestPath = folderOrManifest / "face.json";
+  if (!fs::exists(manifestPath, ec))
+    throw InputError(manifestPath.string(), 0, "face manifest not found (a face is a folder with face.json)");
+  const std::string file = manifestPath.string();
+  const nlohmann::json doc = th::readJsonFile(manifestPath);
+  if (!doc.is_object()) throw InputError(file, 0, "expected a JSON object");
+  if (doc.contains("format") && doc["format"] != "talkinghead-face")
+    throw InputError(file, 0, "not a talkinghead face manifest", "format");
+  if (doc.contains("version")) {
+    long long v = th::requireInteger(doc["version"], file, "version");
+    if (v != 1) throw InputError(file, 0, "unsupported manifest version " + std::to_string(v), "version");
+  }
+  FaceManifest m;
+  m.manifestPath = manifestPath;
+  const fs::path base = manifestPath.parent_path();
+  auto pathField = [&](const char* key) {
+    fs::path p = th::requireString(th::requireField(doc, key, file, ""), file, key);
+    return p.is_absolute() ? p : base / p;
+  };
+  m.mesh = pathField("mesh");
+  m.fdp = pathField("fdp");
+  m.landmarks = pathField("landmarks");
+  if (doc.contains("texture") && !doc["texture"].is_null()) m.texture = pathField("texture");
+  m.name = doc.contains("name") ? th::requireString(doc["name"], file, "name")
+                                : manifestPath.parent_path().filename().string();
+  for (const auto& [key, p] : {std::pair{"mesh", m.mesh}, std::pair{"fdp", m.fdp},
+                               std::pair{"landmarks", m.landmarks}})
+    if (!fs::exists(p, ec)) throw InputError(file, 0, "file not found: " + p.string(), key);
+  if (m.texture && !fs::exists(*m.texture, ec))
+    throw InputError(file, 0, "file not found: " + m.texture->string(), "texture");
+  return m;
+}
+
+void writeFaceManifest(const fs::path& folder, const FaceManifest& m) {
+  auto rel = [&](const fs::path& p) { return fs::relative(p, folder).generic_string(); };
+  nlohmann::json doc;
+  doc["format"] = "talkinghead-face";
+  doc["version"] = 1;
+  doc["name"] = m.name;
+  doc["mesh"] = rel(m.mesh);
+  doc["fdp"] = rel(m.fdp);
+  doc["landmarks"] = rel(m.landmarks);
+  if (m.texture) doc["texture"] = rel(*m.texture);
+  th::writeJsonFile(folder / "face.json", doc);
+}
+
+Face loadFace(const fs::path& folderOrManifest) {
+  Face face;
+  face.manifest = readFaceManifest(folderOrManifest);
+  face.mesh = th::readObj(face.manifest.mesh);
+  face.fdp = faps::readFdp(face.manifest.fdp, face.mesh.vertexCount());
+  face.landmarks = calibrate::readLandmarks(face.manifest.landmarks, face.mesh);
+  for (const calibrate::Landmark& l : face.landmarks.points) face.points[l.name] = l.position;
+  for (const auto& [name, p] : faps::featurePointsFromFdp(face.fdp, face.mesh.V)) face.points[name] = p;
+  if (!face.points.count("9.15")) {
+    Eigen::Vector3d sn;
+    if (faps::estimateSubnasale(face.mesh.V, face.points, &sn)) {
+      face.points["9.15"] = sn;
+      face.fapuReport.notes.push_back("9.15 (subnasale) estimated from the mid-sagittal profile");
+    }
+  }
+  try {
+    face.fapu = faps::measureFapu(face.points, &face.fapuReport);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(face.manifest.manifestPath.string(), 0, std::string("cannot measure FAPU: ") + e.what());
+  }
+  return face;
+}
+
+faps::FaceRig buildRig(const Face& face, const faps::RigOptions& options) {
+  try {
+    return faps::buildFaceRig(face.mesh.V, face.mesh.F, face.fdp, face.points, face.fapu, options);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(face.manifest.fdp.string(), 0, e.what());
+  }
+}
+
+}  // namespace app

@@ -1,0 +1,51 @@
+#pragma once
+// A *face*: a folder with a JSON manifest `face.json` that names its parts, paths relative to
+// the manifest:
+//   {
+//     "format": "talkinghead-face", "version": 1,
+//     "name": "generic",                 (optional)
+//     "mesh": "head.obj",                neutral mesh (OBJ, vertex order = FDP indices)
+//     "fdp": "head.fdp",                 Xface xfdp
+//     "landmarks": "head.landmarks.json" the 56 cage feature points
+//     "texture": "skin.png"              (optional)
+//   }
+// `--model` accepts the folder or the manifest path itself.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "calibrate/landmarks.h"
+#include "common/mesh.h"
+#include "faps/face_rig.h"
+#include "faps/fapu.h"
+#include "faps/fdp.h"
+
+namespace app {
+
+struct FaceManifest {
+  std::filesystem::path manifestPath;
+  std::string name;
+  std::filesystem::path mesh, fdp, landmarks;  // resolved (absolute or relative to cwd)
+  std::optional<std::filesystem::path> texture;
+};
+
+struct Face {
+  FaceManifest manifest;
+  th::Mesh mesh;
+  faps::Fdp fdp;
+  calibrate::Landmarks landmarks;
+  faps::FeaturePoints points;  // FDP control vertices, then landmarks, then estimates (9.15)
+  faps::Fapu fapu;
+  faps::FapuReport fapuReport;
+};
+
+FaceManifest readFaceManifest(const std::filesystem::path& folderOrManifest);
+void writeFaceManifest(const std::filesystem::path& folder, const FaceManifest& manifest);
+
+// Loads and validates every part; throws th::InputError naming the file and field.
+Face loadFace(const std::filesystem::path& folderOrManifest);
+
+// Builds the CPU reference rig for a loaded face.
+faps::FaceRig buildRig(const Face& face, const faps::RigOptions& options = {});
+
+}  // namespace app

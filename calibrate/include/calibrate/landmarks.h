@@ -1,0 +1,60 @@
+#pragma once
+// The 56 feature points marked on a head (Tóth & Kunkli §4.4: 48 MPEG-4 points plus the eight
+// eye-contour points 3.92–3.99 of the Standardize Me add-on), read from the landmarks JSON
+// used in ../shared/data/heads/*.landmarks.json:
+//   { "landmarks": [ { "name": "2.1", "vertex": 5624, "position": [x, y, z] }, ... ] }
+// Each point needs a vertex index (0-based) and/or a position; when both are given they must
+// agree. Points are returned in the canonical order of requiredLandmarkNames().
+#include <Eigen/Core>
+#include <array>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "common/mesh.h"
+
+namespace calibrate {
+
+constexpr int kLandmarkCount = 56;
+
+// The 56 names in the add-on's CreateCage order (the base cage's vertices 0..55).
+std::span<const std::string_view> requiredLandmarkNames();
+
+struct Landmark {
+  std::string name;
+  int vertex = -1;               // -1 when only a position was given
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // on the mesh (model units)
+};
+
+struct Landmarks {
+  std::vector<Landmark> points;  // exactly 56, canonical order
+  const Landmark* find(std::string_view name) const;
+  // #56×3 positions in canonical order.
+  th::MatX3d positions() const;
+};
+
+struct LandmarkCheck {
+  // A point farther than this fraction of the mesh's bounding-box diagonal from the surface is
+  // rejected ("far off the surface").
+  double maxSurfaceDistance = 0.01;
+  // vertex/position disagreement tolerance, same unit.
+  double maxVertexMismatch = 0.01;
+};
+
+// Reads and validates against `mesh`: unknown, missing or duplicated names, vertex indices out of
+// range, two points on one vertex, non-finite or off-surface positions. Errors are
+// th::InputError naming the file and the field (landmarks[i].name, ...).
+Landmarks readLandmarks(const std::filesystem::path& path, const th::Mesh& mesh,
+                        const LandmarkCheck& check = {});
+Landmarks parseLandmarks(const std::string& text, const std::string& file, const th::Mesh& mesh,
+                         const LandmarkCheck& check = {});
+
+// Writes the same JSON layout (atomically).
+void writeLandmarks(const std::filesystem::path& path, const Landmarks& landmarks,
+                    const std::string& meshName);
+
+// Closest distance from q to the triangle mesh (exact point–triangle distance).
+double distanceToMesh(const th::MatX3d& V, const th::MatX3i& F, const Eigen::Vector3d& q);
+
+}  // namespace calibrate

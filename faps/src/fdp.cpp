@@ -1,0 +1,310 @@
+// xfdp reader/writer (reference mpeg4-fa.md §5). Accepts Xface's files (with <source>) and the
+// Standardize Me variant (no <source>).
+#include "faps/fdp.h"
+#include "faps/fap_table.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <pugixml.hpp>
+#include <sstream>
+
+#include "common/atomic_file.h"
+#include "common/error.h"
+#include "common/text_lines.h"
+
+namespace faps {
+namespace {
+
+using th::InputError;
+
+struct Ctx {
+  const std::string& file;
+  const std::string& text;
+  int lineOf(const pugi::xml_node& node) const {
+    // pugixml offsets are only available with parse_full offsets; we compute from the
+    // node's source offset via offset_debug().
+    ptrdiff_t off = node.offset_debug();
+    if (off < 0) return 0;
+    int line = 1;
+    for (ptrdiff_t i = 0; i < off && i < static_cast<ptrdiff_t>(text.size()); ++i)
+      line += text[static_cast<size_t>(i)] == '\n';
+    return line;
+  }
+};
+
+double attrNumber(const Ctx& c, const pugi::xml_node& node, const char* name,
+                  const std::string& where, bool required = true, double fallback = 0.0) {
+  pugi::xml_attribute a = node.attribute(name);
+  if (!a) {
+    if (required) throw InputError(c.file, c.lineOf(node), "missing attribute '" + std::string(name) + "'", where);
+    return fallback;
+  }
+  auto v = th::parseFiniteDouble(th::trim(a.value()));
+  if (!v)
+    throw InputError(c.file, c.lineOf(node),
+                     "attribute " + std::string(name) + "='" + a.value() + "' is not a finite number",
+                     where);
+  return *v;
+}
+
+std::array<double, 3> attr3(const Ctx& c, const pugi::xml_node& n, const char* a, const char* b,
+                            const char* d, const std::string& where) {
+  return {attrNumber(c, n, a, where), attrNumber(c, n, b, where), attrNumber(c, n, d, where)};
+}
+
+InfluenceType parseType(const Ctx& c, const pugi::xml_node& n, const std::string& where) {
+  std::string t = n.attribute("type").value();
+  if (t == "RaisedCosInfluenceSph") return InfluenceType::Sph;
+  if (t == "RaisedCosInfluenceWaveX") return InfluenceType::WaveX;
+  if (t == "RaisedCosInfluenceWaveY") return InfluenceType::WaveY;
+  if (t == "RaisedCosInfluenceWaveZ") return InfluenceType::WaveZ;
+  throw InputError(c.file, c.lineOf(n), "unknown influence type '" + t + "'", where);
+}
+
+void appendNumber(std::string& out, double v) {
+  char buf[32];
+  auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  (void)ec;
+  out.append(buf, p);
+}
+
+}  // namespace
+
+const FdpItem* Fdp::find(const std::string& name) const {
+  for (const FdpItem& item : items)
+    if (item.name == name) return &item;
+  return nullptr;
+}
+
+std::string influenceTypeName(InfluenceType type) {
+  switch (type) {
+    case InfluenceType::Sph: return "RaisedCosInfluenceSph";
+    case InfluenceType::WaveX: return "RaisedCosInfluenceWaveX";
+    case InfluenceType::WaveY: return "RaisedCosInfluenceWaveY";
+    case InfluenceType::WaveZ: return "RaisedCosInfluenceWaveZ";
+  }
+  return "RaisedCosInfluenceSph";
+}
+
+Fdp parseFdp(const std::string& text, const std::string& file, int vertexCount) {
+  pugi::xml_document doc;
+  pugi::xml_parse_result res = doc.load_buffer(text.data(), text.size(), pugi::parse_default);
+  const Ctx c{file, text};
+  if (!res) {
+    int line = 1;
+    for (ptrdiff_t i = 0; i < res.offset && i < static_cast<ptrdiff_t>(text.size()); ++i)
+      line += text[static_cast<size_t>(i)] == '\n';
+    throw InputError(file, line, std::string("malformed XML: ") + res.description());
+  }
+  pugi::xml_node root = doc.child("xfdp");
+  if (!root) throw InputError(file, 0, "root element <xfdp> not found (not an Xface FDP file?)");
+  Fdp fdp;
+  auto heads = root.children("head");
+  int headCount = static_cast<int>(std::distance(heads.begin(), heads.end()));
+  if (headCount != 1)
+    throw InputError(file, 0, "expected exactly one <head>, found " + std::to_string(headCount), "xfdp/head");
+  pugi::xml_node head = root.child("head");
+  pugi::xml_node version = head.child("file");
+  if (!version) throw InputError(file, c.lineOf(head), "missing <file version=...>", "head/file");
+  fdp.fileVersion = version.attribute("version").value();
+  if (fdp.fileVersion != "0.2")
+    throw InputError(file, c.lineOf(version), "unsupported FDP version '" + fdp.fileVersion + "' (need 0.2)",
+                     "head/file@version");
+  if (pugi::xml_node f = head.child("fapu")) {
+    FdpHeaderFapu h;
+    h.ES0 = attrNumber(c, f, "ES0", "head/fapu", false);
+    h.IRISD0 = attrNumber(c, f, "IRISD0", "head/fapu", false);
+    h.ENS0 = attrNumber(c, f, "ENS0", "head/fapu", false);
+    h.MNS0 = attrNumber(c, f, "MNS0", "head/fapu", false);
+    h.MW0 = attrNumber(c, f, "MW0", "head/fapu", false);
+    fdp.headerFapu = h;
+  }
+  if (pugi::xml_node t = head.child("translation"))
+    fdp.viewTranslation = attr3(c, t, "x", "y", "z", "head/translation");
+  if (pugi::xml_node r = head.child("rotation")) {
+    auto a = attr3(c, r, "axis_x", "axis_y", "axis_z", "head/rotation");
+    fdp.viewRotation = std::array<double, 4>{a[0], a[1], a[2],
+                                             attrNumber(c, r, "axis_angle", "head/rotation")};
+  }
+  if (pugi::xml_node source = root.child("source")) {
+    fdp.hasSource = true;
+    for (pugi::xml_node e : source.children("entity")) {
+      FdpEntity ent;
+      ent.alias = e.attribute("alias").value();
+      ent.category = e.attribute("category").value();
+      for (pugi::xml_node m : e.children("mesh"))
+        ent.meshes.push_back({m.attribute("file").value(), m.attribute("format").value(),
+                              m.attribute("path").value()});
+      for (pugi::xml_node b : e.children("bind")) {
+        FdpBind bind{b.attribute("submesh").value(), b.attribute("item").value(), std::nullopt};
+        if (b.attribute("pivotX"))
+          bind.pivot = attr3(c, b, "pivotX", "pivotY", "pivotZ", "source/entity/bind");
+        ent.binds.push_back(bind);
+      }
+      fdp.source.push_back(ent);
+    }
+  }
+  for (pugi::xml_node n : root.children("fdp")) {
+    FdpItem item;
+    item.name = n.attribute("name").value();
+    const std::string where = "fdp[name=" + item.name + "]";
+    if (item.name.empty()) throw InputError(file, c.lineOf(n), "<fdp> without a name", "fdp");
+    if (!findFeaturePoint(item.name) && item.name.rfind("3.9", 0) != 0 && item.name.rfind("12.", 0) != 0)
+      throw InputError(file, c.lineOf(n), "'" + item.name + "' is not an MPEG-4 feature point", where);
+    if (fdp.find(item.name))
+      throw InputError(file, c.lineOf(n), "duplicate feature point", where);
+    auto idx = th::parseInteger(th::trim(n.attribute("index").value()));
+    if (!idx || *idx < 0 || *idx > 100000000)
+      throw InputError(file, c.lineOf(n),
+                       "index '" + std::string(n.attribute("index").value()) + "' is not a vertex index",
+                       where + "@index");
+    item.controlVertex = static_cast<int>(*idx);
+    item.affects = n.attribute("affects").value();
+    pugi::xml_node indices = n.child("indices");
+    if (indices) {
+      for (std::string_view tok : th::splitTokens(indices.text().get())) {
+        auto v = th::parseInteger(tok);
+        if (!v || *v < 0 || *v > 100000000)
+          throw InputError(file, c.lineOf(indices), "bad vertex index '" + std::string(tok) + "'",
+                           where + "/indices");
+        item.indices.push_back(static_cast<int>(*v));
+      }
+    }
+    std::sort(item.indices.begin(), item.indices.end());
+    item.indices.erase(std::unique(item.indices.begin(), item.indices.end()), item.indices.end());
+    for (pugi::xml_node inf : n.children("influence")) {
+      Influence in;
+      double fap0 = attrNumber(c, inf, "fap", where + "/influence");
+      if (fap0 != std::floor(fap0) || fap0 < 0 || fap0 > 67)
+        throw InputError(file, c.lineOf(inf),
+                         "fap index " + std::string(inf.attribute("fap").value()) +
+                             " outside 0..67 (0-based FAP index)",
+                         where + "/influence@fap");
+      in.fap = static_cast<int>(fap0) + 1;
+      in.type = parseType(c, inf, where + "/influence@type");
+      in.weight = attrNumber(c, inf, "weight", where + "/influence");
+      item.influences.push_back(in);
+    }
+    if (!item.influences.empty() && item.indices.empty())
+      throw InputError(file, c.lineOf(n), "item has influences but an empty zone of influence",
+                       where + "/indices");
+    fdp.items.push_back(std::move(item));
+  }
+  if (vertexCount > 0) validateFdpIndices(fdp, vertexCount, file);
+  return fdp;
+}
+
+void validateFdpIndices(const Fdp& fdp, int vertexCount, const std::string& file) {
+  for (const FdpItem& item : fdp.items) {
+    const std::string where = "fdp[name=" + item.name + "]";
+    if (item.controlVertex < 0 || item.controlVertex >= vertexCount)
+      throw InputError(file, 0,
+                       "control vertex " + std::to_string(item.controlVertex) +
+                           " out of range for a mesh of " + std::to_string(vertexCount) + " vertices",
+                       where + "@index");
+    for (int v : item.indices)
+      if (v < 0 || v >= vertexCount)
+        throw InputError(file, 0,
+                         "zone index " + std::to_string(v) + " out of range for a mesh of " +
+                             std::to_string(vertexCount) + " vertices",
+                         where + "/indices");
+  }
+}
+
+Fdp readFdp(const std::filesystem::path& path, int vertexCount) {
+  return parseFdp(th::readWholeFile(path), path.string(), vertexCount);
+}
+
+std::string formatFdp(const Fdp& fdp) {
+  std::string o = "<?xml version=\"1.0\"?>\n<xfdp>\n\t<head>\n";
+  o += "\t\t<file version=\"" + fdp.fileVersion + "\" />\n";
+  auto num = [&](const char* name, double v) {
+    o += ' ';
+    o += name;
+    o += "=\"";
+    appendNumber(o, v);
+    o += '"';
+  };
+  if (fdp.headerFapu) {
+    o += "\t\t<fapu";
+    num("ENS0", fdp.headerFapu->ENS0);
+    num("ES0", fdp.headerFapu->ES0);
+    num("IRISD0", fdp.headerFapu->IRISD0);
+    num("MNS0", fdp.headerFapu->MNS0);
+    num("MW0", fdp.headerFapu->MW0);
+    o += " />\n";
+  }
+  if (fdp.viewTranslation) {
+    o += "\t\t<translation";
+    num("x", (*fdp.viewTranslation)[0]);
+    num("y", (*fdp.viewTranslation)[1]);
+    num("z", (*fdp.viewTranslation)[2]);
+    o += " />\n";
+  }
+  if (fdp.viewRotation) {
+    o += "\t\t<rotation";
+    num("axis_angle", (*fdp.viewRotation)[3]);
+    num("axis_x", (*fdp.viewRotation)[0]);
+    num("axis_y", (*fdp.viewRotation)[1]);
+    num("axis_z", (*fdp.viewRotation)[2]);
+    o += " />\n";
+  }
+  o += "\t</head>\n";
+  auto esc = [](const std::string& s) {
+    std::string r;
+    for (char ch : s) {
+      switch (ch) {
+        case '&': r += "&amp;"; break;
+        case '<': r += "&lt;"; break;
+        case '>': r += "&gt;"; break;
+        case '"': r += "&quot;"; break;
+        default: r += ch;
+      }
+    }
+    return r;
+  };
+  if (fdp.hasSource) {
+    o += "\t<source>\n";
+    for (const FdpEntity& e : fdp.source) {
+      o += "\t\t<entity alias=\"" + esc(e.alias) + "\" category=\"" + esc(e.category) + "\">\n";
+      for (const FdpMeshRef& m : e.meshes) {
+        o += "\t\t\t<mesh file=\"" + esc(m.file) + "\" format=\"" + esc(m.format) + "\"";
+        if (!m.path.empty()) o += " path=\"" + esc(m.path) + "\"";
+        o += " />\n";
+      }
+      for (const FdpBind& b : e.binds) {
+        o += "\t\t\t<bind submesh=\"" + esc(b.submesh) + "\" item=\"" + esc(b.item) + "\"";
+        if (b.pivot) {
+          num("pivotX", (*b.pivot)[0]);
+          num("pivotY", (*b.pivot)[1]);
+          num("pivotZ", (*b.pivot)[2]);
+        }
+        o += " />\n";
+      }
+      o += "\t\t</entity>\n";
+    }
+    o += "\t</source>\n";
+  }
+  for (const FdpItem& item : fdp.items) {
+    o += "\t<fdp affects=\"" + esc(item.affects) + "\" index=\"" + std::to_string(item.controlVertex) +
+         "\" name=\"" + esc(item.name) + "\">\n\t\t<indices>";
+    for (int v : item.indices) o += std::to_string(v) + " ";
+    o += "</indices>\n";
+    for (const Influence& in : item.influences) {
+      o += "\t\t<influence fap=\"" + std::to_string(in.fap - 1) + "\" type=\"" +
+           influenceTypeName(in.type) + "\"";
+      num("weight", in.weight);
+      o += " />\n";
+    }
+    o += "\t</fdp>\n";
+  }
+  o += "</xfdp>\n";
+  return o;
+}
+
+void writeFdp(const std::filesystem::path& path, const Fdp& fdp) {
+  th::writeFileAtomically(path, formatFdp(fdp));
+}
+
+}  // namespace faps

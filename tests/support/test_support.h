@@ -1,0 +1,38 @@
+#pragma once
+// Helpers shared by the test suites: where the shared reference data lives, temp folders.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+namespace th::test {
+
+inline std::filesystem::path sharedDir() {
+  if (const char* env = std::getenv("TH_SHARED_DIR")) return env;
+  return TH_SHARED_DIR;
+}
+inline std::filesystem::path sourceDir() { return TH_SOURCE_DIR; }
+inline std::filesystem::path binaryDir() { return TH_BINARY_DIR; }
+
+// Path under ../shared/data, or empty when the shared data is absent.
+inline std::filesystem::path sharedData(const std::string& relative) {
+  std::filesystem::path p = sharedDir() / "data" / relative;
+  return std::filesystem::exists(p) ? p : std::filesystem::path();
+}
+
+// A fresh, empty folder under the build tree for one test.
+inline std::filesystem::path freshTempDir(const std::string& name) {
+  std::filesystem::path p = binaryDir() / "test_tmp" / name;
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p;
+}
+
+}  // namespace th::test
+
+// Skips the current test, visibly, when a shared file is missing.
+#define TH_REQUIRE_SHARED(var, relative)                                                   \
+  const std::filesystem::path var = ::th::test::sharedData(relative);                     \
+  if (var.empty())                                                                         \
+  GTEST_SKIP() << "shared reference data not found: " << (::th::test::sharedDir() / "data" / relative) \
+               << " (tests that need ../shared are skipped without it)"
