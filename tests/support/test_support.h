@@ -34,5 +34,5 @@ inline std::filesystem::path freshTempDir(const std::string& name) {
 #define TH_REQUIRE_SHARED(var, relative)                                                   \
   const std::filesystem::path var = ::th::test::sharedData(relative);                     \
   if (var.empty())                                                                         \
-  GTEST_SKIP() << "shared reference data not found: " << (::th::test::sharedDir() / "data" / relative) \
+  GTEST_SKIP() << "shared reference data not found: " << (::th::test::sharedDir() / "data" / (relative)) \
                << " (tests that need ../shared are skipped without it)"
