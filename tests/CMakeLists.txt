@@ -14,7 +14,10 @@ target_compile_definitions(th_test_support INTERFACE
   TH_BINARY_DIR="${PROJECT_BINARY_DIR}")
 target_link_libraries(th_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
-set(TH_TEST_DIRS common faps calibrate app fuzz bench)
+set(TH_TEST_DIRS common faps calibrate app)
+if(TH_BUILD_BENCH)
+  list(APPEND TH_TEST_DIRS bench)
+endif()
 if(TH_WITH_ENGINE)
   list(APPEND TH_TEST_DIRS engine)
 endif()

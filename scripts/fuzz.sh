@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang (ASan + UBSan) and runs each briefly on the committed
+# seed corpus. FUZZ_SECONDS (default 15) sets each target's time; for a longer campaign run e.g.
+#   FUZZ_SECONDS=3600 bash scripts/fuzz.sh
+# New interesting inputs go to build-fuzz/corpus-*/ (not into the committed seeds).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds="${FUZZ_SECONDS:-15}"
+CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTH_FUZZ=ON \
+  -DTH_BUILD_TESTS=OFF -DTH_BUILD_BENCH=OFF -DTH_WITH_ENGINE=OFF -DTH_WITH_CONTENT=OFF -DTH_WERROR=ON >/dev/null
+cmake --build build-fuzz --target fuzz_fap_reader fuzz_fdp_reader fuzz_obj_reader
+for t in fap fdp obj; do
+  work="build-fuzz/corpus-$t"
+  mkdir -p "$work"
+  echo "fuzz: ${t} reader for ${seconds}s"
+  ASAN_OPTIONS=detect_leaks=1 "build-fuzz/tests/fuzz/fuzz_${t}_reader" -max_total_time="$seconds" \
+    -timeout=5 -rss_limit_mb=2048 -print_final_stats=1 "$work" "tests/fuzz/corpus/$t" 2>&1 | tail -n 4
+done
+echo "fuzz: all targets ran without a crash"
