@@ -1,5 +1,8 @@
 // `talkinghead fap info FILE [--json]`: what a FAP stream holds.
+#include <cmath>
 #include <iostream>
+
+#include "faps/demo_stream.h"
 
 #include "commands.h"
 #include "common/json_file.h"
@@ -64,6 +67,17 @@ void registerFapCommands(CLI::App& cli) {
               << j["fap_count"].get<int>() << " FAPs used:";
     for (const auto& n : j["faps_used"]) std::cout << " " << n.get<int>();
     std::cout << "\n";
+  });
+
+  CLI::App* demo = fap->add_subcommand("demo", "Write the built-in demonstration FAP stream");
+  static std::string demoOut;
+  static double demoSeconds = 6.0, demoFps = 25.0;
+  demo->add_option("--out", demoOut, "output .fap file")->required();
+  demo->add_option("--seconds", demoSeconds, "duration")->check(CLI::Range(0.1, 600.0));
+  demo->add_option("--fps", demoFps, "frame rate")->check(CLI::Range(1.0, 240.0));
+  demo->callback([] {
+    faps::writeFap(demoOut, faps::demoStream(demoSeconds, demoFps));
+    std::cout << "wrote " << demoOut << "\n";
   });
 }
 

@@ -5,6 +5,7 @@ add_executable(test_faps
   test_fapu.cpp
   test_face_rig.cpp
   test_end_to_end.cpp
+  test_demo_stream.cpp
 )
 target_link_libraries(test_faps PRIVATE th_faps th_app th_test_support th_warnings)
 target_compile_definitions(test_faps PRIVATE TH_TALKINGHEAD_EXE="$<TARGET_FILE:talkinghead>")
