@@ -1,0 +1,5 @@
+add_executable(test_cli test_cli.cpp)
+target_link_libraries(test_cli PRIVATE th_common th_test_support th_warnings)
+target_compile_definitions(test_cli PRIVATE TH_TALKINGHEAD_EXE="$<TARGET_FILE:talkinghead>")
+add_dependencies(test_cli talkinghead)
+gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
