@@ -4,6 +4,7 @@ add_library(th_app STATIC
   face_folder.cpp
   frame_range.cpp
   play_options.cpp
+  synthetic_head.cpp
 )
 target_include_directories(th_app PUBLIC .)
 target_link_libraries(th_app PUBLIC th_faps th_calibrate th_common CLI11::CLI11 PRIVATE th_warnings)
@@ -11,8 +12,15 @@ target_link_libraries(th_app PUBLIC th_faps th_calibrate th_common CLI11::CLI11 
 # Subcommands register themselves (commands.h); compile them into the executable directly so
 # the linker keeps every registrar.
 file(GLOB TH_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+if(NOT TARGET th_engine)
+  # render/play need the Vulkan engine.
+  list(FILTER TH_COMMAND_SOURCES EXCLUDE REGEX "cmd_(render|play|bench)\\.cpp$")
+endif()
 add_executable(talkinghead main.cpp ${TH_COMMAND_SOURCES})
 target_link_libraries(talkinghead PRIVATE th_app th_warnings)
 if(TARGET th_engine)
-  target_link_libraries(talkinghead PRIVATE th_engine)
+  # The bridge from faces/rigs to the engine's deformable mesh (also used by engine tests).
+  add_library(th_app_engine STATIC engine_face.cpp wav_info.cpp video_export.cpp)
+  target_link_libraries(th_app_engine PUBLIC th_app th_engine PRIVATE th_warnings)
+  target_link_libraries(talkinghead PRIVATE th_app_engine th_engine)
 endif()

@@ -1,0 +1,42 @@
+// `talkinghead warp --model FACE --out DIR [--strength S]`: writes a smoothly warped copy of a
+// face's mesh with its landmarks (same vertex indices) — a ready-made input head for `fit`.
+#include <iostream>
+
+#include "commands.h"
+#include "common/obj_io.h"
+#include "face_folder.h"
+#include "synthetic_head.h"
+
+namespace app {
+namespace {
+
+void registerWarpCommand(CLI::App& cli) {
+  CLI::App* cmd = cli.add_subcommand("warp", "Make a synthetic input head by smoothly warping a face");
+  static std::string model, out;
+  static double strength = 1.0;
+  cmd->add_option("--model", model, "face folder (or its face.json)")->required();
+  cmd->add_option("--out", out, "output folder (head.obj, head.landmarks.json)")->required();
+  cmd->add_option("--strength", strength, "warp strength (0 = identity)")->check(CLI::Range(0.0, 3.0));
+  cmd->callback([] {
+    const Face face = loadFace(model);
+    th::Mesh head = face.mesh;
+    head.V = warpHead(face.mesh.V, strength);
+    // An input head is plain geometry: no UVs or materials.
+    head.UV.resize(0, 2);
+    head.FUV.resize(0, 3);
+    head.materialLibrary.clear();
+    head.materialName.clear();
+    calibrate::Landmarks landmarks = face.landmarks;
+    for (calibrate::Landmark& l : landmarks.points)
+      if (l.vertex >= 0) l.position = head.V.row(l.vertex).transpose();
+    const std::filesystem::path dir(out);
+    th::writeObj(dir / "head.obj", head, nullptr, "talkinghead warp of " + face.manifest.name);
+    calibrate::writeLandmarks(dir / "head.landmarks.json", landmarks, "head.obj");
+    std::cout << "wrote " << (dir / "head.obj").string() << " and head.landmarks.json\n";
+  });
+}
+
+const CommandRegistrar kRegistrar(40, registerWarpCommand);
+}  // namespace
+
+}  // namespace app
