@@ -1,6 +1,8 @@
 #include "synthetic_head.h"
 
 #include <cmath>
+#include <map>
+#include <vector>
 
 namespace app {
 
@@ -34,6 +36,49 @@ th::MatX3d warpHead(const th::MatX3d& V, double strength) {
     }
     out.row(i) = (c + q.cwiseProduct(e)).transpose();
   }
+  return out;
+}
+
+th::Mesh retriangulate(const th::Mesh& mesh) {
+  std::vector<Eigen::Vector3d> v;
+  for (Eigen::Index i = 0; i < mesh.V.rows(); ++i) v.push_back(mesh.V.row(i).transpose());
+  std::map<std::pair<int, int>, int> midpoint;
+  auto mid = [&](int a, int b) {
+    const auto key = std::minmax(a, b);
+    auto it = midpoint.find(key);
+    if (it != midpoint.end()) return it->second;
+    v.push_back(0.5 * (v[static_cast<size_t>(a)] + v[static_cast<size_t>(b)]));
+    return midpoint[key] = static_cast<int>(v.size()) - 1;
+  };
+  std::vector<Eigen::Vector3i> f;
+  for (Eigen::Index t = 0; t < mesh.F.rows(); ++t) {
+    const int a = mesh.F(t, 0), b = mesh.F(t, 1), c = mesh.F(t, 2);
+    const int ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+    f.emplace_back(a, ab, ca);
+    f.emplace_back(ab, b, bc);
+    f.emplace_back(ca, bc, c);
+    f.emplace_back(ab, bc, ca);
+  }
+  // Slide each vertex into its first incident (fine) triangle.
+  std::vector<int> firstFace(v.size(), -1);
+  for (size_t t = 0; t < f.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      if (firstFace[static_cast<size_t>(f[t][k])] < 0) firstFace[static_cast<size_t>(f[t][k])] = static_cast<int>(t);
+  th::Mesh out;
+  out.V.resize(static_cast<Eigen::Index>(v.size()), 3);
+  for (size_t i = 0; i < v.size(); ++i) {
+    Eigen::Vector3d p = v[i];
+    if (firstFace[i] >= 0) {
+      const Eigen::Vector3i& tri = f[static_cast<size_t>(firstFace[i])];
+      Eigen::Vector3d q = Eigen::Vector3d::Zero();
+      for (int k = 0; k < 3; ++k)
+        q += (tri[k] == static_cast<int>(i) ? 0.6 : 0.2) * v[static_cast<size_t>(tri[k])];
+      p = q;
+    }
+    out.V.row(static_cast<Eigen::Index>(i)) = p.transpose();
+  }
+  out.F.resize(static_cast<Eigen::Index>(f.size()), 3);
+  for (size_t t = 0; t < f.size(); ++t) out.F.row(static_cast<Eigen::Index>(t)) = f[t].transpose();
   return out;
 }
 

@@ -12,4 +12,11 @@ namespace app {
 
 th::MatX3d warpHead(const th::MatX3d& V, double strength = 1.0);
 
+// The same surface with another triangulation and other vertex positions: every triangle is
+// split 1→4 at its edge midpoints, then every vertex slides to a point inside one of its incident
+// triangles (barycentric (0.6, 0.2, 0.2) of the first incident face), so no vertex of the result
+// coincides with a vertex of the input while the piecewise-linear surface barely changes.
+// Deterministic. UVs are dropped.
+th::Mesh retriangulate(const th::Mesh& mesh);
+
 }  // namespace app
