@@ -1,0 +1,31 @@
+#pragma once
+// RGBA8 images: PNG I/O (stb) and tolerant comparison for golden tests.
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace engine {
+
+struct RgbaImage {
+  int width = 0, height = 0;
+  std::vector<uint8_t> pixels;  // width·height·4, rows top to bottom
+};
+
+// Writes atomically (temp file + rename); throws th::EnvironmentError on failure.
+// `fast` skips PNG filtering (larger files, several times faster to encode).
+void writePng(const std::filesystem::path& path, const RgbaImage& image, bool fast = true);
+// Throws th::InputError when the file cannot be read or decoded.
+RgbaImage readPng(const std::filesystem::path& path);
+
+// Halves the image (2×2 box filter) until both sides are ≤ maxSide. Keeps RGBA.
+void downscaleToFit(RgbaImage& image, int maxSide);
+
+struct ImageDiff {
+  int maxChannelDiff = 0;         // over all pixels and channels
+  double fractionAbove = 0;       // pixels whose max channel diff exceeds the threshold
+  bool sizeMismatch = false;
+  RgbaImage diff;                 // |a−b| per channel ×4, opaque (for a human to look at)
+};
+ImageDiff compareImages(const RgbaImage& a, const RgbaImage& b, int threshold);
+
+}  // namespace engine

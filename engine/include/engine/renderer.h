@@ -1,0 +1,73 @@
+#pragma once
+// The offscreen renderer: deformation (compute) + shading (graphics, MSAA) + readback.
+//
+// One Renderer owns a Vulkan instance and device (a real GPU when present, else lavapipe), one
+// mesh, and colour/depth targets of a fixed size. Frames are rendered one at a time (submit,
+// wait with a timeout, read back): deterministic, and fast enough on lavapipe.
+//
+// Errors: no Vulkan loader/ICD/device, a missing feature, device lost or a GPU that stops
+// answering -> th::EnvironmentError with a message naming the Vulkan call and result.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/camera.h"
+#include "engine/deformable_mesh.h"
+#include "engine/image.h"
+
+namespace engine {
+
+struct RendererOptions {
+  int width = 512, height = 512;
+  int samples = 4;  // MSAA (1 or 4)
+  // Khronos validation layer with a counting debug messenger. Also on when the environment
+  // variable TH_VK_VALIDATION=1 is set.
+  bool validation = false;
+  std::array<float, 3> background{0.16f, 0.17f, 0.19f};
+  // Used by the window path: instance extensions the surface needs (e.g. from GLFW).
+  std::vector<std::string> instanceExtensions;
+};
+
+struct DeviceInfo {
+  std::string name;
+  std::string type;  // "cpu", "discrete", "integrated", "virtual", "other"
+  uint32_t apiVersion = 0;
+};
+
+class Renderer {
+ public:
+  explicit Renderer(const RendererOptions& options);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  const DeviceInfo& device() const;
+  // Validation messages (warnings + errors) seen so far; 0 when validation is off.
+  int validationMessageCount() const;
+
+  // Uploads a mesh (replacing any previous one). Throws std::invalid_argument on bad shapes.
+  void setMesh(const DeformableMesh& mesh);
+  // Live update of the calibration cage positions C' (#C×3).
+  void setCagePositions(const std::vector<float>& cage);
+  // Vertices whose deformed positions the overlay marks (empty: no overlay).
+  void setMarkedVertices(const std::vector<uint32_t>& vertices);
+
+  // Deforms and renders one frame, and reads the image back.
+  const RgbaImage& render(const FrameInput& frame, const Camera& camera);
+  // Deforms only and reads back the positions (#V×3) — for tests against a CPU reference.
+  std::vector<float> deform(const FrameInput& frame);
+  // Resizes the colour/depth targets.
+  void resize(int width, int height);
+
+  int width() const;
+  int height() const;
+
+  struct Impl;
+  Impl& impl() { return *m_impl; }  // for the window path in the same library
+
+ private:
+  std::unique_ptr<Impl> m_impl;
+};
+
+}  // namespace engine

@@ -1,0 +1,63 @@
+#pragma once
+// Private: owned buffers and images (move-only; destroyed with the device still alive).
+// Buffers live in host-visible, coherent memory (device-local too where the device has such
+// a heap, as lavapipe and ReBAR GPUs do), persistently mapped: the data is small and written
+// by the CPU each frame, so no staging copies are needed.
+#include <vulkan/vulkan.h>
+
+#include <cstddef>
+#include <utility>
+
+#include "vk_context.h"
+
+namespace engine::vk {
+
+struct Buffer {
+  VkDevice device = VK_NULL_HANDLE;
+  VkBuffer buffer = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  VkDeviceSize size = 0;
+  void* mapped = nullptr;
+
+  Buffer() = default;
+  Buffer(Context& ctx, VkDeviceSize bytes, VkBufferUsageFlags usage);
+  ~Buffer() { reset(); }
+  Buffer(Buffer&& o) noexcept { *this = std::move(o); }
+  Buffer& operator=(Buffer&& o) noexcept;
+  Buffer(const Buffer&) = delete;
+  Buffer& operator=(const Buffer&) = delete;
+  void reset();
+  // Copies `bytes` from `data` at `offset` (bounds asserted).
+  void write(const void* data, size_t bytes, size_t offset = 0);
+};
+
+struct Image {
+  VkDevice device = VK_NULL_HANDLE;
+  VkImage image = VK_NULL_HANDLE;
+  VkImageView view = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  VkFormat format = VK_FORMAT_UNDEFINED;
+  uint32_t width = 0, height = 0, mipLevels = 1;
+
+  Image() = default;
+  Image(Context& ctx, uint32_t w, uint32_t h, VkFormat fmt, VkImageUsageFlags usage,
+        VkSampleCountFlagBits samples, VkImageAspectFlags aspect, uint32_t mips = 1);
+  ~Image() { reset(); }
+  Image(Image&& o) noexcept { *this = std::move(o); }
+  Image& operator=(Image&& o) noexcept;
+  Image(const Image&) = delete;
+  Image& operator=(const Image&) = delete;
+  void reset();
+};
+
+// One image layout transition (or memory dependency) with synchronization2.
+void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect,
+                  VkImageLayout from, VkImageLayout to, VkPipelineStageFlags2 srcStage,
+                  VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess,
+                  uint32_t baseMip = 0, uint32_t mipCount = VK_REMAINING_MIP_LEVELS);
+void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+                   VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess);
+
+VkShaderModule createShader(VkDevice device, const uint32_t* code, size_t bytes);
+
+}  // namespace engine::vk

@@ -1,0 +1,698 @@
+// The offscreen renderer (see engine/renderer.h): compute deformation, normals, MSAA shading,
+// resolve and readback, one frame per submit.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+
+#include "common/error.h"
+#include "deform_comp.h"
+#include "face_frag.h"
+#include "face_vert.h"
+#include "normals_comp.h"
+#include "points_frag.h"
+#include "points_vert.h"
+#include "renderer_impl.h"
+
+namespace engine {
+
+using vk::Buffer;
+using vk::Image;
+
+void DeformableMesh::validate() const {
+  const size_t V = rest.size() / 3;
+  auto bad = [](const std::string& what) { throw std::invalid_argument("DeformableMesh: " + what); };
+  if (rest.size() % 3 || V == 0) bad("rest must be #V×3 with #V > 0");
+  if (triangles.size() % 3 || triangles.empty()) bad("triangles must be #F×3 with #F > 0");
+  for (uint32_t t : triangles)
+    if (t >= V) bad("triangle index out of range");
+  if (!cornerUv.empty() && cornerUv.size() != triangles.size() * 2) bad("cornerUv must be #F×3×2");
+  if (!material.empty() && material.size() != V) bad("material must have #V entries");
+  if (coefficientCount < 0 || coefficientCount > kMaxCoefficients) bad("coefficientCount out of range");
+  if (basis.size() != 3 * V * static_cast<size_t>(coefficientCount)) bad("basis must be 3·#V·K");
+  if (boneCount < 0 || boneCount > kMaxBones) bad("boneCount out of range");
+  if (!skinBone.empty() || boneCount > 0) {
+    if (skinBone.size() != V * kSkinSlots || skinWeight.size() != V * kSkinSlots)
+      bad("skinBone/skinWeight must be #V×4");
+    for (int32_t b : skinBone)
+      if (b >= boneCount) bad("skin bone index out of range");
+  }
+  if (!calibration.offsets.empty()) {
+    if (calibration.offsets.size() != V + 1) bad("calibration must have #V rows");
+    if (calibration.offsets.back() != calibration.columns.size() ||
+        calibration.columns.size() != calibration.values.size())
+      bad("calibration CSR arrays disagree");
+    for (uint32_t c : calibration.columns)
+      if (c >= static_cast<uint32_t>(cageCount)) bad("calibration column out of range");
+  }
+  if (!texture.empty() &&
+      texture.size() != static_cast<size_t>(textureWidth) * static_cast<size_t>(textureHeight) * 4)
+    bad("texture must be width·height·4 bytes");
+}
+
+Renderer::Impl::Impl(const RendererOptions& opts) : options(opts) {
+  if (opts.width <= 0 || opts.height <= 0 || opts.width > 16384 || opts.height > 16384)
+    throw std::invalid_argument("render size must be within 1..16384");
+  vk::ContextOptions co;
+  co.validation = opts.validation;
+  co.instanceExtensions = opts.instanceExtensions;
+  co.needSwapchain = !opts.instanceExtensions.empty();
+  ctx = std::make_unique<vk::Context>(co);
+
+  VkSampleCountFlags supported = ctx->properties.limits.framebufferColorSampleCounts &
+                                 ctx->properties.limits.framebufferDepthSampleCounts;
+  samples = (opts.samples >= 4 && (supported & VK_SAMPLE_COUNT_4_BIT)) ? VK_SAMPLE_COUNT_4_BIT
+                                                                        : VK_SAMPLE_COUNT_1_BIT;
+  VkDevice dev = ctx->device;
+  VkFenceCreateInfo fi{.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  VK_CHECK(vkCreateFence(dev, &fi, nullptr, &frameFence));
+  VkCommandBufferAllocateInfo ai{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO,
+                                 .commandPool = ctx->commandPool,
+                                 .level = VK_COMMAND_BUFFER_LEVEL_PRIMARY,
+                                 .commandBufferCount = 1};
+  VK_CHECK(vkAllocateCommandBuffers(dev, &ai, &frameCmd));
+  VkSamplerCreateInfo si{.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO,
+                         .magFilter = VK_FILTER_LINEAR,
+                         .minFilter = VK_FILTER_LINEAR,
+                         .mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR,
+                         .addressModeU = VK_SAMPLER_ADDRESS_MODE_REPEAT,
+                         .addressModeV = VK_SAMPLER_ADDRESS_MODE_REPEAT,
+                         .addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT,
+                         .maxLod = VK_LOD_CLAMP_NONE};
+  VK_CHECK(vkCreateSampler(dev, &si, nullptr, &sampler));
+  frameParams = Buffer(*ctx, sizeof(gpu::FrameParams), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  std::memset(frameParams.mapped, 0, sizeof(gpu::FrameParams));
+  createPipelines();
+  createTargets(opts.width, opts.height);
+  const uint8_t white[4] = {255, 255, 255, 255};
+  uploadTexture(1, 1, white);
+  hasTexture = false;
+}
+
+Renderer::Impl::~Impl() {
+  if (!ctx || !ctx->device) return;
+  VkDevice dev = ctx->device;
+  vkDeviceWaitIdle(dev);
+  for (VkPipeline p : {deformPipeline, normalsPipeline, facePipeline, pointsPipeline})
+    if (p) vkDestroyPipeline(dev, p, nullptr);
+  for (VkPipelineLayout l : {deformLayout, normalsLayout, faceLayout, pointsLayout})
+    if (l) vkDestroyPipelineLayout(dev, l, nullptr);
+  for (VkDescriptorSetLayout l : {deformSetLayout, normalsSetLayout, faceSetLayout, pointsSetLayout})
+    if (l) vkDestroyDescriptorSetLayout(dev, l, nullptr);
+  if (descriptorPool) vkDestroyDescriptorPool(dev, descriptorPool, nullptr);
+  if (sampler) vkDestroySampler(dev, sampler, nullptr);
+  if (frameFence) vkDestroyFence(dev, frameFence, nullptr);
+  // Buffers and images release themselves (members) before ctx, which is declared first.
+  for (Buffer* b : {&frameParams, &rest, &basisOffsets, &basisEntries, &calOffsets, &calEntries,
+                    &cage, &skin, &positions, &normals, &triangles, &adjOffsets, &adjFaces, &corners,
+                    &renderIndices, &marked, &readback})
+    b->reset();
+  for (Image* i : {&texture, &msaaColor, &depth, &resolved}) i->reset();
+}
+
+namespace {
+VkDescriptorSetLayout storageLayout(VkDevice dev, uint32_t count, VkShaderStageFlags stages,
+                                    bool withSampler = false) {
+  std::vector<VkDescriptorSetLayoutBinding> b;
+  for (uint32_t i = 0; i < count; ++i)
+    b.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages, nullptr});
+  if (withSampler)
+    b.push_back({count, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr});
+  VkDescriptorSetLayoutCreateInfo ci{.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
+                                     .bindingCount = static_cast<uint32_t>(b.size()),
+                                     .pBindings = b.data()};
+  VkDescriptorSetLayout l;
+  VK_CHECK(vkCreateDescriptorSetLayout(dev, &ci, nullptr, &l));
+  return l;
+}
+
+VkPipelineLayout pipelineLayout(VkDevice dev, VkDescriptorSetLayout set, uint32_t pushBytes,
+                                VkShaderStageFlags pushStages) {
+  VkPushConstantRange range{pushStages, 0, pushBytes};
+  VkPipelineLayoutCreateInfo ci{.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO,
+                                .setLayoutCount = 1,
+                                .pSetLayouts = &set,
+                                .pushConstantRangeCount = pushBytes ? 1u : 0u,
+                                .pPushConstantRanges = pushBytes ? &range : nullptr};
+  VkPipelineLayout l;
+  VK_CHECK(vkCreatePipelineLayout(dev, &ci, nullptr, &l));
+  return l;
+}
+
+VkPipeline computePipeline(VkDevice dev, VkPipelineLayout layout, const uint32_t* code, size_t bytes) {
+  VkShaderModule m = vk::createShader(dev, code, bytes);
+  VkComputePipelineCreateInfo ci{.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO,
+                                 .stage = {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+                                           .stage = VK_SHADER_STAGE_COMPUTE_BIT,
+                                           .module = m,
+                                           .pName = "main"},
+                                 .layout = layout};
+  VkPipeline p;
+  VkResult r = vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &p);
+  vkDestroyShaderModule(dev, m, nullptr);
+  if (r != VK_SUCCESS) vk::fail(r, "vkCreateComputePipelines", __FILE__, __LINE__);
+  return p;
+}
+
+struct GraphicsDesc {
+  const uint32_t* vert;
+  size_t vertBytes;
+  const uint32_t* frag;
+  size_t fragBytes;
+  VkPrimitiveTopology topology;
+  bool depthTest;
+};
+
+VkPipeline graphicsPipeline(VkDevice dev, VkPipelineLayout layout, const GraphicsDesc& d,
+                            VkSampleCountFlagBits samples, VkFormat color, VkFormat depth) {
+  VkShaderModule vs = vk::createShader(dev, d.vert, d.vertBytes);
+  VkShaderModule fs = vk::createShader(dev, d.frag, d.fragBytes);
+  VkPipelineShaderStageCreateInfo stages[2] = {
+      {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_VERTEX_BIT,
+       .module = vs, .pName = "main"},
+      {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
+       .module = fs, .pName = "main"}};
+  VkPipelineVertexInputStateCreateInfo vi{.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+  VkPipelineInputAssemblyStateCreateInfo ia{.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
+                                            .topology = d.topology};
+  VkPipelineViewportStateCreateInfo vp{.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
+                                       .viewportCount = 1, .scissorCount = 1};
+  // No culling: the mouth cavity and eyelids are seen from both sides (the shader flips normals).
+  VkPipelineRasterizationStateCreateInfo rs{.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
+                                            .polygonMode = VK_POLYGON_MODE_FILL,
+                                            .cullMode = VK_CULL_MODE_NONE,
+                                            .frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE,
+                                            .lineWidth = 1.0f};
+  VkPipelineMultisampleStateCreateInfo ms{.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
+                                          .rasterizationSamples = samples};
+  VkPipelineDepthStencilStateCreateInfo ds{.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO,
+                                           .depthTestEnable = d.depthTest,
+                                           .depthWriteEnable = d.depthTest,
+                                           .depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL};
+  VkPipelineColorBlendAttachmentState cba{.colorWriteMask = 0xF};
+  VkPipelineColorBlendStateCreateInfo cb{.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
+                                         .attachmentCount = 1, .pAttachments = &cba};
+  VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+  VkPipelineDynamicStateCreateInfo dy{.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
+                                      .dynamicStateCount = 2, .pDynamicStates = dyn};
+  VkPipelineRenderingCreateInfo ri{.sType = VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO,
+                                   .colorAttachmentCount = 1,
+                                   .pColorAttachmentFormats = &color,
+                                   .depthAttachmentFormat = depth};
+  VkGraphicsPipelineCreateInfo ci{.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO,
+                                  .pNext = &ri,
+                                  .stageCount = 2,
+                                  .pStages = stages,
+                                  .pVertexInputState = &vi,
+                                  .pInputAssemblyState = &ia,
+                                  .pViewportState = &vp,
+                                  .pRasterizationState = &rs,
+                                  .pMultisampleState = &ms,
+                                  .pDepthStencilState = &ds,
+                                  .pColorBlendState = &cb,
+                                  .pDynamicState = &dy,
+                                  .layout = layout};
+  VkPipeline p;
+  VkResult r = vkCreateGraphicsPipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &p);
+  vkDestroyShaderModule(dev, vs, nullptr);
+  vkDestroyShaderModule(dev, fs, nullptr);
+  if (r != VK_SUCCESS) vk::fail(r, "vkCreateGraphicsPipelines", __FILE__, __LINE__);
+  return p;
+}
+}  // namespace
+
+void Renderer::Impl::createPipelines() {
+  VkDevice dev = ctx->device;
+  const VkShaderStageFlags gfx = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+  deformSetLayout = storageLayout(dev, 9, VK_SHADER_STAGE_COMPUTE_BIT);
+  normalsSetLayout = storageLayout(dev, 5, VK_SHADER_STAGE_COMPUTE_BIT);
+  faceSetLayout = storageLayout(dev, 3, VK_SHADER_STAGE_VERTEX_BIT, true);
+  pointsSetLayout = storageLayout(dev, 2, VK_SHADER_STAGE_VERTEX_BIT);
+  deformLayout = pipelineLayout(dev, deformSetLayout, 0, 0);
+  normalsLayout = pipelineLayout(dev, normalsSetLayout, 4, VK_SHADER_STAGE_COMPUTE_BIT);
+  faceLayout = pipelineLayout(dev, faceSetLayout, sizeof(gpu::ShadePush), gfx);
+  pointsLayout = pipelineLayout(dev, pointsSetLayout, sizeof(gpu::ShadePush), gfx);
+  deformPipeline = computePipeline(dev, deformLayout, spv_deform_comp, sizeof spv_deform_comp);
+  normalsPipeline = computePipeline(dev, normalsLayout, spv_normals_comp, sizeof spv_normals_comp);
+  facePipeline = graphicsPipeline(dev, faceLayout,
+                                  {spv_face_vert, sizeof spv_face_vert, spv_face_frag, sizeof spv_face_frag,
+                                   VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, true},
+                                  samples, kColorFormat, depthFormat);
+  pointsPipeline = graphicsPipeline(dev, pointsLayout,
+                                    {spv_points_vert, sizeof spv_points_vert, spv_points_frag,
+                                     sizeof spv_points_frag, VK_PRIMITIVE_TOPOLOGY_POINT_LIST, false},
+                                    samples, kColorFormat, depthFormat);
+
+  VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 32},
+                                   {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2}};
+  VkDescriptorPoolCreateInfo pci{.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO,
+                                 .maxSets = 4, .poolSizeCount = 2, .pPoolSizes = sizes};
+  VK_CHECK(vkCreateDescriptorPool(dev, &pci, nullptr, &descriptorPool));
+  VkDescriptorSetLayout layouts[4] = {deformSetLayout, normalsSetLayout, faceSetLayout, pointsSetLayout};
+  VkDescriptorSet sets[4];
+  VkDescriptorSetAllocateInfo dai{.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO,
+                                  .descriptorPool = descriptorPool, .descriptorSetCount = 4,
+                                  .pSetLayouts = layouts};
+  VK_CHECK(vkAllocateDescriptorSets(dev, &dai, sets));
+  deformSet = sets[0];
+  normalsSet = sets[1];
+  faceSet = sets[2];
+  pointsSet = sets[3];
+}
+
+void Renderer::Impl::createTargets(int w, int h) {
+  vkDeviceWaitIdle(ctx->device);
+  width = w;
+  height = h;
+  const auto uw = static_cast<uint32_t>(w), uh = static_cast<uint32_t>(h);
+  if (samples != VK_SAMPLE_COUNT_1_BIT)
+    msaaColor = Image(*ctx, uw, uh, kColorFormat,
+                      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT,
+                      samples, VK_IMAGE_ASPECT_COLOR_BIT);
+  depth = Image(*ctx, uw, uh, depthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, samples,
+                VK_IMAGE_ASPECT_DEPTH_BIT);
+  resolved = Image(*ctx, uw, uh, kColorFormat,
+                   VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                   VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
+  readback = Buffer(*ctx, static_cast<VkDeviceSize>(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  image.width = w;
+  image.height = h;
+  image.pixels.assign(static_cast<size_t>(w) * h * 4, 0);
+}
+
+void Renderer::Impl::uploadTexture(int w, int h, const uint8_t* rgba) {
+  uint32_t mips = 1;
+  while ((std::max(w, h) >> mips) > 0) ++mips;
+  VkFormatProperties fp;
+  vkGetPhysicalDeviceFormatProperties(ctx->physical, kColorFormat, &fp);
+  if (!(fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT)) mips = 1;
+  texture = Image(*ctx, static_cast<uint32_t>(w), static_cast<uint32_t>(h), kColorFormat,
+                  VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                  VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_ASPECT_COLOR_BIT, mips);
+  const size_t bytes = static_cast<size_t>(w) * h * 4;
+  Buffer staging(*ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
+  staging.write(rgba, bytes);
+  ctx->submitAndWait([&](VkCommandBuffer cmd) {
+    const VkImageAspectFlags color = VK_IMAGE_ASPECT_COLOR_BIT;
+    vk::imageBarrier(cmd, texture.image, color, VK_IMAGE_LAYOUT_UNDEFINED,
+                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
+                     VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    VkBufferImageCopy region{.imageSubresource = {color, 0, 0, 1},
+                             .imageExtent = {static_cast<uint32_t>(w), static_cast<uint32_t>(h), 1}};
+    vkCmdCopyBufferToImage(cmd, staging.buffer, texture.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+    // Mip chain by successive linear blits (texture minification at small render sizes).
+    int mw = w, mh = h;
+    for (uint32_t m = 1; m < mips; ++m) {
+      vk::imageBarrier(cmd, texture.image, color, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                       VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                       VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                       VK_ACCESS_2_TRANSFER_READ_BIT, m - 1, 1);
+      const int nw = std::max(1, mw / 2), nh = std::max(1, mh / 2);
+      VkImageBlit blit{.srcSubresource = {color, m - 1, 0, 1},
+                       .srcOffsets = {{0, 0, 0}, {mw, mh, 1}},
+                       .dstSubresource = {color, m, 0, 1},
+                       .dstOffsets = {{0, 0, 0}, {nw, nh, 1}}};
+      vkCmdBlitImage(cmd, texture.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, texture.image,
+                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_LINEAR);
+      mw = nw;
+      mh = nh;
+    }
+    if (mips > 1)
+      vk::imageBarrier(cmd, texture.image, color, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                       VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                       VK_ACCESS_2_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                       VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, 0, mips - 1);
+    vk::imageBarrier(cmd, texture.image, color, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                     VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                     VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                     VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, mips - 1, 1);
+  });
+  hasTexture = true;
+}
+
+void Renderer::Impl::updateDescriptors() {
+  std::vector<VkDescriptorBufferInfo> infos;
+  std::vector<VkWriteDescriptorSet> writes;
+  infos.reserve(32);
+  auto add = [&](VkDescriptorSet set, uint32_t binding, const Buffer& b) {
+    infos.push_back({b.buffer, 0, VK_WHOLE_SIZE});
+    writes.push_back({.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET,
+                      .dstSet = set,
+                      .dstBinding = binding,
+                      .descriptorCount = 1,
+                      .descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                      .pBufferInfo = &infos.back()});
+  };
+  const Buffer* deformBuffers[9] = {&frameParams, &rest, &basisOffsets, &basisEntries, &calOffsets,
+                                    &calEntries, &cage, &skin, &positions};
+  for (uint32_t i = 0; i < 9; ++i) add(deformSet, i, *deformBuffers[i]);
+  const Buffer* normalBuffers[5] = {&positions, &triangles, &adjOffsets, &adjFaces, &normals};
+  for (uint32_t i = 0; i < 5; ++i) add(normalsSet, i, *normalBuffers[i]);
+  add(faceSet, 0, positions);
+  add(faceSet, 1, normals);
+  add(faceSet, 2, corners);
+  add(pointsSet, 0, positions);
+  add(pointsSet, 1, marked);
+  VkDescriptorImageInfo ii{sampler, texture.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  writes.push_back({.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET,
+                    .dstSet = faceSet,
+                    .dstBinding = 3,
+                    .descriptorCount = 1,
+                    .descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                    .pImageInfo = &ii});
+  vkUpdateDescriptorSets(ctx->device, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
+}
+
+namespace {
+template <class T>
+Buffer uploadArray(vk::Context& ctx, const std::vector<T>& data, VkBufferUsageFlags usage) {
+  Buffer b(ctx, data.size() * sizeof(T), usage);
+  b.write(data.data(), data.size() * sizeof(T));
+  return b;
+}
+}  // namespace
+
+void Renderer::Impl::writeFrame(const FrameInput& frame) {
+  auto* p = static_cast<gpu::FrameParams*>(frameParams.mapped);
+  p->vertexCount = vertexCount;
+  p->coefficientCount = coefficientCount;
+  p->cageCount = cageCount;
+  p->boneCount = boneCount;
+  for (uint32_t k = 0; k < coefficientCount; ++k)
+    p->coefficients[k] = k < frame.coefficients.size() ? frame.coefficients[k] : 0.0f;
+  const Bone identity;
+  for (uint32_t b = 0; b < boneCount; ++b) {
+    const Bone& bone = b < frame.bones.size() ? frame.bones[b] : identity;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) p->bones[3 * b + static_cast<uint32_t>(r)][c] = bone.m[r * 4 + c];
+  }
+}
+
+void Renderer::Impl::recordDeform(VkCommandBuffer cmd) {
+  const uint32_t groups = (vertexCount + 63) / 64;
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, deformPipeline);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, deformLayout, 0, 1, &deformSet, 0, nullptr);
+  vkCmdDispatch(cmd, groups, 1, 1);
+  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, normalsPipeline);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, normalsLayout, 0, 1, &normalsSet, 0, nullptr);
+  vkCmdPushConstants(cmd, normalsLayout, VK_SHADER_STAGE_COMPUTE_BIT, 0, 4, &vertexCount);
+  vkCmdDispatch(cmd, groups, 1, 1);
+  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
+                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_HOST_READ_BIT);
+}
+
+void Renderer::Impl::recordDraw(VkCommandBuffer cmd, const Camera& camera) {
+  const VkImageAspectFlags color = VK_IMAGE_ASPECT_COLOR_BIT;
+  const bool msaa = samples != VK_SAMPLE_COUNT_1_BIT;
+  const VkPipelineStageFlags2 attachStage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+  if (msaa)
+    vk::imageBarrier(cmd, msaaColor.image, color, VK_IMAGE_LAYOUT_UNDEFINED,
+                     VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, attachStage, 0, attachStage,
+                     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+  // The previous frame's readback/blit of `resolved` must finish before it is overwritten.
+  vk::imageBarrier(cmd, resolved.image, color, VK_IMAGE_LAYOUT_UNDEFINED,
+                   VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                   VK_PIPELINE_STAGE_2_TRANSFER_BIT | attachStage, 0, attachStage,
+                   VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+  const VkPipelineStageFlags2 depthStages =
+      VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+  vk::imageBarrier(cmd, depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                   VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, depthStages, 0, depthStages,
+                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+
+  VkClearValue clear{};
+  clear.color = {{options.background[0], options.background[1], options.background[2], 1.0f}};
+  VkRenderingAttachmentInfo colorAtt{.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
+                                     .imageView = msaa ? msaaColor.view : resolved.view,
+                                     .imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                                     .resolveMode = msaa ? VK_RESOLVE_MODE_AVERAGE_BIT : VK_RESOLVE_MODE_NONE,
+                                     .resolveImageView = msaa ? resolved.view : VK_NULL_HANDLE,
+                                     .resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                                     .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
+                                     .storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE,
+                                     .clearValue = clear};
+  VkClearValue clearDepth{};
+  clearDepth.depthStencil = {1.0f, 0};
+  VkRenderingAttachmentInfo depthAtt{.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
+                                     .imageView = depth.view,
+                                     .imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                                     .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
+                                     .storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE,
+                                     .clearValue = clearDepth};
+  const VkExtent2D extent{static_cast<uint32_t>(width), static_cast<uint32_t>(height)};
+  VkRenderingInfo ri{.sType = VK_STRUCTURE_TYPE_RENDERING_INFO,
+                     .renderArea = {{0, 0}, extent},
+                     .layerCount = 1,
+                     .colorAttachmentCount = 1,
+                     .pColorAttachments = &colorAtt,
+                     .pDepthAttachment = &depthAtt};
+  vkCmdBeginRendering(cmd, &ri);
+  if (hasMesh) {
+    VkViewport vp{0, 0, static_cast<float>(width), static_cast<float>(height), 0.0f, 1.0f};
+    VkRect2D sc{{0, 0}, extent};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &sc);
+    gpu::ShadePush push{};
+    std::memcpy(push.viewProj, camera.viewProj.data(), sizeof push.viewProj);
+    for (int i = 0; i < 3; ++i) {
+      push.cameraPos[i] = camera.position[static_cast<size_t>(i)];
+      push.cameraRight[i] = camera.right[static_cast<size_t>(i)];
+      push.cameraUp[i] = camera.up[static_cast<size_t>(i)];
+    }
+    push.cameraUp[3] = hasTexture ? 1.0f : 0.0f;
+    const VkShaderStageFlags gfx = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, facePipeline);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, faceLayout, 0, 1, &faceSet, 0, nullptr);
+    vkCmdPushConstants(cmd, faceLayout, gfx, 0, sizeof push, &push);
+    vkCmdBindIndexBuffer(cmd, renderIndices.buffer, 0, VK_INDEX_TYPE_UINT32);
+    vkCmdDrawIndexed(cmd, renderIndexCount, 1, 0, 0, 0);
+    if (markedCount > 0) {
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pointsPipeline);
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pointsLayout, 0, 1, &pointsSet, 0, nullptr);
+      vkCmdPushConstants(cmd, pointsLayout, gfx, 0, sizeof push, &push);
+      vkCmdDraw(cmd, markedCount, 1, 0, 0);
+    }
+  }
+  vkCmdEndRendering(cmd);
+  vk::imageBarrier(cmd, resolved.image, color, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                   VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, attachStage,
+                   VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                   VK_ACCESS_2_TRANSFER_READ_BIT);
+}
+
+VkCommandBuffer Renderer::Impl::beginFrame() {
+  VK_CHECK(vkResetCommandBuffer(frameCmd, 0));
+  VkCommandBufferBeginInfo bi{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
+                              .flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT};
+  VK_CHECK(vkBeginCommandBuffer(frameCmd, &bi));
+  return frameCmd;
+}
+
+void Renderer::Impl::submitFrame(VkCommandBuffer cmd, const VkSemaphoreSubmitInfo* wait,
+                                 const VkSemaphoreSubmitInfo* signal) {
+  VK_CHECK(vkEndCommandBuffer(cmd));
+  VK_CHECK(vkResetFences(ctx->device, 1, &frameFence));
+  VkCommandBufferSubmitInfo cbi{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO, .commandBuffer = cmd};
+  VkSubmitInfo2 si{.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO_2,
+                   .waitSemaphoreInfoCount = wait ? 1u : 0u,
+                   .pWaitSemaphoreInfos = wait,
+                   .commandBufferInfoCount = 1,
+                   .pCommandBufferInfos = &cbi,
+                   .signalSemaphoreInfoCount = signal ? 1u : 0u,
+                   .pSignalSemaphoreInfos = signal};
+  VK_CHECK(vkQueueSubmit2(ctx->queue, 1, &si, frameFence));
+  ctx->waitFence(frameFence, "a frame");
+}
+
+// ---- public API ----
+
+Renderer::Renderer(const RendererOptions& options) : m_impl(std::make_unique<Impl>(options)) {}
+Renderer::~Renderer() = default;
+const DeviceInfo& Renderer::device() const { return m_impl->ctx->info; }
+int Renderer::validationMessageCount() const { return m_impl->ctx->validationMessages(); }
+int Renderer::width() const { return m_impl->width; }
+int Renderer::height() const { return m_impl->height; }
+
+void Renderer::resize(int width, int height) {
+  if (width <= 0 || height <= 0 || width > 16384 || height > 16384)
+    throw std::invalid_argument("render size must be within 1..16384");
+  if (width == m_impl->width && height == m_impl->height) return;
+  m_impl->createTargets(width, height);
+}
+
+void Renderer::setMesh(const DeformableMesh& mesh) {
+  mesh.validate();
+  Impl& s = *m_impl;
+  vk::Context& ctx = *s.ctx;
+  vkDeviceWaitIdle(ctx.device);
+  const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  const auto V = static_cast<uint32_t>(mesh.vertexCount());
+  const auto F = static_cast<uint32_t>(mesh.triangleCount());
+  const auto K = static_cast<uint32_t>(mesh.coefficientCount);
+
+  std::vector<float> rest4(4 * size_t{V});
+  for (uint32_t i = 0; i < V; ++i) {
+    for (int c = 0; c < 3; ++c) rest4[4 * i + static_cast<uint32_t>(c)] = mesh.rest[3 * i + static_cast<uint32_t>(c)];
+    rest4[4 * i + 3] = 1.0f;
+  }
+  s.rest = uploadArray(ctx, rest4, storage);
+
+  // Basis: per vertex, the coefficients that move it (exact; zero columns dropped).
+  std::vector<uint32_t> offsets(V + 1, 0);
+  std::vector<float> entries;
+  for (uint32_t i = 0; i < V; ++i) {
+    offsets[i] = static_cast<uint32_t>(entries.size() / 4);
+    for (uint32_t k = 0; k < K; ++k) {
+      const float* d = &mesh.basis[(size_t{k} * V + i) * 3];
+      if (d[0] == 0.0f && d[1] == 0.0f && d[2] == 0.0f) continue;
+      float kBits;
+      std::memcpy(&kBits, &k, 4);
+      entries.insert(entries.end(), {d[0], d[1], d[2], kBits});
+    }
+  }
+  offsets[V] = static_cast<uint32_t>(entries.size() / 4);
+  s.basisOffsets = uploadArray(ctx, offsets, storage);
+  s.basisEntries = uploadArray(ctx, entries, storage);
+
+  // Calibration map.
+  s.cageCount = mesh.calibration.offsets.empty() ? 0u : static_cast<uint32_t>(mesh.cageCount);
+  if (s.cageCount > 0) {
+    std::vector<uint32_t> cal(2 * mesh.calibration.columns.size());
+    for (size_t e = 0; e < mesh.calibration.columns.size(); ++e) {
+      cal[2 * e] = mesh.calibration.columns[e];
+      std::memcpy(&cal[2 * e + 1], &mesh.calibration.values[e], 4);
+    }
+    s.calOffsets = uploadArray(ctx, mesh.calibration.offsets, storage);
+    s.calEntries = uploadArray(ctx, cal, storage);
+    s.cage = Buffer(ctx, size_t{s.cageCount} * 16, storage);
+    std::memset(s.cage.mapped, 0, size_t{s.cageCount} * 16);
+  } else {
+    s.calOffsets = Buffer(ctx, 16, storage);
+    s.calEntries = Buffer(ctx, 16, storage);
+    s.cage = Buffer(ctx, 16, storage);
+  }
+
+  // Rigid slots.
+  std::vector<gpu::SkinSlots> slots(V);
+  for (uint32_t i = 0; i < V; ++i)
+    for (int k = 0; k < 4; ++k) {
+      const size_t at = size_t{i} * 4 + static_cast<size_t>(k);
+      slots[i].bone[k] = mesh.skinBone.empty() ? -1 : mesh.skinBone[at];
+      slots[i].weight[k] = mesh.skinWeight.empty() ? 0.0f : mesh.skinWeight[at];
+    }
+  s.skin = uploadArray(ctx, slots, storage);
+  s.positions = Buffer(ctx, size_t{V} * 16, storage);
+  s.normals = Buffer(ctx, size_t{V} * 16, storage);
+
+  // Normals: vertex→face adjacency.
+  s.triangles = uploadArray(ctx, mesh.triangles, storage);
+  std::vector<uint32_t> adjOffsets(V + 1, 0), adjFaces(3 * size_t{F});
+  for (uint32_t t : mesh.triangles) ++adjOffsets[t + 1];
+  for (uint32_t i = 0; i < V; ++i) adjOffsets[i + 1] += adjOffsets[i];
+  std::vector<uint32_t> fill(adjOffsets.begin(), adjOffsets.end() - 1);
+  for (uint32_t f = 0; f < F; ++f)
+    for (int c = 0; c < 3; ++c) adjFaces[fill[mesh.triangles[3 * f + static_cast<uint32_t>(c)]]++] = f;
+  s.adjOffsets = uploadArray(ctx, adjOffsets, storage);
+  s.adjFaces = uploadArray(ctx, adjFaces, storage);
+
+  // Render corners: one render vertex per distinct (vertex, uv) pair.
+  std::vector<gpu::RenderVertex> corners;
+  std::vector<uint32_t> indices(3 * size_t{F});
+  auto materialOf = [&](uint32_t v) { return mesh.material.empty() ? 0u : mesh.material[v]; };
+  if (mesh.cornerUv.empty()) {
+    corners.resize(V);
+    for (uint32_t i = 0; i < V; ++i) corners[i] = {i, materialOf(i), {0.0f, 0.0f}};
+    indices = mesh.triangles;
+  } else {
+    std::map<std::tuple<uint32_t, float, float>, uint32_t> seen;
+    for (size_t c = 0; c < indices.size(); ++c) {
+      const uint32_t v = mesh.triangles[c];
+      // OBJ's v runs up; Vulkan samples with rows top to bottom.
+      const float u = mesh.cornerUv[2 * c], t = 1.0f - mesh.cornerUv[2 * c + 1];
+      auto [it, added] = seen.try_emplace({v, u, t}, static_cast<uint32_t>(corners.size()));
+      if (added) corners.push_back({v, materialOf(v), {u, t}});
+      indices[c] = it->second;
+    }
+  }
+  s.corners = uploadArray(ctx, corners, storage);
+  s.renderIndices = uploadArray(ctx, indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+  s.renderIndexCount = static_cast<uint32_t>(indices.size());
+  if (!s.marked.buffer) s.marked = Buffer(ctx, 16, storage);
+
+  if (!mesh.texture.empty()) {
+    s.uploadTexture(mesh.textureWidth, mesh.textureHeight, mesh.texture.data());
+  } else {
+    const uint8_t white[4] = {255, 255, 255, 255};
+    s.uploadTexture(1, 1, white);
+    s.hasTexture = false;
+  }
+  s.vertexCount = V;
+  s.coefficientCount = K;
+  s.boneCount = static_cast<uint32_t>(mesh.boneCount);
+  s.hasMesh = true;
+  s.updateDescriptors();
+}
+
+void Renderer::setCagePositions(const std::vector<float>& cagePositions) {
+  Impl& s = *m_impl;
+  if (cagePositions.size() != 3 * size_t{s.cageCount})
+    throw std::invalid_argument("setCagePositions: expected #C×3 = " + std::to_string(3 * s.cageCount) +
+                                " floats, got " + std::to_string(cagePositions.size()));
+  vkDeviceWaitIdle(s.ctx->device);  // the previous frame may still read the cage
+  auto* dst = static_cast<float*>(s.cage.mapped);
+  for (uint32_t j = 0; j < s.cageCount; ++j) {
+    for (int c = 0; c < 3; ++c) dst[4 * j + static_cast<uint32_t>(c)] = cagePositions[3 * j + static_cast<uint32_t>(c)];
+    dst[4 * j + 3] = 1.0f;
+  }
+}
+
+void Renderer::setMarkedVertices(const std::vector<uint32_t>& vertices) {
+  Impl& s = *m_impl;
+  for (uint32_t v : vertices)
+    if (v >= s.vertexCount) throw std::invalid_argument("setMarkedVertices: vertex index out of range");
+  vkDeviceWaitIdle(s.ctx->device);
+  s.marked = Buffer(*s.ctx, std::max<size_t>(vertices.size(), 1) * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  s.marked.write(vertices.data(), vertices.size() * 4);
+  s.markedCount = s.ctx->largePoints || vertices.empty() ? static_cast<uint32_t>(vertices.size()) : 0u;
+  if (s.hasMesh) s.updateDescriptors();
+}
+
+const RgbaImage& Renderer::render(const FrameInput& frame, const Camera& camera) {
+  Impl& s = *m_impl;
+  VkCommandBuffer cmd = s.beginFrame();
+  if (s.hasMesh) {
+    s.writeFrame(frame);
+    s.recordDeform(cmd);
+  }
+  s.recordDraw(cmd, camera);
+  VkBufferImageCopy region{.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1},
+                           .imageExtent = {static_cast<uint32_t>(s.width), static_cast<uint32_t>(s.height), 1}};
+  vkCmdCopyImageToBuffer(cmd, s.resolved.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, s.readback.buffer, 1, &region);
+  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+  s.submitFrame(cmd);
+  std::memcpy(s.image.pixels.data(), s.readback.mapped, s.image.pixels.size());
+  return s.image;
+}
+
+std::vector<float> Renderer::deform(const FrameInput& frame) {
+  Impl& s = *m_impl;
+  if (!s.hasMesh) throw std::logic_error("Renderer::deform: no mesh");
+  VkCommandBuffer cmd = s.beginFrame();
+  s.writeFrame(frame);
+  s.recordDeform(cmd);
+  s.submitFrame(cmd);
+  std::vector<float> out(3 * size_t{s.vertexCount});
+  const auto* p = static_cast<const float*>(s.positions.mapped);
+  for (uint32_t i = 0; i < s.vertexCount; ++i)
+    for (int c = 0; c < 3; ++c) out[3 * i + static_cast<uint32_t>(c)] = p[4 * i + static_cast<uint32_t>(c)];
+  return out;
+}
+
+}  // namespace engine

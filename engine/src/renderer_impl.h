@@ -1,0 +1,67 @@
+#pragma once
+// Private: the renderer's state, shared with the window path (viewer.cpp), which draws with
+// the same passes and then blits the resolved image to the swapchain.
+#include <memory>
+
+#include "engine/renderer.h"
+#include "gpu_layout.h"
+#include "gpu_resources.h"
+#include "vk_context.h"
+
+namespace engine {
+
+struct Renderer::Impl {
+  RendererOptions options;
+  std::unique_ptr<vk::Context> ctx;
+  VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_4_BIT;
+  static constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_UNORM;
+  VkFormat depthFormat = VK_FORMAT_D32_SFLOAT;
+
+  // Pipelines.
+  VkDescriptorSetLayout deformSetLayout = VK_NULL_HANDLE, normalsSetLayout = VK_NULL_HANDLE,
+                        faceSetLayout = VK_NULL_HANDLE, pointsSetLayout = VK_NULL_HANDLE;
+  VkPipelineLayout deformLayout = VK_NULL_HANDLE, normalsLayout = VK_NULL_HANDLE,
+                   faceLayout = VK_NULL_HANDLE, pointsLayout = VK_NULL_HANDLE;
+  VkPipeline deformPipeline = VK_NULL_HANDLE, normalsPipeline = VK_NULL_HANDLE,
+             facePipeline = VK_NULL_HANDLE, pointsPipeline = VK_NULL_HANDLE;
+  VkDescriptorPool descriptorPool = VK_NULL_HANDLE;
+  VkDescriptorSet deformSet = VK_NULL_HANDLE, normalsSet = VK_NULL_HANDLE,
+                  faceSet = VK_NULL_HANDLE, pointsSet = VK_NULL_HANDLE;
+  VkSampler sampler = VK_NULL_HANDLE;
+
+  // Mesh data.
+  bool hasMesh = false;
+  bool hasTexture = false;
+  uint32_t vertexCount = 0, renderIndexCount = 0, markedCount = 0, cageCount = 0;
+  uint32_t coefficientCount = 0, boneCount = 0;
+  vk::Buffer frameParams, rest, basisOffsets, basisEntries, calOffsets, calEntries, cage, skin,
+      positions, normals, triangles, adjOffsets, adjFaces, corners, renderIndices, marked;
+  vk::Image texture;
+
+  // Targets.
+  int width = 0, height = 0;
+  vk::Image msaaColor, depth, resolved;
+  vk::Buffer readback;
+  RgbaImage image;
+
+  VkCommandBuffer frameCmd = VK_NULL_HANDLE;
+  VkFence frameFence = VK_NULL_HANDLE;
+
+  explicit Impl(const RendererOptions& opts);
+  ~Impl();
+
+  void createPipelines();
+  void createTargets(int w, int h);
+  void updateDescriptors();
+  void uploadTexture(int w, int h, const uint8_t* rgba);
+  void writeFrame(const FrameInput& frame);
+  // Deformation + normals; leaves positions/normals readable by vertex shaders and the host.
+  void recordDeform(VkCommandBuffer cmd);
+  // Draws into the targets; leaves `resolved` in TRANSFER_SRC_OPTIMAL.
+  void recordDraw(VkCommandBuffer cmd, const Camera& camera);
+  VkCommandBuffer beginFrame();
+  void submitFrame(VkCommandBuffer cmd, const VkSemaphoreSubmitInfo* wait = nullptr,
+                   const VkSemaphoreSubmitInfo* signal = nullptr);
+};
+
+}  // namespace engine
