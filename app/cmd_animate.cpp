@@ -16,7 +16,8 @@ namespace app {
 
 namespace {
 void registerAnimateCommand(CLI::App& cli) {
-  CLI::App* cmd = cli.add_subcommand("animate", "Deform a face by a FAP stream on the CPU; one OBJ per frame");
+  CLI::App* cmd =
+      cli.add_subcommand("animate", "Deform a face by a FAP stream on the CPU; one OBJ per frame");
   static std::string model, fap, out, frames;
   static PlayOptions play;
   cmd->add_option("--model", model, "face folder (or its face.json)")->required();

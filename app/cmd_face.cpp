@@ -14,7 +14,8 @@ namespace {
 void registerFaceCommands(CLI::App& cli) {
   CLI::App* face = cli.add_subcommand("face", "Inspect face folders");
   face->require_subcommand(1);
-  CLI::App* info = face->add_subcommand("info", "Mesh, feature points, FAPU and active FAPs of a face");
+  CLI::App* info =
+      face->add_subcommand("info", "Mesh, feature points, FAPU and active FAPs of a face");
   static std::string model;
   static bool json = false;
   static PlayOptions play;
@@ -32,11 +33,16 @@ void registerFaceCommands(CLI::App& cli) {
                  {"uv", f.mesh.hasUV()}};
     j["fdp_items"] = f.fdp.items.size();
     j["feature_points"] = f.points.size();
-    j["fapu_measured"] = {{"IRISD0", f.fapu.IRISD0}, {"ES0", f.fapu.ES0}, {"ENS0", f.fapu.ENS0},
-                          {"MNS0", f.fapu.MNS0},     {"MW0", f.fapu.MW0}};
+    j["fapu_measured"] = {{"IRISD0", f.fapu.IRISD0},
+                          {"ES0", f.fapu.ES0},
+                          {"ENS0", f.fapu.ENS0},
+                          {"MNS0", f.fapu.MNS0},
+                          {"MW0", f.fapu.MW0}};
     if (f.fdp.headerFapu)
-      j["fapu_fdp_header"] = {{"IRISD0", f.fdp.headerFapu->IRISD0}, {"ES0", f.fdp.headerFapu->ES0},
-                              {"ENS0", f.fdp.headerFapu->ENS0},     {"MNS0", f.fdp.headerFapu->MNS0},
+      j["fapu_fdp_header"] = {{"IRISD0", f.fdp.headerFapu->IRISD0},
+                              {"ES0", f.fdp.headerFapu->ES0},
+                              {"ENS0", f.fdp.headerFapu->ENS0},
+                              {"MNS0", f.fdp.headerFapu->MNS0},
                               {"MW0", f.fdp.headerFapu->MW0}};
     nlohmann::json active = nlohmann::json::array(), inactive = nlohmann::json::array();
     for (int n = 3; n <= faps::kFapCount; ++n) (rig.active[n - 1] ? active : inactive).push_back(n);
@@ -49,9 +55,9 @@ void registerFaceCommands(CLI::App& cli) {
       std::cout << j.dump(2) << "\n";
       return;
     }
-    std::cout << f.manifest.name << ": " << f.mesh.vertexCount() << " vertices, " << f.mesh.faceCount()
-              << " triangles, " << f.fdp.items.size() << " FDP items, " << active.size()
-              << " of 66 low-level FAPs active\n";
+    std::cout << f.manifest.name << ": " << f.mesh.vertexCount() << " vertices, "
+              << f.mesh.faceCount() << " triangles, " << f.fdp.items.size() << " FDP items, "
+              << active.size() << " of 66 low-level FAPs active\n";
     std::cout << "FAPU (measured): IRISD0 " << f.fapu.IRISD0 << ", ES0 " << f.fapu.ES0 << ", ENS0 "
               << f.fapu.ENS0 << ", MNS0 " << f.fapu.MNS0 << ", MW0 " << f.fapu.MW0 << "\n";
     if (f.fdp.headerFapu)

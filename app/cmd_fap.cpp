@@ -46,7 +46,8 @@ namespace {
 void registerFapCommands(CLI::App& cli) {
   CLI::App* fap = cli.add_subcommand("fap", "Inspect MPEG-4 FAP streams");
   fap->require_subcommand(1);
-  CLI::App* info = fap->add_subcommand("info", "Print a .fap stream's header, frame count and FAPs used");
+  CLI::App* info =
+      fap->add_subcommand("info", "Print a .fap stream's header, frame count and FAPs used");
   static std::string file;
   static bool json = false;
   static faps::FapReadOptions options;
@@ -62,9 +63,9 @@ void registerFapCommands(CLI::App& cli) {
       std::cout << j.dump(2) << "\n";
       return;
     }
-    std::cout << file << ": version " << s.version << ", \"" << s.name << "\", " << s.fps << " fps, "
-              << s.frames.size() << " frames (" << j["duration_s"].get<double>() << " s), "
-              << j["fap_count"].get<int>() << " FAPs used:";
+    std::cout << file << ": version " << s.version << ", \"" << s.name << "\", " << s.fps
+              << " fps, " << s.frames.size() << " frames (" << j["duration_s"].get<double>()
+              << " s), " << j["fap_count"].get<int>() << " FAPs used:";
     for (const auto& n : j["faps_used"]) std::cout << " " << n.get<int>();
     std::cout << "\n";
   });

@@ -11,12 +11,14 @@ namespace app {
 namespace {
 
 void registerWarpCommand(CLI::App& cli) {
-  CLI::App* cmd = cli.add_subcommand("warp", "Make a synthetic input head by smoothly warping a face");
+  CLI::App* cmd =
+      cli.add_subcommand("warp", "Make a synthetic input head by smoothly warping a face");
   static std::string model, out;
   static double strength = 1.0;
   cmd->add_option("--model", model, "face folder (or its face.json)")->required();
   cmd->add_option("--out", out, "output folder (head.obj, head.landmarks.json)")->required();
-  cmd->add_option("--strength", strength, "warp strength (0 = identity)")->check(CLI::Range(0.0, 3.0));
+  cmd->add_option("--strength", strength, "warp strength (0 = identity)")
+      ->check(CLI::Range(0.0, 3.0));
   cmd->callback([] {
     const Face face = loadFace(model);
     th::Mesh head = face.mesh;

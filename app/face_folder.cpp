@@ -13,7 +13,8 @@ FaceManifest readFaceManifest(const fs::path& folderOrManifest) {
   std::error_code ec;
   if (fs::is_directory(folderOrManifest, ec)) manifestPath = folderOrManifest / "face.json";
   if (!fs::exists(manifestPath, ec))
-    throw InputError(manifestPath.string(), 0, "face manifest not found (a face is a folder with face.json)");
+    throw InputError(manifestPath.string(), 0,
+                     "face manifest not found (a face is a folder with face.json)");
   const std::string file = manifestPath.string();
   const nlohmann::json doc = th::readJsonFile(manifestPath);
   if (!doc.is_object()) throw InputError(file, 0, "expected a JSON object");
@@ -21,7 +22,8 @@ FaceManifest readFaceManifest(const fs::path& folderOrManifest) {
     throw InputError(file, 0, "not a talkinghead face manifest", "format");
   if (doc.contains("version")) {
     long long v = th::requireInteger(doc["version"], file, "version");
-    if (v != 1) throw InputError(file, 0, "unsupported manifest version " + std::to_string(v), "version");
+    if (v != 1)
+      throw InputError(file, 0, "unsupported manifest version " + std::to_string(v), "version");
   }
   FaceManifest m;
   m.manifestPath = manifestPath;
@@ -36,8 +38,8 @@ FaceManifest readFaceManifest(const fs::path& folderOrManifest) {
   if (doc.contains("texture") && !doc["texture"].is_null()) m.texture = pathField("texture");
   m.name = doc.contains("name") ? th::requireString(doc["name"], file, "name")
                                 : manifestPath.parent_path().filename().string();
-  for (const auto& [key, p] : {std::pair{"mesh", m.mesh}, std::pair{"fdp", m.fdp},
-                               std::pair{"landmarks", m.landmarks}})
+  for (const auto& [key, p] :
+       {std::pair{"mesh", m.mesh}, std::pair{"fdp", m.fdp}, std::pair{"landmarks", m.landmarks}})
     if (!fs::exists(p, ec)) throw InputError(file, 0, "file not found: " + p.string(), key);
   if (m.texture && !fs::exists(*m.texture, ec))
     throw InputError(file, 0, "file not found: " + m.texture->string(), "texture");
@@ -64,7 +66,8 @@ Face loadFace(const fs::path& folderOrManifest) {
   face.fdp = faps::readFdp(face.manifest.fdp, face.mesh.vertexCount());
   face.landmarks = calibrate::readLandmarks(face.manifest.landmarks, face.mesh);
   for (const calibrate::Landmark& l : face.landmarks.points) face.points[l.name] = l.position;
-  for (const auto& [name, p] : faps::featurePointsFromFdp(face.fdp, face.mesh.V)) face.points[name] = p;
+  for (const auto& [name, p] : faps::featurePointsFromFdp(face.fdp, face.mesh.V))
+    face.points[name] = p;
   if (!face.points.count("9.15")) {
     Eigen::Vector3d sn;
     if (faps::estimateSubnasale(face.mesh.V, face.points, &sn)) {
@@ -75,7 +78,8 @@ Face loadFace(const fs::path& folderOrManifest) {
   try {
     face.fapu = faps::measureFapu(face.points, &face.fapuReport);
   } catch (const std::invalid_argument& e) {
-    throw InputError(face.manifest.manifestPath.string(), 0, std::string("cannot measure FAPU: ") + e.what());
+    throw InputError(face.manifest.manifestPath.string(), 0,
+                     std::string("cannot measure FAPU: ") + e.what());
   }
   return face;
 }

@@ -19,8 +19,9 @@ int main(int argc, char** argv) {
   cli.require_subcommand(1);
   cli.set_version_flag("--version", "talkinghead 0.1.0");
   auto& registry = app::commandRegistry();
-  std::stable_sort(registry.begin(), registry.end(),
-                   [](const app::CommandEntry& a, const app::CommandEntry& b) { return a.order < b.order; });
+  std::stable_sort(
+      registry.begin(), registry.end(),
+      [](const app::CommandEntry& a, const app::CommandEntry& b) { return a.order < b.order; });
   for (const app::CommandEntry& entry : registry) entry.add(cli);
   try {
     cli.parse(argc, argv);

@@ -7,8 +7,8 @@ namespace app {
 void addPlayOptions(CLI::App& cmd, PlayOptions& o) {
   static const std::map<std::string, faps::MaskPolicy> kMask = {{"hold", faps::MaskPolicy::Hold},
                                                                 {"zero", faps::MaskPolicy::Zero}};
-  static const std::map<std::string, faps::GainMode> kGain = {{"standard", faps::GainMode::Standard},
-                                                              {"xface", faps::GainMode::Xface}};
+  static const std::map<std::string, faps::GainMode> kGain = {
+      {"standard", faps::GainMode::Standard}, {"xface", faps::GainMode::Xface}};
   cmd.add_option("--masked", o.resolve.maskPolicy,
                  "masked-out FAPs: hold their last value (default) or return to zero (Xface)")
       ->transform(CLI::CheckedTransformer(kMask, CLI::ignore_case));

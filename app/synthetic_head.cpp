@@ -18,9 +18,9 @@ th::MatX3d warpHead(const th::MatX3d& V, double strength) {
   };
   // Positions relative to a head looking along +z, +y up, +x the face's left.
   const Bump bumps[] = {
-      {{0.35, -0.25, 0.1}, 0.22, {0.03, 0, 0}},    // jaw widens (left)
-      {{-0.35, -0.25, 0.1}, 0.22, {-0.03, 0, 0}},  // jaw widens (right)
-      {{0.0, 0.02, 0.5}, 0.12, {0, -0.01, 0.025}}, // longer nose
+      {{0.35, -0.25, 0.1}, 0.22, {0.03, 0, 0}},       // jaw widens (left)
+      {{-0.35, -0.25, 0.1}, 0.22, {-0.03, 0, 0}},     // jaw widens (right)
+      {{0.0, 0.02, 0.5}, 0.12, {0, -0.01, 0.025}},    // longer nose
       {{0.25, -0.05, 0.35}, 0.15, {0.015, 0, 0.01}},  // fuller cheeks
       {{-0.25, -0.05, 0.35}, 0.15, {-0.015, 0, 0.01}},
       {{0.0, 0.5, -0.1}, 0.35, {0, 0.03, -0.01}},  // higher cranium
@@ -63,7 +63,8 @@ th::Mesh retriangulate(const th::Mesh& mesh) {
   std::vector<int> firstFace(v.size(), -1);
   for (size_t t = 0; t < f.size(); ++t)
     for (int k = 0; k < 3; ++k)
-      if (firstFace[static_cast<size_t>(f[t][k])] < 0) firstFace[static_cast<size_t>(f[t][k])] = static_cast<int>(t);
+      if (firstFace[static_cast<size_t>(f[t][k])] < 0)
+        firstFace[static_cast<size_t>(f[t][k])] = static_cast<int>(t);
   th::Mesh out;
   out.V.resize(static_cast<Eigen::Index>(v.size()), 3);
   for (size_t i = 0; i < v.size(); ++i) {

@@ -15,15 +15,16 @@ namespace {
 using th::InputError;
 
 constexpr std::array<std::string_view, kLandmarkCount> kNames = {
-    "2.1",  "2.10", "2.12", "8.4",  "5.2",  "8.8",  "2.11", "8.3",  "8.7",  "5.1",  "8.2",
-    "2.7",  "8.6",  "8.1",  "2.2",  "2.6",  "8.5",  "9.1",  "9.2",  "5.3",  "3.7",  "9.7",
-    "9.3",  "9.12", "9.6",  "5.4",  "3.12", "3.99", "3.3",  "3.98", "3.11", "3.5",  "3.97",
-    "3.1",  "3.96", "4.3",  "4.1",  "4.2",  "3.8",  "3.95", "3.4",  "3.94", "3.92", "3.6",
-    "3.2",  "3.93", "4.6",  "4.4",  "11.2", "11.1", "11.3", "4.5",  "10.1", "10.5", "10.2",
-    "10.6"};
+    "2.1",  "2.10", "2.12", "8.4",  "5.2",  "8.8",  "2.11", "8.3", "8.7",  "5.1",  "8.2",  "2.7",
+    "8.6",  "8.1",  "2.2",  "2.6",  "8.5",  "9.1",  "9.2",  "5.3", "3.7",  "9.7",  "9.3",  "9.12",
+    "9.6",  "5.4",  "3.12", "3.99", "3.3",  "3.98", "3.11", "3.5", "3.97", "3.1",  "3.96", "4.3",
+    "4.1",  "4.2",  "3.8",  "3.95", "3.4",  "3.94", "3.92", "3.6", "3.2",  "3.93", "4.6",  "4.4",
+    "11.2", "11.1", "11.3", "4.5",  "10.1", "10.5", "10.2", "10.6"};
 }  // namespace
 
-std::span<const std::string_view> requiredLandmarkNames() { return kNames; }
+std::span<const std::string_view> requiredLandmarkNames() {
+  return kNames;
+}
 
 const Landmark* Landmarks::find(std::string_view name) const {
   for (const Landmark& l : points)
@@ -33,14 +34,16 @@ const Landmark* Landmarks::find(std::string_view name) const {
 
 th::MatX3d Landmarks::positions() const {
   th::MatX3d P(static_cast<Eigen::Index>(points.size()), 3);
-  for (size_t i = 0; i < points.size(); ++i) P.row(static_cast<Eigen::Index>(i)) = points[i].position.transpose();
+  for (size_t i = 0; i < points.size(); ++i)
+    P.row(static_cast<Eigen::Index>(i)) = points[i].position.transpose();
   return P;
 }
 
 double distanceToMesh(const th::MatX3d& V, const th::MatX3i& F, const Eigen::Vector3d& q) {
   double best = std::numeric_limits<double>::infinity();
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const double d2 = pointTriangleDistanceSquared(q, V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2)));
+    const double d2 =
+        pointTriangleDistanceSquared(q, V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2)));
     best = std::min(best, d2);
   }
   return std::sqrt(best);
@@ -65,11 +68,13 @@ Landmarks parseLandmarks(const std::string& text, const std::string& file, const
       throw InputError(file, 0, "'" + l.name + "' is not one of the 56 required feature points",
                        path + ".name");
     }
-    if (byName.count(l.name)) throw InputError(file, 0, "duplicate landmark '" + l.name + "'", path + ".name");
+    if (byName.count(l.name))
+      throw InputError(file, 0, "duplicate landmark '" + l.name + "'", path + ".name");
     const bool hasVertex = item.contains("vertex") && !item["vertex"].is_null();
     const bool hasPosition = item.contains("position") && !item["position"].is_null();
     if (!hasVertex && !hasPosition)
-      throw InputError(file, 0, "landmark '" + l.name + "' has neither a vertex nor a position", path);
+      throw InputError(file, 0, "landmark '" + l.name + "' has neither a vertex nor a position",
+                       path);
     if (hasVertex) {
       long long v = th::requireInteger(item["vertex"], file, path + ".vertex");
       if (v < 0 || v >= mesh.V.rows())
@@ -93,21 +98,23 @@ Landmarks parseLandmarks(const std::string& text, const std::string& file, const
         throw InputError(file, 0, "position must be [x, y, z]", path + ".position");
       Eigen::Vector3d q;
       for (int k = 0; k < 3; ++k)
-        q[k] = th::requireNumber(p[static_cast<size_t>(k)], file, path + ".position[" + std::to_string(k) + "]");
+        q[k] = th::requireNumber(p[static_cast<size_t>(k)], file,
+                                 path + ".position[" + std::to_string(k) + "]");
       if (hasVertex) {
         if ((q - l.position).norm() > check.maxVertexMismatch * diag)
           throw InputError(file, 0,
-                           "position of '" + l.name + "' is " + std::to_string((q - l.position).norm()) +
-                               " away from its vertex " + std::to_string(l.vertex),
+                           "position of '" + l.name + "' is " +
+                               std::to_string((q - l.position).norm()) + " away from its vertex " +
+                               std::to_string(l.vertex),
                            path + ".position");
       } else {
         const double d = distanceToMesh(mesh.V, mesh.F, q);
         if (d > check.maxSurfaceDistance * diag)
-          throw InputError(file, 0,
-                           "'" + l.name + "' lies " + std::to_string(d) +
-                               " off the mesh surface (more than " +
-                               std::to_string(check.maxSurfaceDistance * 100) + "% of the diagonal)",
-                           path + ".position");
+          throw InputError(
+              file, 0,
+              "'" + l.name + "' lies " + std::to_string(d) + " off the mesh surface (more than " +
+                  std::to_string(check.maxSurfaceDistance * 100) + "% of the diagonal)",
+              path + ".position");
         l.position = q;
       }
     }
@@ -116,17 +123,20 @@ Landmarks parseLandmarks(const std::string& text, const std::string& file, const
   std::string missing;
   for (std::string_view n : kNames)
     if (!byName.count(std::string(n))) missing += (missing.empty() ? "" : ", ") + std::string(n);
-  if (!missing.empty()) throw InputError(file, 0, "missing required landmarks: " + missing, "landmarks");
+  if (!missing.empty())
+    throw InputError(file, 0, "missing required landmarks: " + missing, "landmarks");
   Landmarks out;
   for (std::string_view n : kNames) out.points.push_back(byName.at(std::string(n)));
   return out;
 }
 
-Landmarks readLandmarks(const std::filesystem::path& path, const th::Mesh& mesh, const LandmarkCheck& check) {
+Landmarks readLandmarks(const std::filesystem::path& path, const th::Mesh& mesh,
+                        const LandmarkCheck& check) {
   return parseLandmarks(th::readWholeFile(path), path.string(), mesh, check);
 }
 
-void writeLandmarks(const std::filesystem::path& path, const Landmarks& landmarks, const std::string& meshName) {
+void writeLandmarks(const std::filesystem::path& path, const Landmarks& landmarks,
+                    const std::string& meshName) {
   nlohmann::json doc;
   doc["mesh"] = meshName;
   doc["index_base"] = 0;

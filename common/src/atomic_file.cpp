@@ -35,8 +35,9 @@ void writeFileAtomically(const fs::path& target, const std::function<void(std::o
   if (!target.parent_path().empty()) {
     std::error_code ec;
     fs::create_directories(target.parent_path(), ec);
-    if (ec) throw EnvironmentError("cannot create directory " + target.parent_path().string() +
-                                   ": " + ec.message());
+    if (ec)
+      throw EnvironmentError("cannot create directory " + target.parent_path().string() + ": " +
+                             ec.message());
   }
   const fs::path tmp = temporaryBeside(target);
   try {
@@ -50,8 +51,9 @@ void writeFileAtomically(const fs::path& target, const std::function<void(std::o
     syncFile(tmp);
     std::error_code ec;
     fs::rename(tmp, target, ec);
-    if (ec) throw EnvironmentError("cannot rename " + tmp.string() + " to " + target.string() +
-                                   ": " + ec.message());
+    if (ec)
+      throw EnvironmentError("cannot rename " + tmp.string() + " to " + target.string() + ": " +
+                             ec.message());
   } catch (...) {
     std::error_code ignore;
     fs::remove(tmp, ignore);
@@ -60,7 +62,8 @@ void writeFileAtomically(const fs::path& target, const std::function<void(std::o
 }
 
 void writeFileAtomically(const fs::path& target, std::string_view content) {
-  writeFileAtomically(target, [&](std::ostream& out) { out.write(content.data(), content.size()); });
+  writeFileAtomically(target,
+                      [&](std::ostream& out) { out.write(content.data(), content.size()); });
 }
 
 std::string readWholeFile(const fs::path& path) {

@@ -38,7 +38,8 @@ const nlohmann::json& requireField(const nlohmann::json& obj, const std::string&
   return *it;
 }
 
-double requireNumber(const nlohmann::json& value, const std::string& file, const std::string& path) {
+double requireNumber(const nlohmann::json& value, const std::string& file,
+                     const std::string& path) {
   if (!value.is_number()) throw InputError(file, 0, "expected a number", path);
   double v = value.get<double>();
   if (!std::isfinite(v)) throw InputError(file, 0, "number is not finite", path);

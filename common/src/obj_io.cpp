@@ -19,9 +19,12 @@ struct Corner {
 int resolveIndex(std::string_view token, int count, const std::string& name, int line,
                  const char* what) {
   auto value = parseInteger(token);
-  if (!value) throw InputError(name, line, "bad " + std::string(what) + " index '" + std::string(token) + "'");
+  if (!value)
+    throw InputError(name, line,
+                     "bad " + std::string(what) + " index '" + std::string(token) + "'");
   long long idx = *value;
-  if (idx == 0) throw InputError(name, line, std::string(what) + " index 0 (OBJ indices are 1-based)");
+  if (idx == 0)
+    throw InputError(name, line, std::string(what) + " index 0 (OBJ indices are 1-based)");
   long long resolved = idx > 0 ? idx - 1 : count + idx;
   if (resolved < 0 || resolved >= count)
     throw InputError(name, line,
@@ -99,9 +102,11 @@ Mesh parseObj(std::string_view text, const std::string& name, ObjReadStats* stat
           anyFaceWithoutUV = true;
       }
     } else if (kw == "mtllib") {
-      if (tokens.size() >= 2 && mesh.materialLibrary.empty()) mesh.materialLibrary = std::string(tokens[1]);
+      if (tokens.size() >= 2 && mesh.materialLibrary.empty())
+        mesh.materialLibrary = std::string(tokens[1]);
     } else if (kw == "usemtl") {
-      if (tokens.size() >= 2 && mesh.materialName.empty()) mesh.materialName = std::string(tokens[1]);
+      if (tokens.size() >= 2 && mesh.materialName.empty())
+        mesh.materialName = std::string(tokens[1]);
     }
     // vn, o, g, s, l, p and unknown statements carry nothing the pipeline needs.
   }

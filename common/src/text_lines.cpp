@@ -7,7 +7,9 @@
 
 namespace th {
 namespace {
-bool isBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+bool isBlank(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+}
 }  // namespace
 
 std::vector<TextLine> splitLines(std::string_view text) {
@@ -20,7 +22,8 @@ std::vector<TextLine> splitLines(std::string_view text) {
     std::string_view line = text.substr(start, end - start);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     // A final empty piece after the last LF is not a line.
-    if (!(end == text.size() && line.empty() && start == text.size())) lines.push_back({number, line});
+    if (!(end == text.size() && line.empty() && start == text.size()))
+      lines.push_back({number, line});
     ++number;
     start = end + 1;
   }

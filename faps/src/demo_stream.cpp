@@ -26,9 +26,9 @@ FapStream demoStream(double seconds, double fps) {
     int viseme;
     double start, length;
   };
-  const Syllable speech[] = {{8, 0.6, 0.25}, {11, 0.8, 0.3}, {8, 1.05, 0.2}, {13, 1.2, 0.35},
-                             {14, 1.9, 0.3}, {13, 2.15, 0.3}, {9, 2.4, 0.25}, {8, 2.6, 0.2},
-                             {4, 2.75, 0.25}};
+  const Syllable speech[] = {{8, 0.6, 0.25},  {11, 0.8, 0.3}, {8, 1.05, 0.2},
+                             {13, 1.2, 0.35}, {14, 1.9, 0.3}, {13, 2.15, 0.3},
+                             {9, 2.4, 0.25},  {8, 2.6, 0.2},  {4, 2.75, 0.25}};
   for (int i = 0; i < count; ++i) {
     const double t = i / fps;
     FapFrame f;

@@ -20,10 +20,14 @@ double smoothstep(double t) {
 
 double influenceDistance(InfluenceType type, const Eigen::Vector3d& p, const Eigen::Vector3d& c) {
   switch (type) {
-    case InfluenceType::Sph: return (p - c).norm();
-    case InfluenceType::WaveX: return std::abs(p.x() - c.x());
-    case InfluenceType::WaveY: return std::abs(p.y() - c.y());
-    case InfluenceType::WaveZ: return std::abs(p.z() - c.z());
+    case InfluenceType::Sph:
+      return (p - c).norm();
+    case InfluenceType::WaveX:
+      return std::abs(p.x() - c.x());
+    case InfluenceType::WaveY:
+      return std::abs(p.y() - c.y());
+    case InfluenceType::WaveZ:
+      return std::abs(p.z() - c.z());
   }
   return 0.0;
 }
@@ -48,9 +52,9 @@ int nearestVertex(const MatX3d& V, const Eigen::Vector3d& q) {
 
 // An eyeball: its own connected component if the pupil point lies on one (rigid), otherwise
 // the iris region of the single-surface face, blended out before the lids.
-RotatingPart findEye(const MatX3d& V, const std::vector<int>& component, const Eigen::Vector3d& pupil,
-                     const Fapu& fapu, const FeaturePoints& points, bool left,
-                     std::vector<std::string>& notes) {
+RotatingPart findEye(const MatX3d& V, const std::vector<int>& component,
+                     const Eigen::Vector3d& pupil, const Fapu& fapu, const FeaturePoints& points,
+                     bool left, std::vector<std::string>& notes) {
   RotatingPart eye;
   const char* side = left ? "left" : "right";
   const int nv = nearestVertex(V, pupil);
@@ -66,8 +70,8 @@ RotatingPart findEye(const MatX3d& V, const std::vector<int>& component, const E
       }
     eye.pivot = 0.5 * (lo + hi);
     eye.separateMesh = true;
-    notes.push_back(std::string(side) + " eye: separate mesh of " + std::to_string(eye.vertices.size()) +
-                    " vertices, pivot at its centre");
+    notes.push_back(std::string(side) + " eye: separate mesh of " +
+                    std::to_string(eye.vertices.size()) + " vertices, pivot at its centre");
     return eye;
   }
   // Single surface: eyeball radius ≈ half the eye's corner-to-corner width.
@@ -86,9 +90,9 @@ RotatingPart findEye(const MatX3d& V, const std::vector<int>& component, const E
     eye.vertices.push_back(static_cast<int>(i));
     eye.weights.push_back(w);
   }
-  notes.push_back(std::string(side) + " eye: part of the face surface; " +
-                  std::to_string(eye.vertices.size()) + " iris-region vertices rotate about a pivot " +
-                  std::to_string(radius) + " behind the pupil");
+  notes.push_back(
+      std::string(side) + " eye: part of the face surface; " + std::to_string(eye.vertices.size()) +
+      " iris-region vertices rotate about a pivot " + std::to_string(radius) + " behind the pupil");
   return eye;
 }
 
@@ -137,8 +141,8 @@ FaceRig buildFaceRig(const MatX3d& V, const MatX3i& F, const Fdp& fdp, const Fea
     // Group this item's influences by (corrected) FAP so their gains normalise together.
     std::map<int, std::vector<Influence>> byFap;
     for (Influence in : item.influences) {
-      if (options.fixAliceOffByOne && ((item.name == "8.7" && in.fap == 58) ||
-                                       (item.name == "8.8" && in.fap == 59))) {
+      if (options.fixAliceOffByOne &&
+          ((item.name == "8.7" && in.fap == 58) || (item.name == "8.8" && in.fap == 59))) {
         rig.notes.push_back("FDP " + item.name + ": influence on FAP " + std::to_string(in.fap) +
                             " moved to FAP " + std::to_string(in.fap - 1) +
                             " (known Alice off-by-one)");
@@ -149,7 +153,8 @@ FaceRig buildFaceRig(const MatX3d& V, const MatX3i& F, const Fdp& fdp, const Fea
     const Eigen::Vector3d c = V.row(item.controlVertex);
     std::vector<int> zone = item.indices;
     if (!std::binary_search(zone.begin(), zone.end(), item.controlVertex)) {
-      zone.insert(std::lower_bound(zone.begin(), zone.end(), item.controlVertex), item.controlVertex);
+      zone.insert(std::lower_bound(zone.begin(), zone.end(), item.controlVertex),
+                  item.controlVertex);
     }
     for (auto& [fap, influences] : byFap) {
       const FapInfo& info = fapInfo(fap);
@@ -177,7 +182,8 @@ FaceRig buildFaceRig(const MatX3d& V, const MatX3i& F, const Fdp& fdp, const Fea
       for (const Influence& in : influences) {
         if (in.weight == 0.0) continue;
         double dmax = 0;
-        for (int v : zone) dmax = std::max(dmax, influenceDistance(in.type, V.row(v).transpose(), c));
+        for (int v : zone)
+          dmax = std::max(dmax, influenceDistance(in.type, V.row(v).transpose(), c));
         for (int v : zone) {
           const Eigen::Vector3d p = V.row(v);
           const double d = influenceDistance(in.type, p, c);
@@ -231,8 +237,9 @@ FaceRig buildFaceRig(const MatX3d& V, const MatX3i& F, const Fdp& fdp, const Fea
     const Eigen::Vector3d* e1 = findPoint(points, "10.5");
     const Eigen::Vector3d* e2 = findPoint(points, "10.6");
     if (!e1 || !e2)
-      throw std::invalid_argument("FP 7.1 (head pivot) is missing and cannot be estimated without "
-                                  "the ear lobes 10.5 and 10.6");
+      throw std::invalid_argument(
+          "FP 7.1 (head pivot) is missing and cannot be estimated without "
+          "the ear lobes 10.5 and 10.6");
     const Eigen::Vector3d mid = 0.5 * (*e1 + *e2);
     double midX = mid.x();
     if (l && r) midX = 0.5 * (l->x() + r->x());

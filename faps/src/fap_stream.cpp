@@ -25,10 +25,11 @@ bool isSkippable(std::string_view text) {
 double parseValue(std::string_view tok, const std::string& file, int line, int fap,
                   const FapReadOptions& options) {
   auto v = th::parseFiniteDouble(tok);
-  const std::string what = fap > 0 ? "FAP " + std::to_string(fap) + " (" +
-                                         std::string(fapInfo(fap).name) + ")"
-                                   : std::string("value");
-  if (!v) throw InputError(file, line, "value '" + std::string(tok) + "' is not a finite number", what);
+  const std::string what =
+      fap > 0 ? "FAP " + std::to_string(fap) + " (" + std::string(fapInfo(fap).name) + ")"
+              : std::string("value");
+  if (!v)
+    throw InputError(file, line, "value '" + std::string(tok) + "' is not a finite number", what);
   if (std::abs(*v) > kMaxMagnitude)
     throw InputError(file, line, "value " + std::string(tok) + " is implausibly large", what);
   if (!options.allowFractional && *v != std::floor(*v))
@@ -79,17 +80,17 @@ FapStream parseFap(std::string_view text, const std::string& file, const FapRead
     auto tok = th::splitTokens(header->text);
     if (tok.size() < 3)
       throw InputError(file, header->number,
-                       "header must be 'VERSION NAME FPS NFRAMES', got " + std::to_string(tok.size()) +
-                           " tokens");
+                       "header must be 'VERSION NAME FPS NFRAMES', got " +
+                           std::to_string(tok.size()) + " tokens");
     if (!th::parseFiniteDouble(tok[0]))
-      throw InputError(file, header->number, "version '" + std::string(tok[0]) + "' is not a number",
-                       "VERSION");
+      throw InputError(file, header->number,
+                       "version '" + std::string(tok[0]) + "' is not a number", "VERSION");
     stream.version = std::string(tok[0]);
     auto fps = th::parseFiniteDouble(tok[tok.size() - 2]);
     if (!fps || *fps <= 0 || *fps > 1000)
-      throw InputError(file, header->number,
-                       "frame rate '" + std::string(tok[tok.size() - 2]) + "' is not a positive number",
-                       "FPS");
+      throw InputError(
+          file, header->number,
+          "frame rate '" + std::string(tok[tok.size() - 2]) + "' is not a positive number", "FPS");
     stream.fps = *fps;
     auto count = th::parseInteger(tok[tok.size() - 1]);
     if (!count || *count < 0 || *count > 100000000)
@@ -112,8 +113,9 @@ FapStream parseFap(std::string_view text, const std::string& file, const FapRead
     frame.sourceLine = maskLine->number;
     auto mtok = th::splitTokens(maskLine->text);
     if (mtok.size() != 68 && mtok.size() != 69)
-      throw InputError(file, maskLine->number,
-                       "mask line has " + std::to_string(mtok.size()) + " tokens; expected 68 (or 69)");
+      throw InputError(
+          file, maskLine->number,
+          "mask line has " + std::to_string(mtok.size()) + " tokens; expected 68 (or 69)");
     if (stream.frames.empty()) stream.maskTokens = static_cast<int>(mtok.size());
     for (size_t k = 0; k < mtok.size(); ++k) {
       if (mtok[k] != "0" && mtok[k] != "1")
@@ -124,13 +126,15 @@ FapStream parseFap(std::string_view text, const std::string& file, const FapRead
     }
     const th::TextLine* valueLine = nextContentLine();
     if (!valueLine)
-      throw InputError(file, maskLine->number, "truncated file: mask line has no value line after it");
+      throw InputError(file, maskLine->number,
+                       "truncated file: mask line has no value line after it");
     auto vtok = th::splitTokens(valueLine->text);
     const int line = valueLine->number;
     if (vtok.empty()) throw InputError(file, line, "empty value line");
     auto fno = th::parseInteger(vtok[0]);
     if (!fno || *fno < 0 || *fno > 100000000)
-      throw InputError(file, line, "frame number '" + std::string(vtok[0]) + "' is not a non-negative integer");
+      throw InputError(file, line,
+                       "frame number '" + std::string(vtok[0]) + "' is not a non-negative integer");
     frame.frameNumber = static_cast<int>(*fno);
     if (!stream.frames.empty() && frame.frameNumber <= stream.frames.back().frameNumber)
       throw InputError(file, line,
@@ -176,9 +180,11 @@ FapStream parseFap(std::string_view text, const std::string& file, const FapRead
         frame.expression.intensity1 = 63;
       } else {
         frame.expression.select1 = parseField(vtok[t++], file, line, "expression_select1", 0, 6);
-        frame.expression.intensity1 = parseField(vtok[t++], file, line, "expression_intensity1", 0, 63);
+        frame.expression.intensity1 =
+            parseField(vtok[t++], file, line, "expression_intensity1", 0, 63);
         frame.expression.select2 = parseField(vtok[t++], file, line, "expression_select2", 0, 6);
-        frame.expression.intensity2 = parseField(vtok[t++], file, line, "expression_intensity2", 0, 63);
+        frame.expression.intensity2 =
+            parseField(vtok[t++], file, line, "expression_intensity2", 0, 63);
         frame.expression.initFace = parseField(vtok[t++], file, line, "init_face", 0, 1);
         frame.expression.define = parseField(vtok[t++], file, line, "expression_def", 0, 1);
       }
@@ -291,7 +297,7 @@ std::vector<ResolvedFrame> resolveFrames(const FapStream& stream, const ResolveO
   if (options.lipCoupling) {
     // Fill a lip FAP the stream never sends from its partner on the other contour (§6.6).
     static constexpr std::pair<int, int> kBoth[] = {{4, 51},  {5, 52},  {8, 55}, {9, 56},
-                                                     {10, 57}, {11, 58}, {6, 53}, {7, 54}};
+                                                    {10, 57}, {11, 58}, {6, 53}, {7, 54}};
     static constexpr std::pair<int, int> kInnerToOuter[] = {{12, 59}, {13, 60}};
     const auto used = stream.fapsUsed();
     auto couple = [&](int from, int to) {

@@ -176,18 +176,27 @@ const std::array<FeaturePointInfo, kFeaturePointCount> kPoints = {{
 
 std::string_view unitName(FapUnit unit) {
   switch (unit) {
-    case FapUnit::None: return "-";
-    case FapUnit::IRISD: return "IRISD";
-    case FapUnit::ES: return "ES";
-    case FapUnit::ENS: return "ENS";
-    case FapUnit::MNS: return "MNS";
-    case FapUnit::MW: return "MW";
-    case FapUnit::AU: return "AU";
+    case FapUnit::None:
+      return "-";
+    case FapUnit::IRISD:
+      return "IRISD";
+    case FapUnit::ES:
+      return "ES";
+    case FapUnit::ENS:
+      return "ENS";
+    case FapUnit::MNS:
+      return "MNS";
+    case FapUnit::MW:
+      return "MW";
+    case FapUnit::AU:
+      return "AU";
   }
   return "?";
 }
 
-std::span<const FapInfo> fapTable() { return kFaps; }
+std::span<const FapInfo> fapTable() {
+  return kFaps;
+}
 
 const FapInfo& fapInfo(int number) {
   if (number < 1 || number > kFapCount)
@@ -201,7 +210,9 @@ int fapNumberByName(std::string_view name) {
   return 0;
 }
 
-std::span<const FeaturePointInfo> featurePointTable() { return kPoints; }
+std::span<const FeaturePointInfo> featurePointTable() {
+  return kPoints;
+}
 
 const FeaturePointInfo* findFeaturePoint(std::string_view name) {
   for (const FeaturePointInfo& p : kPoints)

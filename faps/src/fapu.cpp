@@ -12,18 +12,27 @@ const Eigen::Vector3d& need(const FeaturePoints& p, const std::string& name, con
                                 " but the face does not define it");
   return it->second;
 }
-bool has(const FeaturePoints& p, const char* name) { return p.count(name) != 0; }
+bool has(const FeaturePoints& p, const char* name) {
+  return p.count(name) != 0;
+}
 }  // namespace
 
 double Fapu::unitValue(FapUnit unit) const {
   switch (unit) {
-    case FapUnit::IRISD: return IRISD0 / 1024.0;
-    case FapUnit::ES: return ES0 / 1024.0;
-    case FapUnit::ENS: return ENS0 / 1024.0;
-    case FapUnit::MNS: return MNS0 / 1024.0;
-    case FapUnit::MW: return MW0 / 1024.0;
-    case FapUnit::AU: return 1e-5;
-    case FapUnit::None: return 0.0;
+    case FapUnit::IRISD:
+      return IRISD0 / 1024.0;
+    case FapUnit::ES:
+      return ES0 / 1024.0;
+    case FapUnit::ENS:
+      return ENS0 / 1024.0;
+    case FapUnit::MNS:
+      return MNS0 / 1024.0;
+    case FapUnit::MW:
+      return MW0 / 1024.0;
+    case FapUnit::AU:
+      return 1e-5;
+    case FapUnit::None:
+      return 0.0;
   }
   return 0.0;
 }

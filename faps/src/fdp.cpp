@@ -37,14 +37,16 @@ double attrNumber(const Ctx& c, const pugi::xml_node& node, const char* name,
                   const std::string& where, bool required = true, double fallback = 0.0) {
   pugi::xml_attribute a = node.attribute(name);
   if (!a) {
-    if (required) throw InputError(c.file, c.lineOf(node), "missing attribute '" + std::string(name) + "'", where);
+    if (required)
+      throw InputError(c.file, c.lineOf(node), "missing attribute '" + std::string(name) + "'",
+                       where);
     return fallback;
   }
   auto v = th::parseFiniteDouble(th::trim(a.value()));
   if (!v)
-    throw InputError(c.file, c.lineOf(node),
-                     "attribute " + std::string(name) + "='" + a.value() + "' is not a finite number",
-                     where);
+    throw InputError(
+        c.file, c.lineOf(node),
+        "attribute " + std::string(name) + "='" + a.value() + "' is not a finite number", where);
   return *v;
 }
 
@@ -79,10 +81,14 @@ const FdpItem* Fdp::find(const std::string& name) const {
 
 std::string influenceTypeName(InfluenceType type) {
   switch (type) {
-    case InfluenceType::Sph: return "RaisedCosInfluenceSph";
-    case InfluenceType::WaveX: return "RaisedCosInfluenceWaveX";
-    case InfluenceType::WaveY: return "RaisedCosInfluenceWaveY";
-    case InfluenceType::WaveZ: return "RaisedCosInfluenceWaveZ";
+    case InfluenceType::Sph:
+      return "RaisedCosInfluenceSph";
+    case InfluenceType::WaveX:
+      return "RaisedCosInfluenceWaveX";
+    case InfluenceType::WaveY:
+      return "RaisedCosInfluenceWaveY";
+    case InfluenceType::WaveZ:
+      return "RaisedCosInfluenceWaveZ";
   }
   return "RaisedCosInfluenceSph";
 }
@@ -103,13 +109,15 @@ Fdp parseFdp(const std::string& text, const std::string& file, int vertexCount) 
   auto heads = root.children("head");
   int headCount = static_cast<int>(std::distance(heads.begin(), heads.end()));
   if (headCount != 1)
-    throw InputError(file, 0, "expected exactly one <head>, found " + std::to_string(headCount), "xfdp/head");
+    throw InputError(file, 0, "expected exactly one <head>, found " + std::to_string(headCount),
+                     "xfdp/head");
   pugi::xml_node head = root.child("head");
   pugi::xml_node version = head.child("file");
   if (!version) throw InputError(file, c.lineOf(head), "missing <file version=...>", "head/file");
   fdp.fileVersion = version.attribute("version").value();
   if (fdp.fileVersion != "0.2")
-    throw InputError(file, c.lineOf(version), "unsupported FDP version '" + fdp.fileVersion + "' (need 0.2)",
+    throw InputError(file, c.lineOf(version),
+                     "unsupported FDP version '" + fdp.fileVersion + "' (need 0.2)",
                      "head/file@version");
   if (pugi::xml_node f = head.child("fapu")) {
     FdpHeaderFapu h;
@@ -124,8 +132,8 @@ Fdp parseFdp(const std::string& text, const std::string& file, int vertexCount) 
     fdp.viewTranslation = attr3(c, t, "x", "y", "z", "head/translation");
   if (pugi::xml_node r = head.child("rotation")) {
     auto a = attr3(c, r, "axis_x", "axis_y", "axis_z", "head/rotation");
-    fdp.viewRotation = std::array<double, 4>{a[0], a[1], a[2],
-                                             attrNumber(c, r, "axis_angle", "head/rotation")};
+    fdp.viewRotation =
+        std::array<double, 4>{a[0], a[1], a[2], attrNumber(c, r, "axis_angle", "head/rotation")};
   }
   if (pugi::xml_node source = root.child("source")) {
     fdp.hasSource = true;
@@ -150,15 +158,17 @@ Fdp parseFdp(const std::string& text, const std::string& file, int vertexCount) 
     item.name = n.attribute("name").value();
     const std::string where = "fdp[name=" + item.name + "]";
     if (item.name.empty()) throw InputError(file, c.lineOf(n), "<fdp> without a name", "fdp");
-    if (!findFeaturePoint(item.name) && item.name.rfind("3.9", 0) != 0 && item.name.rfind("12.", 0) != 0)
-      throw InputError(file, c.lineOf(n), "'" + item.name + "' is not an MPEG-4 feature point", where);
-    if (fdp.find(item.name))
-      throw InputError(file, c.lineOf(n), "duplicate feature point", where);
+    if (!findFeaturePoint(item.name) && item.name.rfind("3.9", 0) != 0 &&
+        item.name.rfind("12.", 0) != 0)
+      throw InputError(file, c.lineOf(n), "'" + item.name + "' is not an MPEG-4 feature point",
+                       where);
+    if (fdp.find(item.name)) throw InputError(file, c.lineOf(n), "duplicate feature point", where);
     auto idx = th::parseInteger(th::trim(n.attribute("index").value()));
     if (!idx || *idx < 0 || *idx > 100000000)
-      throw InputError(file, c.lineOf(n),
-                       "index '" + std::string(n.attribute("index").value()) + "' is not a vertex index",
-                       where + "@index");
+      throw InputError(
+          file, c.lineOf(n),
+          "index '" + std::string(n.attribute("index").value()) + "' is not a vertex index",
+          where + "@index");
     item.controlVertex = static_cast<int>(*idx);
     item.affects = n.attribute("affects").value();
     pugi::xml_node indices = n.child("indices");
@@ -201,7 +211,8 @@ void validateFdpIndices(const Fdp& fdp, int vertexCount, const std::string& file
     if (item.controlVertex < 0 || item.controlVertex >= vertexCount)
       throw InputError(file, 0,
                        "control vertex " + std::to_string(item.controlVertex) +
-                           " out of range for a mesh of " + std::to_string(vertexCount) + " vertices",
+                           " out of range for a mesh of " + std::to_string(vertexCount) +
+                           " vertices",
                        where + "@index");
     for (int v : item.indices)
       if (v < 0 || v >= vertexCount)
@@ -255,11 +266,20 @@ std::string formatFdp(const Fdp& fdp) {
     std::string r;
     for (char ch : s) {
       switch (ch) {
-        case '&': r += "&amp;"; break;
-        case '<': r += "&lt;"; break;
-        case '>': r += "&gt;"; break;
-        case '"': r += "&quot;"; break;
-        default: r += ch;
+        case '&':
+          r += "&amp;";
+          break;
+        case '<':
+          r += "&lt;";
+          break;
+        case '>':
+          r += "&gt;";
+          break;
+        case '"':
+          r += "&quot;";
+          break;
+        default:
+          r += ch;
       }
     }
     return r;
@@ -287,8 +307,8 @@ std::string formatFdp(const Fdp& fdp) {
     o += "\t</source>\n";
   }
   for (const FdpItem& item : fdp.items) {
-    o += "\t<fdp affects=\"" + esc(item.affects) + "\" index=\"" + std::to_string(item.controlVertex) +
-         "\" name=\"" + esc(item.name) + "\">\n\t\t<indices>";
+    o += "\t<fdp affects=\"" + esc(item.affects) + "\" index=\"" +
+         std::to_string(item.controlVertex) + "\" name=\"" + esc(item.name) + "\">\n\t\t<indices>";
     for (int v : item.indices) o += std::to_string(v) + " ";
     o += "</indices>\n";
     for (const Influence& in : item.influences) {

@@ -31,13 +31,15 @@ CliResult runCli(const std::string& args) {
 TEST(Cli, HelpListsSubcommands) {
   CliResult r = runCli("--help");
   EXPECT_EQ(r.status, 0);
-  for (const char* cmd : {"fap", "animate", "face"}) EXPECT_NE(r.output.find(cmd), std::string::npos) << cmd;
+  for (const char* cmd : {"fap", "animate", "face"})
+    EXPECT_NE(r.output.find(cmd), std::string::npos) << cmd;
   EXPECT_EQ(runCli("animate --help").status, 0);
   EXPECT_EQ(runCli("fap info --help").status, 0);
 }
 
 TEST(Cli, FapInfoJsonOnTheDemoStream) {
-  CliResult r = runCli("fap info --json " + (th::test::sourceDir() / "content/faps/demo.fap").string());
+  CliResult r =
+      runCli("fap info --json " + (th::test::sourceDir() / "content/faps/demo.fap").string());
   ASSERT_EQ(r.status, 0) << r.output;
   auto j = nlohmann::json::parse(r.output);
   EXPECT_EQ(j["frames"], 150);
@@ -53,9 +55,12 @@ TEST(Cli, FapInfoReportsEverySharedStream) {
     int frames, faps, first;
     double fps;
   };
-  const Expect cases[] = {{"xface_joy.fap", 108, 42, 0, 25},  {"xface_anger.fap", 108, 48, 0, 25},
-                          {"xface_hate.fap", 107, 50, 0, 25}, {"vreng_jag.fap", 169, 66, 0, 5},
-                          {"vreng_eyes.fap", 52, 8, 1, 2},    {"vreng_joy.fap", 20, 18, 0, 10},
+  const Expect cases[] = {{"xface_joy.fap", 108, 42, 0, 25},
+                          {"xface_anger.fap", 108, 48, 0, 25},
+                          {"xface_hate.fap", 107, 50, 0, 25},
+                          {"vreng_jag.fap", 169, 66, 0, 5},
+                          {"vreng_eyes.fap", 52, 8, 1, 2},
+                          {"vreng_joy.fap", 20, 18, 0, 10},
                           {"greta_AU_Interpolation_2.fap", 1, 28, 0, 25},
                           {"greta_1-Welcome_1.fap", 1, 1, 0, 25}};
   for (const Expect& e : cases) {
@@ -90,7 +95,8 @@ TEST(Cli, BadInputExitsTwoWithFileAndLine) {
 
 TEST(Cli, FaceInfoOnTheSeedFace) {
   TH_REQUIRE_SHARED(sm, "standardizeme/generic_model.obj");
-  CliResult r = runCli("face info --json --model " + (th::test::sourceDir() / "content/standardizeme").string());
+  CliResult r = runCli("face info --json --model " +
+                       (th::test::sourceDir() / "content/standardizeme").string());
   ASSERT_EQ(r.status, 0) << r.output;
   auto j = nlohmann::json::parse(r.output);
   EXPECT_EQ(j["mesh"]["vertices"], 5570);

@@ -20,7 +20,8 @@ std::string expectError(const std::string& text) {
 
 TEST(ObjIo, ParsesVerticesUvsAndFaceForms) {
   const std::string text =
-      "# comment\nmtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0 1.0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
+      "# comment\nmtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0 1.0\nvt 0 0\nvt 1 0\nvt 1 1\nvt "
+      "0 1\n"
       "vn 0 0 1\nusemtl skin\ng group\nf 1/1/1 2/2/1 3/3/1 4/4/1\n";
   th::ObjReadStats stats;
   th::Mesh m = th::parseObj(text, "quad.obj", &stats);
@@ -45,7 +46,8 @@ TEST(ObjIo, NegativeIndicesAndDegenerateFaces) {
 }
 
 TEST(ObjIo, RoundTripKeepsVertexOrderAndUvs) {
-  const std::string text = "v 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0.25 0.5\nvt 1 0\nvt 0.125 1\nf 3/1 1/2 2/3\n";
+  const std::string text =
+      "v 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0.25 0.5\nvt 1 0\nvt 0.125 1\nf 3/1 1/2 2/3\n";
   th::Mesh a = th::parseObj(text, "a.obj");
   th::Mesh b = th::parseObj(th::formatObj(a), "b.obj");
   EXPECT_EQ(a.V, b.V);
@@ -56,8 +58,10 @@ TEST(ObjIo, RoundTripKeepsVertexOrderAndUvs) {
 
 TEST(ObjIo, BadInputNamesFileAndLine) {
   EXPECT_NE(expectError("v 0 0 0\nv 1 0 nan\n").find("bad.obj:2"), std::string::npos);
-  EXPECT_NE(expectError("v 0 0 0\nv 1 0 inf\nv 0 0 1\nf 1 2 3\n").find("bad.obj:2"), std::string::npos);
-  EXPECT_NE(expectError("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n").find("bad.obj:4"), std::string::npos);
+  EXPECT_NE(expectError("v 0 0 0\nv 1 0 inf\nv 0 0 1\nf 1 2 3\n").find("bad.obj:2"),
+            std::string::npos);
+  EXPECT_NE(expectError("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n").find("bad.obj:4"),
+            std::string::npos);
   EXPECT_NE(expectError("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n").find("bad.obj:4"), std::string::npos);
   EXPECT_NE(expectError("v 0 0\n").find("bad.obj:1"), std::string::npos);
   EXPECT_NE(expectError("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n").find("1-based"), std::string::npos);

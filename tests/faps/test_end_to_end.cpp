@@ -17,9 +17,9 @@ namespace fs = std::filesystem;
 
 fs::path writeSeedFace(const fs::path& dir, const fs::path& sm) {
   std::ofstream(dir / "face.json") << "{\"format\":\"talkinghead-face\",\"version\":1,\"mesh\":\""
-                                    << (sm / "generic_model.obj").string() << "\",\"fdp\":\""
-                                    << (sm / "generic_model.fdp").string() << "\",\"landmarks\":\""
-                                    << (sm / "generic_landmarks.json").string() << "\"}";
+                                   << (sm / "generic_model.obj").string() << "\",\"fdp\":\""
+                                   << (sm / "generic_model.fdp").string() << "\",\"landmarks\":\""
+                                   << (sm / "generic_landmarks.json").string() << "\"}";
   return dir;
 }
 
@@ -39,9 +39,10 @@ TEST(EndToEnd, SeedFaceFeaturePointsMoveByFapu) {
   faps::FaceRig rig = app::buildRig(face);
   // Each FAP that an item of this FDP drives moves its own feature point by exactly
   // value × FAPU along the standard's positive direction (Standard gain).
-  const Case cases[] = {{6, "2.4"},  {12, "2.4"}, {7, "2.5"},  {13, "2.5"}, {53, "8.3"}, {59, "8.3"},
-                        {54, "8.4"}, {60, "8.4"}, {31, "4.1"}, {32, "4.2"}, {33, "4.3"}, {34, "4.4"},
-                        {35, "4.5"}, {36, "4.6"}, {37, "4.1"}, {38, "4.2"}, {3, "2.1"},  {19, "3.1"}};
+  const Case cases[] = {{6, "2.4"},  {12, "2.4"}, {7, "2.5"},  {13, "2.5"}, {53, "8.3"},
+                        {59, "8.3"}, {54, "8.4"}, {60, "8.4"}, {31, "4.1"}, {32, "4.2"},
+                        {33, "4.3"}, {34, "4.4"}, {35, "4.5"}, {36, "4.6"}, {37, "4.1"},
+                        {38, "4.2"}, {3, "2.1"},  {19, "3.1"}};
   for (const Case& c : cases) {
     const faps::FdpItem* item = face.fdp.find(c.fp);
     ASSERT_NE(item, nullptr) << c.fp;
@@ -50,9 +51,11 @@ TEST(EndToEnd, SeedFaceFeaturePointsMoveByFapu) {
     th::MatX3d out;
     rig.deform(v, out);
     const faps::FapInfo& info = faps::fapInfo(c.fap);
-    const Eigen::Vector3d d = (out.row(item->controlVertex) - face.mesh.V.row(item->controlVertex)).transpose();
+    const Eigen::Vector3d d =
+        (out.row(item->controlVertex) - face.mesh.V.row(item->controlVertex)).transpose();
     const double expected = 400 * face.fapu.unitValue(info.unit);
-    EXPECT_NEAR(d.dot(info.direction), expected, 1e-9 * expected) << "FAP " << c.fap << " at " << c.fp;
+    EXPECT_NEAR(d.dot(info.direction), expected, 1e-9 * expected)
+        << "FAP " << c.fap << " at " << c.fp;
     EXPECT_NEAR((d - d.dot(info.direction) * info.direction).norm(), 0, 1e-9) << "FAP " << c.fap;
   }
 }
@@ -90,7 +93,8 @@ TEST(EndToEnd, AnimateXfaceJoyOnTheSeedFace) {
   const faps::FrameTransforms t = rig.transforms(values);
   const double w = rig.headWeight(corner);
   // Undo p' = p + w(Rp + T − p) = (I + w(R − I))p + wT.
-  const Eigen::Matrix3d A = Eigen::Matrix3d::Identity() + w * (t.headR - Eigen::Matrix3d::Identity());
+  const Eigen::Matrix3d A =
+      Eigen::Matrix3d::Identity() + w * (t.headR - Eigen::Matrix3d::Identity());
   const Eigen::Vector3d local = A.inverse() * (written.V.row(corner).transpose() - w * t.headT);
   const Eigen::Vector3d d = local - face.mesh.V.row(corner).transpose();
   const double predicted = values[11] * face.fapu.unitValue(faps::FapUnit::MNS);

@@ -21,7 +21,9 @@ struct Synthetic {
   std::vector<int> leftEye;
 };
 
-int gridId(int x, int y) { return (y + 10) * 21 + (x + 10); }
+int gridId(int x, int y) {
+  return (y + 10) * 21 + (x + 10);
+}
 
 Synthetic makeSynthetic() {
   Synthetic s;
@@ -36,9 +38,11 @@ Synthetic makeSynthetic() {
     }
   auto octahedron = [&](const Eigen::Vector3d& c, double r, std::vector<int>* ids) {
     const int base = static_cast<int>(v.size());
-    const Eigen::Vector3d d[6] = {{r, 0, 0}, {-r, 0, 0}, {0, r, 0}, {0, -r, 0}, {0, 0, r}, {0, 0, -r}};
+    const Eigen::Vector3d d[6] = {{r, 0, 0},  {-r, 0, 0}, {0, r, 0},
+                                  {0, -r, 0}, {0, 0, r},  {0, 0, -r}};
     for (auto& o : d) v.push_back(c + o);
-    const int t[8][3] = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+    const int t[8][3] = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
+                         {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
     for (auto& tri : t) f.emplace_back(base + tri[0], base + tri[1], base + tri[2]);
     if (ids)
       for (int k = 0; k < 6; ++k) ids->push_back(base + k);
@@ -60,11 +64,16 @@ Synthetic makeSynthetic() {
     return z;
   };
   using faps::InfluenceType;
-  s.fdp.items.push_back({"2.1", gridId(0, -6), "synthetic", zone(0, -6, 3), {{3, InfluenceType::Sph, 0.3}}});
-  s.fdp.items.push_back({"4.1", gridId(2, 6), "synthetic", zone(2, 6, 2),
+  s.fdp.items.push_back(
+      {"2.1", gridId(0, -6), "synthetic", zone(0, -6, 3), {{3, InfluenceType::Sph, 0.3}}});
+  s.fdp.items.push_back({"4.1",
+                         gridId(2, 6),
+                         "synthetic",
+                         zone(2, 6, 2),
                          {{31, InfluenceType::WaveY, 0.2}, {37, InfluenceType::Sph, 0.3}}});
   // A one-vertex zone (dmax = 0): must not produce NaN.
-  s.fdp.items.push_back({"5.1", gridId(5, -2), "synthetic", {gridId(5, -2)}, {{39, InfluenceType::Sph, 0.25}}});
+  s.fdp.items.push_back(
+      {"5.1", gridId(5, -2), "synthetic", {gridId(5, -2)}, {{39, InfluenceType::Sph, 0.25}}});
   s.points = faps::featurePointsFromFdp(s.fdp, s.V);
   s.points["3.5"] = s.V.row(s.leftEyeFront).transpose();
   s.points["3.6"] = s.V.row(rightFront).transpose();
@@ -156,7 +165,8 @@ double maxPairwiseChange(const th::MatX3d& a, const th::MatX3d& b, const std::ve
   double worst = 0;
   for (int i : ids)
     for (int j : ids)
-      worst = std::max(worst, std::abs((a.row(i) - a.row(j)).norm() - (b.row(i) - b.row(j)).norm()));
+      worst =
+          std::max(worst, std::abs((a.row(i) - a.row(j)).norm() - (b.row(i) - b.row(j)).norm()));
   return worst;
 }
 

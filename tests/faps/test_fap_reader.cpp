@@ -24,8 +24,8 @@ std::string mask(std::initializer_list<int> faps, int tokens = 68) {
 }
 
 // The worked example of mpeg4-fa.md §4, rewritten.
-const std::string kExample = "# example: open jaw + stretch corners\n2.1 example 25 3\n" + mask({3, 6, 7}) +
-                             "\n0 0 0 0\n" + mask({3, 6, 7}) + "\n1 300 60 60\n" +
+const std::string kExample = "# example: open jaw + stretch corners\n2.1 example 25 3\n" +
+                             mask({3, 6, 7}) + "\n0 0 0 0\n" + mask({3, 6, 7}) + "\n1 300 60 60\n" +
                              mask({3, 6, 7, 31}) + "\n2 600 120 120 200\n";
 
 std::string errorOf(const std::string& text, const faps::FapReadOptions& o = {}) {
@@ -56,9 +56,12 @@ TEST(FapReader, CrlfTabsCommentsAnywhereAndSpacedNames) {
   // CRLF, TABs, a comment and blank lines between frames, a name with spaces.
   std::string crlf;
   for (char c : text) {
-    if (c == '\n') crlf += "\r\n";
-    else if (c == ' ') crlf += '\t';
-    else crlf += c;
+    if (c == '\n')
+      crlf += "\r\n";
+    else if (c == ' ')
+      crlf += '\t';
+    else
+      crlf += c;
   }
   crlf.replace(crlf.find("example\t25"), 7, "my  example");
   size_t second = crlf.find("\r\n", crlf.find("0\t0\t0\t0")) + 2;
@@ -95,7 +98,8 @@ TEST(FapReader, HighLevelFapsInBothForms) {
 TEST(FapReader, MalformedInputGetsFileAndLine) {
   const std::string h = "2.1 t 25 1\n";
   EXPECT_NE(errorOf("").find("empty"), std::string::npos);
-  EXPECT_NE(errorOf("2.1 t 25\n").find("bad.fap:1"), std::string::npos);  // too few header tokens? 3 ok
+  EXPECT_NE(errorOf("2.1 t 25\n").find("bad.fap:1"),
+            std::string::npos);  // too few header tokens? 3 ok
   EXPECT_NE(errorOf("x t 25 1\n" + mask({3}) + "\n0 5\n").find("VERSION"), std::string::npos);
   EXPECT_NE(errorOf("2.1 t abc 1\n" + mask({3}) + "\n0 5\n").find("FPS"), std::string::npos);
   EXPECT_NE(errorOf("2.1 t 25 -1\n").find("NFRAMES"), std::string::npos);
@@ -109,7 +113,8 @@ TEST(FapReader, MalformedInputGetsFileAndLine) {
   m[0] = '2';
   EXPECT_NE(errorOf(h + m + "\n0 5\n").find("mask token 1"), std::string::npos);
   // Values that are not integers / not finite.
-  EXPECT_NE(errorOf(h + mask({3}) + "\n0 5.5\n").find("bad.fap:3: FAP 3 (open_jaw)"), std::string::npos);
+  EXPECT_NE(errorOf(h + mask({3}) + "\n0 5.5\n").find("bad.fap:3: FAP 3 (open_jaw)"),
+            std::string::npos);
   EXPECT_NE(errorOf(h + mask({3}) + "\n0 inf\n").find("not a finite number"), std::string::npos);
   EXPECT_NE(errorOf(h + mask({3}) + "\n0 nan\n").find("bad.fap:3"), std::string::npos);
   EXPECT_NE(errorOf(h + mask({3}) + "\n0 -inf\n").find("bad.fap:3"), std::string::npos);
@@ -119,14 +124,17 @@ TEST(FapReader, MalformedInputGetsFileAndLine) {
   EXPECT_NE(errorOf(h + mask({3}) + "\n0 5 6\n").find("bad.fap:3"), std::string::npos);
   // Frame numbers.
   EXPECT_NE(errorOf(h + mask({3}) + "\n-1 5\n").find("frame number"), std::string::npos);
-  EXPECT_NE(errorOf("2.1 t 25 2\n" + mask({3}) + "\n3 5\n" + mask({3}) + "\n3 6\n").find("does not increase"),
+  EXPECT_NE(errorOf("2.1 t 25 2\n" + mask({3}) + "\n3 5\n" + mask({3}) + "\n3 6\n")
+                .find("does not increase"),
             std::string::npos);
   // Frame count disagrees with the header.
-  EXPECT_NE(errorOf("2.1 t 25 5\n" + mask({3}) + "\n0 5\n").find("declares 5 frames but the file has 1"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf("2.1 t 25 5\n" + mask({3}) + "\n0 5\n").find("declares 5 frames but the file has 1"),
+      std::string::npos);
   // High-level fields out of range.
   EXPECT_NE(errorOf(h + mask({1}) + "\n0 15 0 0 0\n").find("viseme_select1"), std::string::npos);
-  EXPECT_NE(errorOf(h + mask({2}) + "\n0 1 64 0 0 0 0\n").find("expression_intensity1"), std::string::npos);
+  EXPECT_NE(errorOf(h + mask({2}) + "\n0 1 64 0 0 0 0\n").find("expression_intensity1"),
+            std::string::npos);
 }
 
 TEST(FapReader, OptionsRelaxFractionsAndCounts) {
@@ -165,7 +173,7 @@ TEST(FapResolve, HoldZeroAndGaps) {
   ASSERT_EQ(hold.size(), 4u);
   EXPECT_EQ(hold[1].values[2], 100);  // gap holds
   EXPECT_EQ(hold[3].values[2], 200);
-  EXPECT_EQ(hold[3].values[3], 50);   // FAP 4 masked out: held
+  EXPECT_EQ(hold[3].values[3], 50);  // FAP 4 masked out: held
   faps::ResolveOptions zero;
   zero.maskPolicy = faps::MaskPolicy::Zero;
   auto z = faps::resolveFrames(s, zero);
@@ -174,7 +182,8 @@ TEST(FapResolve, HoldZeroAndGaps) {
 }
 
 TEST(FapResolve, LipCouplingFillsUnsentPartner) {
-  const std::string text = "2.1 l 25 1\n" + mask({4, 53, 12}) + "\n0 10 20 30\n";  // FAP order: 4 = 10, 12 = 20, 53 = 30
+  const std::string text =
+      "2.1 l 25 1\n" + mask({4, 53, 12}) + "\n0 10 20 30\n";  // FAP order: 4 = 10, 12 = 20, 53 = 30
   FapStream s = faps::parseFap(text, "l.fap");
   auto r = faps::resolveFrames(s);
   EXPECT_EQ(r[0].values[50], 10);  // 51 from 4
@@ -258,7 +267,8 @@ TEST_P(SharedStreams, ParsesAndMatchesANaiveCount) {
 INSTANTIATE_TEST_SUITE_P(All, SharedStreams,
                          ::testing::Values("xface_joy.fap", "xface_anger.fap", "xface_hate.fap",
                                            "vreng_jag.fap", "vreng_eyes.fap", "vreng_joy.fap",
-                                           "greta_AU_Interpolation_2.fap", "greta_1-Welcome_1.fap"));
+                                           "greta_AU_Interpolation_2.fap",
+                                           "greta_1-Welcome_1.fap"));
 
 TEST(SharedStreams, KnownQuirks) {
   TH_REQUIRE_SHARED(dir, "faps");

@@ -16,11 +16,13 @@ std::vector<std::string> csvRow(const std::string& line) {
   std::string cur;
   bool quoted = false;
   for (char c : line) {
-    if (c == '"') quoted = !quoted;
+    if (c == '"')
+      quoted = !quoted;
     else if (c == ',' && !quoted) {
       out.push_back(cur);
       cur.clear();
-    } else if (c != '\r') cur += c;
+    } else if (c != '\r')
+      cur += c;
   }
   out.push_back(cur);
   return out;
@@ -36,9 +38,11 @@ TEST(FapTable, NumberedOneToSixtyEight) {
 }
 
 TEST(FapTable, DirectionsMatchTheirWords) {
-  const std::map<std::string, Eigen::Vector3d> words = {
-      {"up", {0, 1, 0}}, {"down", {0, -1, 0}}, {"left", {1, 0, 0}}, {"right", {-1, 0, 0}},
-      {"forward", {0, 0, 1}}};
+  const std::map<std::string, Eigen::Vector3d> words = {{"up", {0, 1, 0}},
+                                                        {"down", {0, -1, 0}},
+                                                        {"left", {1, 0, 0}},
+                                                        {"right", {-1, 0, 0}},
+                                                        {"forward", {0, 0, 1}}};
   for (const faps::FapInfo& f : faps::fapTable()) {
     if (f.kind != faps::FapKind::Translation) continue;
     auto it = words.find(std::string(f.positiveMotion));
@@ -80,7 +84,7 @@ TEST(FeaturePoints, EightyFourInTenGroups) {
   ASSERT_EQ(pts.size(), 84u);
   std::map<int, int> perGroup;
   for (const auto& p : pts) perGroup[p.group]++;
-  const std::map<int, int> expected = {{2, 14}, {3, 14}, {4, 6},  {5, 4},  {6, 4},
+  const std::map<int, int> expected = {{2, 14}, {3, 14}, {4, 6},  {5, 4},   {6, 4},
                                        {7, 1},  {8, 10}, {9, 15}, {10, 10}, {11, 6}};
   EXPECT_EQ(perGroup, expected);
   // Every FP a FAP names exists and is marked animated.

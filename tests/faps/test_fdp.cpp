@@ -79,7 +79,8 @@ TEST(Fdp, MalformedInputNamesElement) {
   EXPECT_NE(errorOf(kXfaceStyle, 2).find("fdp[name=2.1]@index"), std::string::npos);
   EXPECT_NE(errorOf(replaced(kXfaceStyle, "fap=\"2\"", "fap=\"68\"")).find("outside 0..67"),
             std::string::npos);
-  EXPECT_NE(errorOf(replaced(kXfaceStyle, "RaisedCosInfluenceSph", "Cubic")).find("unknown influence type"),
+  EXPECT_NE(errorOf(replaced(kXfaceStyle, "RaisedCosInfluenceSph", "Cubic"))
+                .find("unknown influence type"),
             std::string::npos);
   EXPECT_NE(errorOf(replaced(kXfaceStyle, "weight=\"0.3\"", "weight=\"inf\"")).find("finite"),
             std::string::npos);

@@ -11,8 +11,12 @@ inline std::filesystem::path sharedDir() {
   if (const char* env = std::getenv("TH_SHARED_DIR")) return env;
   return TH_SHARED_DIR;
 }
-inline std::filesystem::path sourceDir() { return TH_SOURCE_DIR; }
-inline std::filesystem::path binaryDir() { return TH_BINARY_DIR; }
+inline std::filesystem::path sourceDir() {
+  return TH_SOURCE_DIR;
+}
+inline std::filesystem::path binaryDir() {
+  return TH_BINARY_DIR;
+}
 
 // Path under ../shared/data, or empty when the shared data is absent.
 inline std::filesystem::path sharedData(const std::string& relative) {
@@ -31,8 +35,9 @@ inline std::filesystem::path freshTempDir(const std::string& name) {
 }  // namespace th::test
 
 // Skips the current test, visibly, when a shared file is missing.
-#define TH_REQUIRE_SHARED(var, relative)                                                   \
-  const std::filesystem::path var = ::th::test::sharedData(relative);                     \
-  if (var.empty())                                                                         \
-  GTEST_SKIP() << "shared reference data not found: " << (::th::test::sharedDir() / "data" / (relative)) \
+#define TH_REQUIRE_SHARED(var, relative)                              \
+  const std::filesystem::path var = ::th::test::sharedData(relative); \
+  if (var.empty())                                                    \
+  GTEST_SKIP() << "shared reference data not found: "                 \
+               << (::th::test::sharedDir() / "data" / (relative))     \
                << " (tests that need ../shared are skipped without it)"

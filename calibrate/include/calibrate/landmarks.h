@@ -23,7 +23,7 @@ std::span<const std::string_view> requiredLandmarkNames();
 
 struct Landmark {
   std::string name;
-  int vertex = -1;               // -1 when only a position was given
+  int vertex = -1;                                     // -1 when only a position was given
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // on the mesh (model units)
 };
 

@@ -66,13 +66,13 @@ struct FrameTransforms {
 };
 
 struct FaceRig {
-  MatX3d neutral;           // #V×3 rest positions, model units
-  Eigen::MatrixXd basis;    // (3·#V)×68; row 3i+c, column n−1: D_n (model units per FAP count)
+  MatX3d neutral;         // #V×3 rest positions, model units
+  Eigen::MatrixXd basis;  // (3·#V)×68; row 3i+c, column n−1: D_n (model units per FAP count)
   RotatingPart leftEye, rightEye;
   Eigen::Vector3d headPivot = Eigen::Vector3d::Zero();  // FP 7.1
-  Eigen::VectorXd headWeight;  // #V, in [0,1]
+  Eigen::VectorXd headWeight;                           // #V, in [0,1]
   Fapu fapu;
-  std::bitset<kFapCount> active;  // FAPs that move something on this face
+  std::bitset<kFapCount> active;   // FAPs that move something on this face
   std::vector<std::string> notes;  // what was estimated, fixed or disabled while building
 
   int vertexCount() const { return static_cast<int>(neutral.rows()); }

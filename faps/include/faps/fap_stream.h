@@ -39,21 +39,21 @@ struct Expression {
 };
 
 struct FapFrame {
-  int frameNumber = 0;        // as written in the file
-  int sourceLine = 0;         // line of the mask line (for messages)
-  std::bitset<kFapCount> mask;  // bit n-1 set: FAP n sent in this frame
+  int frameNumber = 0;                     // as written in the file
+  int sourceLine = 0;                      // line of the mask line (for messages)
+  std::bitset<kFapCount> mask;             // bit n-1 set: FAP n sent in this frame
   std::array<double, kFapCount> values{};  // FAP n at [n-1], in FAP units; 0 when not sent
-  Viseme viseme;               // valid when mask[0]
-  Expression expression;       // valid when mask[1]
-  bool compactHighLevel = false;  // FAP 1/2 written with one value each (Greta form)
+  Viseme viseme;                           // valid when mask[0]
+  Expression expression;                   // valid when mask[1]
+  bool compactHighLevel = false;           // FAP 1/2 written with one value each (Greta form)
 };
 
 struct FapStream {
   std::string version = "2.1";
   std::string name = "talkinghead";
   double fps = 25.0;
-  int declaredFrameCount = 0;  // header NFRAMES
-  int maskTokens = 68;         // 68 or 69 (kept for round trips)
+  int declaredFrameCount = 0;    // header NFRAMES
+  int maskTokens = 68;           // 68 or 69 (kept for round trips)
   std::vector<FapFrame> frames;  // file order (strictly increasing frame numbers)
 
   // Frame number of frames.front() maps to time 0. 1 for one-based files (VREng eyes.fap).
@@ -107,6 +107,7 @@ struct ResolvedFrame {
 
 // Dense frames 0..frameSpan()-1 (frame i = file frame firstFrameNumber()+i); gaps hold the
 // previous frame under Hold and are neutral under Zero.
-std::vector<ResolvedFrame> resolveFrames(const FapStream& stream, const ResolveOptions& options = {});
+std::vector<ResolvedFrame> resolveFrames(const FapStream& stream,
+                                         const ResolveOptions& options = {});
 
 }  // namespace faps

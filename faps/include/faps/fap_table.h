@@ -18,24 +18,24 @@ enum class FapUnit { None, IRISD, ES, ENS, MNS, MW, AU };
 std::string_view unitName(FapUnit unit);
 
 enum class FapKind {
-  HighLevel,    // FAP 1 (viseme), 2 (expression)
-  Translation,  // displaces its zone along `direction`
-  Radial,       // pupil dilation: grows the pupil within its plane
-  EyeRotation,  // FAPs 23–26: rigid rotation of an eyeball about its centre
-  HeadRotation, // FAPs 48–50: rotation about FP 7.1
-  TongueRoll,   // FAP 47: curls the tongue sides up (linearised rotation)
+  HighLevel,     // FAP 1 (viseme), 2 (expression)
+  Translation,   // displaces its zone along `direction`
+  Radial,        // pupil dilation: grows the pupil within its plane
+  EyeRotation,   // FAPs 23–26: rigid rotation of an eyeball about its centre
+  HeadRotation,  // FAPs 48–50: rotation about FP 7.1
+  TongueRoll,    // FAP 47: curls the tongue sides up (linearised rotation)
 };
 
 struct FapInfo {
-  int number;                    // 1..68
-  std::string_view name;         // e.g. "open_jaw"
+  int number;             // 1..68
+  std::string_view name;  // e.g. "open_jaw"
   FapUnit unit;
-  bool bidirectional;            // false: only positive values are meaningful
+  bool bidirectional;               // false: only positive values are meaningful
   std::string_view positiveMotion;  // the standard's words: "down", "left", ...
-  int group;                     // FAP group 1..10
-  std::string_view featurePoint; // FP moved, e.g. "2.1"; "6.3 6.4" for tongue roll; "" for 1/2
+  int group;                        // FAP group 1..10
+  std::string_view featurePoint;    // FP moved, e.g. "2.1"; "6.3 6.4" for tongue roll; "" for 1/2
   FapKind kind;
-  Eigen::Vector3d direction;     // unit positive direction (translations only)
+  Eigen::Vector3d direction;  // unit positive direction (translations only)
 };
 
 // All 68 FAPs in order; fapTable()[n - 1] is FAP n.
@@ -46,10 +46,10 @@ const FapInfo& fapInfo(int number);
 int fapNumberByName(std::string_view name);
 
 struct FeaturePointInfo {
-  std::string_view name;         // "2.1" .. "11.6"
-  int group;                     // 2..11
+  std::string_view name;  // "2.1" .. "11.6"
+  int group;              // 2..11
   std::string_view description;
-  bool animated;                 // moved by some FAP
+  bool animated;  // moved by some FAP
 };
 
 constexpr int kFeaturePointCount = 84;

@@ -41,7 +41,8 @@ Fapu measureFapu(const FeaturePoints& points, FapuReport* report = nullptr);
 // point: on the mid-sagittal strip between the nose tip 9.3 and the upper-lip point 8.1, the
 // vertex of deepest concavity relative to the chord 9.3–8.1. V is #V×3.
 // Returns false when too few vertices lie in that strip.
-bool estimateSubnasale(const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& V,
-                       const FeaturePoints& points, Eigen::Vector3d* out);
+bool estimateSubnasale(
+    const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& V,
+    const FeaturePoints& points, Eigen::Vector3d* out);
 
 }  // namespace faps

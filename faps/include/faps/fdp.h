@@ -23,10 +23,10 @@ struct Influence {
 };
 
 struct FdpItem {
-  std::string name;         // feature point, e.g. "2.1"
-  int controlVertex = -1;   // `index`: the vertex the FP sits on
-  std::string affects;      // mesh name
-  std::vector<int> indices; // zone of influence (sorted, unique)
+  std::string name;          // feature point, e.g. "2.1"
+  int controlVertex = -1;    // `index`: the vertex the FP sits on
+  std::string affects;       // mesh name
+  std::vector<int> indices;  // zone of influence (sorted, unique)
   std::vector<Influence> influences;
   bool operator==(const FdpItem&) const = default;
 };
