@@ -1,0 +1,134 @@
+// `talkinghead render` end to end on the seed face (skipped without ../shared): frame count,
+// MP4 duration and audio, and the bad-input paths (WAV length, ffmpeg absent, no Vulkan ICD,
+// bad size) exit cleanly with a message and without output files.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "seed_face.h"
+#include "test_support.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int status = -1;
+  std::string output;
+};
+
+CommandResult run(const std::string& command) {
+  CommandResult r;
+  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int s = ::pclose(p);
+  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  return r;
+}
+
+std::string exe() { return TH_TALKINGHEAD_EXE; }
+
+void writeSilentWav(const fs::path& path, double seconds, int rate = 16000) {
+  const uint32_t frames = static_cast<uint32_t>(seconds * rate), bytes = frames * 2;
+  std::ofstream out(path, std::ios::binary);
+  auto u32 = [&](uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
+  auto u16 = [&](uint16_t v) { out.write(reinterpret_cast<const char*>(&v), 2); };
+  out.write("RIFF", 4);
+  u32(36 + bytes);
+  out.write("WAVEfmt ", 8);
+  u32(16);
+  u16(1);
+  u16(1);
+  u32(static_cast<uint32_t>(rate));
+  u32(static_cast<uint32_t>(rate) * 2);
+  u16(2);
+  u16(16);
+  out.write("data", 4);
+  u32(bytes);
+  for (uint32_t i = 0; i < frames; ++i) u16(static_cast<uint16_t>(static_cast<int16_t>(1000 * std::sin(i * 0.05))));
+}
+
+int countPngs(const fs::path& dir) {
+  int n = 0;
+  if (fs::is_directory(dir))
+    for (const auto& e : fs::directory_iterator(dir)) n += e.path().extension() == ".png";
+  return n;
+}
+
+double probeDuration(const fs::path& file, const char* stream) {
+  const CommandResult r = run(std::string("ffprobe -v error -select_streams ") + stream +
+                    " -show_entries stream=duration -of default=nw=1:nk=1 '" + file.string() + "'");
+  return r.status == 0 && !r.output.empty() ? std::atof(r.output.c_str()) : -1.0;
+}
+
+TEST(RenderCommand, FramesAndMp4WithAudioMatchTheStream) {
+  TH_REQUIRE_SHARED(sm, "standardizeme");
+  TH_REQUIRE_SHARED(fap, "faps/vreng_joy.fap");  // 20 frames at 10 fps
+  if (run("command -v ffprobe").status != 0) GTEST_SKIP() << "ffprobe (ffmpeg) not installed";
+  const fs::path face = th::test::writeSeedFaceFolder("render_cmd_face", sm);
+  const fs::path dir = th::test::freshTempDir("render_cmd_out");
+  writeSilentWav(dir / "a.wav", 2.0);
+  const CommandResult r = run(exe() + " render --model '" + face.string() + "' --fap '" + fap.string() +
+                    "' --size 96x80 --camera orbit --out '" + (dir / "frames").string() + "' --wav '" +
+                    (dir / "a.wav").string() + "' --mp4 '" + (dir / "joy.mp4").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(countPngs(dir / "frames"), 20);
+  EXPECT_NEAR(probeDuration(dir / "joy.mp4", "v:0"), 2.0, 0.05);
+  EXPECT_NEAR(probeDuration(dir / "joy.mp4", "a:0"), 2.0, 0.1);
+  // Only the finished MP4 is left (no temporary file).
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
+  EXPECT_EQ(files, 2);  // a.wav, joy.mp4
+}
+
+TEST(RenderCommand, FrameRangeRendersOnlyThoseFrames) {
+  TH_REQUIRE_SHARED(sm, "standardizeme");
+  TH_REQUIRE_SHARED(fap, "faps/xface_joy.fap");
+  const fs::path face = th::test::writeSeedFaceFolder("render_cmd_range_face", sm);
+  const fs::path dir = th::test::freshTempDir("render_cmd_range");
+  const CommandResult r = run(exe() + " render --model '" + face.string() + "' --fap '" + fap.string() +
+                    "' --size 64x64 --frames 10:14 --out '" + dir.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(countPngs(dir), 5);
+  EXPECT_TRUE(fs::exists(dir / "frame_00010.png"));
+  EXPECT_TRUE(fs::exists(dir / "frame_00014.png"));
+}
+
+TEST(RenderCommand, BadInputExitsCleanlyWithoutOutput) {
+  TH_REQUIRE_SHARED(sm, "standardizeme");
+  TH_REQUIRE_SHARED(fap, "faps/vreng_joy.fap");
+  const fs::path face = th::test::writeSeedFaceFolder("render_cmd_bad_face", sm);
+  const fs::path dir = th::test::freshTempDir("render_cmd_bad");
+  const std::string base = " render --model '" + face.string() + "' --fap '" + fap.string() + "' --size 64x64 --out '" +
+                           (dir / "frames").string() + "'";
+  writeSilentWav(dir / "short.wav", 0.5);
+  CommandResult r = run(exe() + base + " --wav '" + (dir / "short.wav").string() + "'");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("audio lasts 0.500 s"), std::string::npos) << r.output;
+
+  r = run("PATH=/nonexistent " + exe() + base + " --mp4 '" + (dir / "x.mp4").string() + "'");
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("ffmpeg"), std::string::npos) << r.output;
+
+  r = run("VK_DRIVER_FILES=/nonexistent/icd.json VK_ICD_FILENAMES=/nonexistent/icd.json timeout 60 " + exe() + base);
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("Vulkan"), std::string::npos) << r.output;
+
+  r = run(exe() + " render --model '" + face.string() + "' --fap '" + fap.string() + "' --size 10x10000 --out '" +
+          (dir / "frames").string() + "'");
+  EXPECT_EQ(r.status, 2) << r.output;
+
+  EXPECT_EQ(countPngs(dir / "frames"), 0);
+  EXPECT_FALSE(fs::exists(dir / "x.mp4"));
+}
+
+}  // namespace
