@@ -1,7 +1,24 @@
 # calibrate: landmarks, control cages, harmonic coordinates, fitting and measurement (no GPU).
+find_package(Threads REQUIRED)
+# CHOLMOD (SuiteSparse) for the supernodal sparse Cholesky of the harmonic grid (harmonic.h).
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
+
 add_library(th_calibrate STATIC
+  src/binding_cache.cpp
+  src/cage.cpp
+  src/fit.cpp
+  src/harmonic.cpp
+  src/hole_caps.cpp
   src/landmarks.cpp
+  src/mean_value.cpp
+  src/measure.cpp
   src/point_triangle.cpp
+  src/triangle_bvh.cpp
+  src/winding_number.cpp
 )
 target_include_directories(th_calibrate PUBLIC include)
-target_link_libraries(th_calibrate PUBLIC th_common Eigen3::Eigen PRIVATE th_warnings)
+target_include_directories(th_calibrate PRIVATE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(th_calibrate PUBLIC th_common Eigen3::Eigen
+  PRIVATE th_warnings Threads::Threads ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})

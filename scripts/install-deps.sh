@@ -8,6 +8,7 @@ packages=(
   glslang-tools glslang-dev glslc spirv-tools spirv-headers
   libglfw3-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libeigen3-dev
   libpugixml-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libsuitesparse-dev libopenblas-dev
   xvfb xauth ffmpeg
 )
 missing=()

@@ -1,0 +1,66 @@
+#pragma once
+// Fitting the generic face to an input head (Tóth & Kunkli §4.6–4.7):
+//   bind   — once per generic: its cage (CageTarget::EncloseModel) and the harmonic
+//            coordinates H of its vertices w.r.t. that cage, cached on disk (binding_cache.h);
+//   deform — per input: the input's cage with the same topology and vertex order
+//            (CageTarget::OnSurface), p' = H·C' (one dense product), then the paper's
+//            bounding-box rescale of the result onto the input's bounding box.
+// Vertex order, faces and UVs of the generic are kept; only positions change.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "calibrate/binding_cache.h"
+#include "calibrate/cage.h"
+#include "calibrate/harmonic.h"
+#include "calibrate/landmarks.h"
+#include "common/mesh.h"
+
+namespace calibrate {
+
+enum class Rescale {
+  PerAxis,  // map the deformed bounding box onto the input's, axis by axis (the paper)
+  Uniform,  // one scale (the mean of the three), centres aligned
+  None,
+};
+
+struct FitOptions {
+  CageOptions cage;
+  HarmonicOptions harmonic;
+  Rescale rescale = Rescale::PerAxis;
+  // Offset the input cage from its surface by the generic's cage offset scaled by the ratio of
+  // head heights (top of head to 2.1), so both cages sit alike around their heads. Off = the
+  // paper (the input cage on the input surface).
+  bool matchOffset = false;
+};
+
+struct BindReport {
+  bool fromCache = false;
+  std::string cacheNote;  // why the cache was (not) used
+  HarmonicStats harmonic;
+  double cageSeconds = 0, harmonicSeconds = 0;
+};
+
+// cacheFile empty: no cache. Progress goes to `progress` during the harmonic solve.
+GenericBinding bindGeneric(const th::Mesh& generic, const Landmarks& landmarks,
+                           const CageTopology& topology, const FitOptions& options,
+                           const std::filesystem::path& cacheFile, BindReport* report = nullptr,
+                           const ProgressFn& progress = {});
+
+struct FitResult {
+  th::MatX3d V;         // #generic V × 3: the fitted positions
+  th::MatX3d deformed;  // before the rescale
+  Cage inputCage;
+  Eigen::Vector3d rescaleFactor = Eigen::Vector3d::Ones();
+  double cageSeconds = 0, deformSeconds = 0;
+};
+
+FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
+                     const Landmarks& genericLandmarks, const th::Mesh& input,
+                     const Landmarks& inputLandmarks, const CageTopology& topology,
+                     const FitOptions& options, const std::string& inputName = "input");
+
+// Top of the head (bounding-box y max) to the chin point 2.1, in model units.
+double headHeight(const th::MatX3d& V, const Landmarks& landmarks);
+
+}  // namespace calibrate

@@ -1,0 +1,50 @@
+#pragma once
+// Harmonic coordinates (Joshi, Meyer, DeRose, Green & Sanocki 2007) of points w.r.t. a closed
+// cage, discretised on a regular grid over the cage's bounding box:
+//   - grid nodes strictly inside the cage (winding parity along z columns) are unknowns;
+//   - each unknown satisfies the 7-point Laplace equation; where a grid link leaves the cage
+//     the neighbour is replaced by the exact crossing point on the cage at distance θh, carrying
+//     the cage's piecewise-linear boundary data (barycentric weights of the crossed triangle),
+//     with the symmetric cut-cell weight 1/θ. Every row is exact for linear functions, the
+//     matrix A is a symmetric M-matrix, so the coordinates have partition of unity,
+//     non-negativity at the nodes and linear precision to solver precision;
+//   - a query point takes the trilinear interpolation of its cell's corners; a corner outside
+//     the cage takes mean value coordinates (mean_value.h), also linearly precise.
+// So H = E·A⁻¹·B (E: trilinear rows, B: boundary coupling), solved with one sparse Cholesky
+// factorisation (CHOLMOD supernodal) over blocks of right-hand sides, on whichever side is
+// narrower (#cage columns of B or #points columns of Eᵀ).
+#include <Eigen/Core>
+#include <functional>
+
+#include "common/mesh.h"
+
+namespace calibrate {
+
+struct HarmonicOptions {
+  int resolution = 64;  // grid cells along the longest axis of the cage's bounding box
+  int padding = 2;      // empty cells around the box
+  int blockSize = 96;   // right-hand sides per solve
+};
+
+struct HarmonicStats {
+  int nx = 0, ny = 0, nz = 0;
+  double cellSize = 0;
+  int unknowns = 0;      // interior grid nodes
+  int cutLinks = 0;      // grid links crossing the cage
+  int cutFallbacks = 0;  // crossings recovered by closest point (grazing rays)
+  int mvcCorners = 0;    // outside cell corners evaluated with mean value coordinates
+  long long factorNonzeros = 0;
+  double assembleSeconds = 0, factorSeconds = 0, solveSeconds = 0;
+};
+
+// progress(done, total) is called after each block of solves.
+using ProgressFn = std::function<void(int done, int total)>;
+
+// H: #points × #cageV, row-major. points must lie inside the cage (callers check with a winding
+// number); a point outside the grid throws std::invalid_argument.
+Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> harmonicCoordinates(
+    const th::MatX3d& cageV, const th::MatX3i& cageF, const th::MatX3d& points,
+    const HarmonicOptions& options = {}, HarmonicStats* stats = nullptr,
+    const ProgressFn& progress = {});
+
+}  // namespace calibrate

@@ -1,0 +1,210 @@
+#include "calibrate/harmonic.h"
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "calibrate/mean_value.h"
+#include "calibrate/parallel.h"
+#include "calibrate/triangle_bvh.h"
+
+namespace calibrate {
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+}  // namespace
+
+Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> harmonicCoordinates(
+    const th::MatX3d& cageV, const th::MatX3i& cageF, const th::MatX3d& points,
+    const HarmonicOptions& options, HarmonicStats* statsOut, const ProgressFn& progress) {
+  HarmonicStats stats;
+  const auto t0 = Clock::now();
+  const int m = static_cast<int>(cageV.rows());
+  const th::Aabb box = th::boundingBox(cageV);
+  const double h = box.extent().maxCoeff() / options.resolution;
+  if (!(h > 0)) throw std::invalid_argument("the cage has zero extent");
+  const Eigen::Vector3d lo = box.min - Eigen::Vector3d::Constant(options.padding * h);
+  int dims[3];
+  for (int k = 0; k < 3; ++k)
+    dims[k] = static_cast<int>(std::ceil(box.extent()[k] / h)) + 2 * options.padding + 1;
+  const int nx = dims[0], ny = dims[1], nz = dims[2];
+  stats.nx = nx, stats.ny = ny, stats.nz = nz, stats.cellSize = h;
+  auto node = [&](int i, int j, int k) { return (static_cast<long long>(k) * ny + j) * nx + i; };
+  auto pos = [&](int i, int j, int k) {
+    return Eigen::Vector3d(lo + h * Eigen::Vector3d(i, j, k));
+  };
+  const long long total = static_cast<long long>(nx) * ny * nz;
+
+  const TriangleBvh bvh(cageV, cageF);
+
+  // Inside/outside by signed crossings along z columns (the cage is closed and outward-wound).
+  std::vector<int> unknown(static_cast<size_t>(total), -1);
+  parallelFor(static_cast<long long>(ny), [&](long long jj) {
+    const int j = static_cast<int>(jj);
+    for (int i = 0; i < nx; ++i) {
+      // A tiny irrational shift keeps the ray off cage edges and vertices.
+      const Eigen::Vector3d o = pos(i, j, 0) + Eigen::Vector3d(1.3e-9 * h, 0.7e-9 * h, -h);
+      const auto hits = bvh.intersect(o, Eigen::Vector3d::UnitZ(), 0, (nz + 2) * h);
+      size_t next = 0;
+      int winding = 0;
+      for (int k = 0; k < nz; ++k) {
+        const double zk = h * (k + 1);  // node k along the ray
+        while (next < hits.size() && hits[next].t <= zk)
+          winding -= static_cast<int>(hits[next++].facing);
+        const bool onBoundary = next < hits.size() && std::abs(hits[next].t - zk) < 1e-9 * h;
+        if (winding > 0 && !onBoundary) unknown[static_cast<size_t>(node(i, j, k))] = 1;
+      }
+    }
+  });
+  int n = 0;
+  for (auto& u : unknown)
+    if (u > 0) u = n++;
+  stats.unknowns = n;
+  if (n == 0) throw std::invalid_argument("the cage contains no grid node; raise the resolution");
+
+  // Assemble A (n×n) and B (n×m) row by row.
+  std::vector<Eigen::Triplet<double>> at, bt;
+  at.reserve(static_cast<size_t>(n) * 7);
+  int cutLinks = 0, fallbacks = 0;
+  const int step[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const int row = unknown[static_cast<size_t>(node(i, j, k))];
+        if (row < 0) continue;
+        double diag = 0;
+        const Eigen::Vector3d p = pos(i, j, k);
+        for (const auto& s : step) {
+          const int qi = i + s[0], qj = j + s[1], qk = k + s[2];
+          const int col =
+              unknown[static_cast<size_t>(node(qi, qj, qk))];  // padding: always in range
+          if (col >= 0) {
+            at.emplace_back(row, col, -1.0);
+            diag += 1.0;
+            continue;
+          }
+          ++cutLinks;
+          const Eigen::Vector3d d = h * Eigen::Vector3d(s[0], s[1], s[2]);
+          const auto hits = bvh.intersect(p, d, 0, 1);
+          int face;
+          Eigen::Vector3d bary;
+          double theta;
+          if (!hits.empty()) {
+            face = hits.front().face;
+            bary = hits.front().barycentric;
+            theta = hits.front().t;
+          } else {
+            ++fallbacks;
+            const SurfacePoint sp = bvh.closest(p + d);
+            face = sp.face;
+            bary = sp.barycentric;
+            theta = 1.0;
+          }
+          theta = std::max(theta, 1e-6);
+          diag += 1.0 / theta;
+          for (int c = 0; c < 3; ++c) bt.emplace_back(row, cageF(face, c), bary[c] / theta);
+        }
+        at.emplace_back(row, row, diag);
+      }
+  stats.cutLinks = cutLinks;
+  stats.cutFallbacks = fallbacks;
+  Eigen::SparseMatrix<double> A(n, n), B(n, m);
+  A.setFromTriplets(at.begin(), at.end());
+  B.setFromTriplets(bt.begin(), bt.end());
+
+  // Trilinear rows: interior corners into E (#points×n), outside corners into the MVC part.
+  const Eigen::Index np = points.rows();
+  std::vector<Eigen::Triplet<double>> et;
+  std::unordered_map<long long, int> outsideCorner;
+  std::vector<long long> outsideNodes;
+  std::vector<std::tuple<Eigen::Index, int, double>> outsideUse;
+  for (Eigen::Index r = 0; r < np; ++r) {
+    const Eigen::Vector3d g = (points.row(r).transpose() - lo) / h;
+    int c0[3];
+    double f[3];
+    for (int a = 0; a < 3; ++a) {
+      c0[a] = static_cast<int>(std::floor(g[a]));
+      if (c0[a] < 0 || c0[a] + 1 >= dims[a] || !std::isfinite(g[a]))
+        throw std::invalid_argument("point " + std::to_string(r) + " lies outside the cage's grid");
+      f[a] = g[a] - c0[a];
+    }
+    for (int corner = 0; corner < 8; ++corner) {
+      const int di = corner & 1, dj = (corner >> 1) & 1, dk = (corner >> 2) & 1;
+      const double w = (di ? f[0] : 1 - f[0]) * (dj ? f[1] : 1 - f[1]) * (dk ? f[2] : 1 - f[2]);
+      if (w == 0) continue;
+      const long long id = node(c0[0] + di, c0[1] + dj, c0[2] + dk);
+      const int col = unknown[static_cast<size_t>(id)];
+      if (col >= 0) {
+        et.emplace_back(static_cast<int>(r), col, w);
+      } else {
+        auto [it, inserted] = outsideCorner.try_emplace(id, static_cast<int>(outsideNodes.size()));
+        if (inserted) outsideNodes.push_back(id);
+        outsideUse.emplace_back(r, it->second, w);
+      }
+    }
+  }
+  Eigen::SparseMatrix<double, Eigen::RowMajor> E(np, n);
+  E.setFromTriplets(et.begin(), et.end());
+  stats.mvcCorners = static_cast<int>(outsideNodes.size());
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> H =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>::Zero(np, m);
+  {
+    Eigen::MatrixXd M(outsideNodes.size(), m);
+    parallelFor(static_cast<long long>(outsideNodes.size()), [&](long long o) {
+      const long long id = outsideNodes[static_cast<size_t>(o)];
+      const int i = static_cast<int>(id % nx), j = static_cast<int>((id / nx) % ny),
+                k = static_cast<int>(id / (static_cast<long long>(nx) * ny));
+      Eigen::VectorXd w;
+      meanValueCoordinates(cageV, cageF, pos(i, j, k), w);
+      M.row(o) = w.transpose();
+    });
+    for (const auto& [r, o, w] : outsideUse) H.row(r) += w * M.row(o);
+  }
+  stats.assembleSeconds = since(t0);
+
+  const auto t1 = Clock::now();
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> solver;
+  solver.compute(A);
+  if (solver.info() != Eigen::Success)
+    throw std::runtime_error("Cholesky factorisation of the grid Laplacian failed");
+  stats.factorNonzeros = static_cast<long long>(solver.cholmod().lnz);
+  stats.factorSeconds = since(t1);
+
+  const auto t2 = Clock::now();
+  const int bs = std::max(1, options.blockSize);
+  if (m <= np) {
+    // H += E · A⁻¹ · B, blocks of B's columns.
+    const int blocks = (m + bs - 1) / bs;
+    for (int b = 0; b < blocks; ++b) {
+      const int c0 = b * bs, cn = std::min(bs, m - c0);
+      const Eigen::MatrixXd rhs = Eigen::MatrixXd(B.middleCols(c0, cn));
+      const Eigen::MatrixXd X = solver.solve(rhs);
+      H.middleCols(c0, cn) += E * X;
+      if (progress) progress(b + 1, blocks);
+    }
+  } else {
+    // H += (A⁻¹ Eᵀ)ᵀ · B, blocks of points (A is symmetric).
+    const Eigen::SparseMatrix<double> Et = E.transpose();
+    const Eigen::SparseMatrix<double, Eigen::RowMajor> Bt = B.transpose();
+    const int count = static_cast<int>(np);
+    const int blocks = (count + bs - 1) / bs;
+    for (int b = 0; b < blocks; ++b) {
+      const int r0 = b * bs, rn = std::min(bs, count - r0);
+      const Eigen::MatrixXd rhs = Eigen::MatrixXd(Et.middleCols(r0, rn));
+      const Eigen::MatrixXd Y = solver.solve(rhs);  // n×rn
+      H.middleRows(r0, rn) += (Bt * Y).transpose();
+      if (progress) progress(b + 1, blocks);
+    }
+  }
+  stats.solveSeconds = since(t2);
+  if (statsOut) *statsOut = stats;
+  return H;
+}
+
+}  // namespace calibrate

@@ -1,0 +1,108 @@
+#include "calibrate/measure.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <vector>
+
+#include "calibrate/parallel.h"
+#include "calibrate/triangle_bvh.h"
+
+namespace calibrate {
+namespace {
+
+std::vector<Eigen::Vector3d> samplePoints(const th::Mesh& A, const SamplingOptions& o) {
+  std::vector<Eigen::Vector3d> pts;
+  const long long n = o.samples > 0 ? o.samples : A.V.rows();
+  if (o.vertices) {
+    // Only vertices used by a face, as MeshLab skips unreferenced ones after cleaning.
+    std::vector<char> used(static_cast<size_t>(A.V.rows()), 0);
+    for (Eigen::Index f = 0; f < A.F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) used[static_cast<size_t>(A.F(f, k))] = 1;
+    for (Eigen::Index v = 0; v < A.V.rows(); ++v)
+      if (used[static_cast<size_t>(v)]) pts.push_back(A.V.row(v).transpose());
+  }
+  if (o.edges && n > 0) {
+    std::set<std::pair<int, int>> edges;
+    for (Eigen::Index f = 0; f < A.F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int a = A.F(f, k), b = A.F(f, (k + 1) % 3);
+        edges.insert({std::min(a, b), std::max(a, b)});
+      }
+    double total = 0;
+    for (const auto& [a, b] : edges) total += (A.V.row(a) - A.V.row(b)).norm();
+    const double step = total / static_cast<double>(n);
+    // Uniform spacing along the concatenated edges, the remainder carried from edge to edge.
+    double carry = 0;
+    if (step > 0)
+      for (const auto& [a, b] : edges) {
+        const Eigen::Vector3d p = A.V.row(a).transpose(), q = A.V.row(b).transpose();
+        const double len = (q - p).norm();
+        double s = step - carry;
+        while (s <= len) {
+          pts.push_back(p + (q - p) * (s / len));
+          s += step;
+        }
+        carry = len - (s - step);
+      }
+  }
+  if (o.faces && n > 0 && A.F.rows() > 0) {
+    std::vector<double> cumulative(static_cast<size_t>(A.F.rows()));
+    double total = 0;
+    for (Eigen::Index f = 0; f < A.F.rows(); ++f) {
+      const Eigen::Vector3d a = A.V.row(A.F(f, 0)), b = A.V.row(A.F(f, 1)), c = A.V.row(A.F(f, 2));
+      total += 0.5 * (b - a).cross(c - a).norm();
+      cumulative[static_cast<size_t>(f)] = total;
+    }
+    std::mt19937_64 rng(o.seed);
+    std::uniform_real_distribution<double> uni(0.0, 1.0);
+    if (total > 0)
+      for (long long i = 0; i < n; ++i) {
+        const double r = uni(rng) * total;
+        const auto f = static_cast<Eigen::Index>(std::min<std::ptrdiff_t>(
+            std::lower_bound(cumulative.begin(), cumulative.end(), r) - cumulative.begin(),
+            A.F.rows() - 1));
+        double u = uni(rng), v = uni(rng);
+        if (u + v > 1) u = 1 - u, v = 1 - v;
+        const Eigen::Vector3d a = A.V.row(A.F(f, 0)), b = A.V.row(A.F(f, 1)),
+                              c = A.V.row(A.F(f, 2));
+        pts.push_back(a + u * (b - a) + v * (c - a));
+      }
+  }
+  return pts;
+}
+
+}  // namespace
+
+OneSidedDistance oneSidedDistance(const th::Mesh& A, const th::Mesh& B,
+                                  const SamplingOptions& options) {
+  const std::vector<Eigen::Vector3d> pts = samplePoints(A, options);
+  const TriangleBvh bvh(B.V, B.F);
+  std::vector<double> d(pts.size());
+  parallelFor(static_cast<long long>(pts.size()), [&](long long i) {
+    d[static_cast<size_t>(i)] = bvh.closest(pts[static_cast<size_t>(i)]).distance;
+  });
+  OneSidedDistance out;
+  out.samples = static_cast<long long>(d.size());
+  if (d.empty()) return out;
+  out.min = *std::min_element(d.begin(), d.end());
+  out.max = *std::max_element(d.begin(), d.end());
+  double sum = 0, sum2 = 0;
+  for (double x : d) sum += x, sum2 += x * x;
+  out.mean = sum / static_cast<double>(d.size());
+  out.rms = std::sqrt(sum2 / static_cast<double>(d.size()));
+  return out;
+}
+
+HausdorffDistance hausdorffDistance(const th::Mesh& A, const th::Mesh& B,
+                                    const SamplingOptions& options) {
+  HausdorffDistance h;
+  h.ab = oneSidedDistance(A, B, options);
+  h.ba = oneSidedDistance(B, A, options);
+  h.hausdorff = std::max(h.ab.max, h.ba.max);
+  return h;
+}
+
+}  // namespace calibrate
