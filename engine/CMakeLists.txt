@@ -32,6 +32,7 @@ add_library(th_engine STATIC
   src/renderer.cpp
   src/camera.cpp
   src/image.cpp
+  src/viewer.cpp
 )
 add_dependencies(th_engine th_shaders)
 target_include_directories(th_engine PUBLIC include PRIVATE src ${TH_SHADER_OUT})

@@ -7,6 +7,7 @@ add_executable(test_engine
   test_renderer.cpp
   test_face_deformation.cpp
   test_render_command.cpp
+  test_play_command.cpp
 )
 target_link_libraries(test_engine PRIVATE th_engine th_app_engine th_test_support th_warnings)
 target_compile_definitions(test_engine PRIVATE TH_TALKINGHEAD_EXE="$<TARGET_FILE:talkinghead>")

@@ -1,0 +1,62 @@
+// `talkinghead play` window smoke test under Xvfb (the test starts xvfb-run itself): open,
+// play frames, resize (swapchain recreation), close cleanly with zero validation messages.
+// Without a display, play fails with a clear message. Needs ../shared for the face.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+#include "engine_test_support.h"
+#include "seed_face.h"
+
+namespace {
+
+struct CommandResult {
+  int status = -1;
+  std::string output;
+};
+
+CommandResult runCommand(const std::string& command) {
+  CommandResult r;
+  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int s = ::pclose(p);
+  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  return r;
+}
+
+TEST(PlayCommand, WindowPlaysResizesAndClosesUnderXvfb) {
+  TH_REQUIRE_SHARED(sm, "standardizeme");
+  TH_REQUIRE_SHARED(fap, "faps/xface_joy.fap");
+  if (runCommand("command -v xvfb-run").status != 0) {
+    if (th::test::vulkanRequired()) FAIL() << "xvfb-run is not installed (Debian: xvfb)";
+    GTEST_SKIP() << "xvfb-run not installed";
+  }
+  const auto face = th::test::writeSeedFaceFolder("play_cmd_face", sm);
+  const CommandResult r = runCommand("timeout 120 xvfb-run -a -s '-screen 0 1024x768x24' " +
+                                     std::string(TH_TALKINGHEAD_EXE) + " play --model '" + face.string() +
+                                     "' --fap '" + fap.string() +
+                                     "' --size 320x240 --exit-after-frames 30 --test-resize 400x300 --overlay --validation");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("presented 30 frames"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("1 swapchain recreations"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" 0 validation messages"), std::string::npos) << r.output;
+}
+
+TEST(PlayCommand, WithoutDisplayFailsClearly) {
+  TH_REQUIRE_SHARED(sm, "standardizeme");
+  TH_REQUIRE_SHARED(fap, "faps/vreng_joy.fap");
+  const auto face = th::test::writeSeedFaceFolder("play_cmd_nodisplay", sm);
+  const CommandResult r = runCommand("env -u DISPLAY -u WAYLAND_DISPLAY timeout 60 " + std::string(TH_TALKINGHEAD_EXE) +
+                                     " play --model '" + face.string() + "' --fap '" + fap.string() + "'");
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("no display"), std::string::npos) << r.output;
+}
+
+}  // namespace
