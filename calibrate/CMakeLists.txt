@@ -11,6 +11,7 @@ add_library(th_calibrate STATIC
   src/fit.cpp
   src/harmonic.cpp
   src/hole_caps.cpp
+  src/cage_refine.cpp
   src/landmarks.cpp
   src/mean_value.cpp
   src/measure.cpp
