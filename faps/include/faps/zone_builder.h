@@ -1,0 +1,54 @@
+#pragma once
+// Zones of influence by rule: makes a complete FDP (reference mpeg4-fa.md §5–§6) for any
+// triangle mesh whose feature points are known, so any head can be promoted to a generic.
+//
+// Rule, per FAP-driven feature point (table in zone_builder.cpp):
+//   zone = vertices within a geodesic radius of the point (Dijkstra over mesh edges, so zones
+//          never jump across a mouth slit, an eye aperture or into another part), radius a
+//          multiple of the face's own FAPU distance that fits the feature (MW0 for lips, IRISD0
+//          for lids, ES0 for brows, cheeks, nose and ears);
+//   masks = geodesic Voronoi tests between opposing point sets: an upper-lip zone keeps only
+//          vertices geodesically nearer the upper-lip points than the lower-lip points (and vice
+//          versa), an upper-lid zone only the lid above the eye's corners and nearer the lid
+//          than the brow, a brow zone nothing nearer the lids;
+//   parts = the jaw item (2.1) also carries the lower-teeth part (the component of 9.9/9.11)
+//          and the tongue (component of 6.x); tongue FAPs act on the tongue component only
+//          (6.3/6.4 split it into left and right halves); pupil dilation acts on the iris
+//          region of a separate eyeball;
+//   influence = one RaisedCosInfluenceSph of weight 0.5 per FAP (so both Standard and Xface
+//          gain move the point by value × FAPU).
+// Eyeball rotation and thrust (23–28) and head rotation (48–50) are rigid motions the rig
+// derives from 3.5/3.6 and 7.1; they have no zones. Points the mesh lacks are reported in
+// `notes` and their FAPs left without an item.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "common/mesh.h"
+#include "faps/fdp.h"
+
+namespace faps {
+
+// Feature point name → 0-based vertex index.
+using FeaturePointVertices = std::map<std::string, int>;
+
+struct ZoneBuildReport {
+  std::vector<std::string> notes;  // missing points, FAPs without zones, zone sizes
+};
+
+// Builds the FDP. `source` names the feature-point input in errors. Throws th::InputError for a
+// non-manifold mesh (naming an offending edge), a feature point that is not an MPEG-4 name, a
+// vertex index outside the mesh, or a missing point that the FAPU needs (3.1 3.3 3.5 3.6 9.15
+// 2.2 8.3 8.4 — the error names it). `meshName` goes into each item's `affects`.
+Fdp buildFdp(const th::Mesh& mesh, const FeaturePointVertices& points, const std::string& meshName,
+             const std::string& source, ZoneBuildReport* report = nullptr);
+
+// Reads feature points from JSON: {"landmarks"|"feature_points": [{"name", "vertex"?,
+// "position"?}, ...]}. A position without a vertex is snapped to the nearest vertex; farther than
+// `maxOffSurface` (fraction of the bounding-box diagonal) from the surface is an error naming the
+// point, as are unknown names, duplicates, bad indices and vertex/position disagreement.
+// Names 12.x (Standardize Me's bounding-box points) are skipped.
+FeaturePointVertices readFeaturePointVertices(const std::string& path, const th::Mesh& mesh,
+                                              double maxOffSurface = 0.01);
+
+}  // namespace faps
