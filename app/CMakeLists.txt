@@ -2,7 +2,9 @@
 # Library part: face folders and shared CLI helpers (also used by tests).
 add_library(th_app STATIC
   face_folder.cpp
+  fit_face.cpp
   frame_range.cpp
+  measure_json.cpp
   play_options.cpp
   synthetic_head.cpp
 )

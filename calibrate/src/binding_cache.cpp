@@ -93,7 +93,10 @@ void writeBindingCache(const std::filesystem::path& path, std::uint64_t key,
   payload.bytes(dims, sizeof dims);
   payload.bytes(b.cage.V.data(), sizeof(double) * static_cast<size_t>(b.cage.V.size()));
   payload.bytes(b.cage.F.data(), sizeof(int) * static_cast<size_t>(b.cage.F.size()));
-  payload.bytes(b.H.data(), sizeof(double) * static_cast<size_t>(b.H.size()));
+  // H as float32: half the file (I/O dominates a warm fit); the rounding is ~1e-7 relative.
+  const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Hf =
+      b.H.cast<float>();
+  payload.bytes(Hf.data(), sizeof(float) * static_cast<size_t>(Hf.size()));
   payload.put(b.cage.scale);
   payload.put(b.cage.offset);
   const std::int32_t counters[6] = {b.cage.rayMisses,      b.cage.missesRecovered,
@@ -122,11 +125,15 @@ std::optional<GenericBinding> readBindingCache(const std::filesystem::path& path
   };
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return fail("no cache file");
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) return fail("cannot open the cache file");
-  const std::vector<char> data((std::istreambuf_iterator<char>(in)),
-                               std::istreambuf_iterator<char>());
-  Reader r(data.data(), data.size());
+  const std::streamoff fileSize = in.tellg();
+  in.seekg(0);
+  // The header first: a stale cache is rejected without reading its payload.
+  char header[sizeof kMagic + sizeof(std::uint32_t) + 2 * sizeof(std::uint64_t)];
+  if (fileSize < static_cast<std::streamoff>(sizeof header) || !in.read(header, sizeof header))
+    return fail("cache file is truncated");
+  Reader r(header, sizeof header);
   char magic[8];
   std::uint32_t version = 0;
   std::uint64_t fileKey = 0, size = 0, checksum = 0;
@@ -137,11 +144,15 @@ std::optional<GenericBinding> readBindingCache(const std::filesystem::path& path
                 std::to_string(kBindingCacheVersion) + ")");
   if (!r.get(fileKey) || fileKey != key)
     return fail("cache is for another generic, cage or solver setting");
-  if (!r.get(size) || size + sizeof checksum != r.remaining())
+  if (!r.get(size) ||
+      static_cast<std::uint64_t>(fileSize) != sizeof header + size + sizeof checksum)
     return fail("cache file is truncated or has trailing data");
-  const char* payloadStart = data.data() + (data.size() - r.remaining());
-  if (hashBytes(payloadStart, size) !=
-      (std::memcpy(&checksum, payloadStart + size, sizeof checksum), checksum))
+  std::vector<char> data(static_cast<size_t>(size + sizeof checksum));
+  if (!in.read(data.data(), static_cast<std::streamsize>(data.size())))
+    return fail("cannot read the cache file");
+  const char* payloadStart = data.data();
+  std::memcpy(&checksum, payloadStart + size, sizeof checksum);
+  if (hashBytes(payloadStart, size) != checksum)
     return fail("cache checksum mismatch (corrupt file)");
   Reader p(payloadStart, size);
   std::int64_t dims[4];
@@ -152,13 +163,16 @@ std::optional<GenericBinding> readBindingCache(const std::filesystem::path& path
   b.cage.V.resize(dims[0], 3);
   b.cage.F.resize(dims[1], 3);
   b.H.resize(dims[2], dims[3]);
-  const size_t need = sizeof(double) * static_cast<size_t>(b.cage.V.size() + b.H.size()) +
+  const size_t need = sizeof(double) * static_cast<size_t>(b.cage.V.size()) +
+                      sizeof(float) * static_cast<size_t>(b.H.size()) +
                       sizeof(int) * static_cast<size_t>(b.cage.F.size()) + 2 * sizeof(double) +
                       6 * sizeof(std::int32_t);
   if (need != p.remaining()) return fail("cache payload size does not match its dimensions");
   p.bytes(b.cage.V.data(), sizeof(double) * static_cast<size_t>(b.cage.V.size()));
   p.bytes(b.cage.F.data(), sizeof(int) * static_cast<size_t>(b.cage.F.size()));
-  p.bytes(b.H.data(), sizeof(double) * static_cast<size_t>(b.H.size()));
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Hf(b.H.rows(), b.H.cols());
+  p.bytes(Hf.data(), sizeof(float) * static_cast<size_t>(Hf.size()));
+  b.H = Hf.cast<double>();
   p.get(b.cage.scale);
   p.get(b.cage.offset);
   std::int32_t c[6];

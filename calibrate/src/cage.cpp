@@ -317,8 +317,11 @@ Cage buildCage(const th::Mesh& mesh, const Landmarks& landmarks, const CageTopol
   for (int step = 0; step < options.maxScaleSteps; ++step, scale += options.scaleStep) {
     scaled = (cage.base.rowwise() - c.transpose()) * scale;
     scaled.rowwise() += c.transpose();
-    const Eigen::VectorXd w = windingNumbers(scaled, topology.F, mesh.V);
-    if (w.minCoeff() > 0.5) {
+    // The crossing count is exact for the closed cage; the winding number confirms the result.
+    const TriangleBvh scaledBvh(scaled, topology.F);
+    const std::vector<char> in = insideClosed(scaledBvh, mesh.V);
+    if (std::all_of(in.begin(), in.end(), [](char x) { return x != 0; }) &&
+        windingNumbers(scaled, topology.F, mesh.V).minCoeff() > 0.5) {
       inside = true;
       break;
     }

@@ -4,8 +4,8 @@
 //
 // Binary layout (little-endian):
 //   "THHCACHE" | u32 format version | u64 key | u64 payload bytes | payload | u64 checksum
-//   payload: i64 #cageV, #cageF, #rows(H), #cols(H); cage V (f64), cage F (i32), H (f64,
-//   row-major); then f64 scale, offset and i32 counters of the cage build.
+//   payload: i64 #cageV, #cageF, #rows(H), #cols(H); cage V (f64), cage F (i32), H (f32,
+//   row-major; ~1e-7 relative rounding); then f64 scale, offset and i32 counters of the cage build.
 // The key hashes everything the binding depends on (generic mesh, landmarks, topology, cage and
 // solver options, format version); the checksum covers the payload. A file with another magic,
 // version, key, size or checksum is reported and ignored (the caller rebuilds); writes are atomic.
@@ -19,7 +19,7 @@
 
 namespace calibrate {
 
-constexpr std::uint32_t kBindingCacheVersion = 1;
+constexpr std::uint32_t kBindingCacheVersion = 2;
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 

@@ -31,7 +31,7 @@ struct FitOptions {
   // Offset the input cage from its surface by the generic's cage offset scaled by the ratio of
   // head heights (top of head to 2.1), so both cages sit alike around their heads. Off = the
   // paper (the input cage on the input surface).
-  bool matchOffset = false;
+  bool matchOffset = true;
 };
 
 struct BindReport {

@@ -1,0 +1,72 @@
+// `talkinghead fit --generic FACE --input HEAD.obj --landmarks HEAD.landmarks.json --out DIR`:
+// fits the generic face to the head with cage-based harmonic coordinates (Tóth & Kunkli) and
+// writes a face folder (fit_face.h).
+#include <iostream>
+
+#include "commands.h"
+#include "common/error.h"
+#include "fit_face.h"
+
+namespace app {
+namespace {
+
+void registerFitCommand(CLI::App& cli) {
+  CLI::App* cmd =
+      cli.add_subcommand("fit", "Fit the generic face to a head (cages + harmonic coordinates)");
+  static std::string generic, input, landmarks, out, topology, cacheDir, rescale = "axis";
+  static bool noCache = false, paperOffset = false, noMeasure = false, quiet = false;
+  static int resolution = calibrate::HarmonicOptions{}.resolution;
+  cmd->add_option("--generic", generic, "generic face folder (or its face.json)")->required();
+  cmd->add_option("--input", input, "input head (OBJ)")->required();
+  cmd->add_option("--landmarks", landmarks, "the head's 56 landmarks (JSON)")->required();
+  cmd->add_option("--out", out, "output face folder")->required();
+  cmd->add_option(
+      "--cage-topology", topology,
+      "base cage topology JSON (the seed's cage_topology.json); default: derived from the generic");
+  cmd->add_option("--cache-dir", cacheDir, "binding cache folder (default: ~/.cache/talkinghead)");
+  cmd->add_flag("--no-cache", noCache, "always recompute the generic's harmonic coordinates");
+  cmd->add_option("--resolution", resolution, "harmonic grid cells along the cage's longest side")
+      ->check(CLI::Range(8, 256));
+  cmd->add_option("--rescale", rescale, "final bounding-box rescale: axis (paper), uniform or none")
+      ->check(CLI::IsMember({"axis", "uniform", "none"}));
+  cmd->add_flag(
+      "--paper-offset", paperOffset,
+      "input cage exactly on the input surface (the paper) instead of offset like the generic's");
+  cmd->add_flag("--no-measure", noMeasure, "skip the fit-quality measurement");
+  cmd->add_flag("--quiet", quiet, "no progress bar");
+  cmd->callback([] {
+    FitRequest r;
+    r.generic = generic;
+    r.input = input;
+    r.landmarks = landmarks;
+    r.out = out;
+    if (!topology.empty()) r.cageTopology = topology;
+    r.cacheDir = noCache ? std::filesystem::path()
+                         : (cacheDir.empty() ? defaultCacheDir() : std::filesystem::path(cacheDir));
+    r.options.harmonic.resolution = resolution;
+    r.options.matchOffset = !paperOffset;
+    r.options.rescale = rescale == "axis"      ? calibrate::Rescale::PerAxis
+                        : rescale == "uniform" ? calibrate::Rescale::Uniform
+                                               : calibrate::Rescale::None;
+    r.measure = !noMeasure;
+    r.progress = !quiet;
+    const nlohmann::json rep = fitFace(r);
+    std::cout << "wrote " << out << " (fit " << rep["timings_s"]["fit_total"].get<double>()
+              << " s, cache " << rep["cache"]["note"].get<std::string>() << ")\n";
+    for (const char* which : {"generic_cage", "input_cage"})
+      for (const auto& n : rep[which]["notes"])
+        std::cout << "  " << which << ": " << n.get<std::string>() << "\n";
+    if (rep.contains("quality")) {
+      const auto& q = rep["quality"];
+      std::cout << "  fitted→input mean " << q["a_to_b"]["percent_of_height"]["mean"].get<double>()
+                << "% max " << q["a_to_b"]["percent_of_height"]["max"].get<double>()
+                << "%, Hausdorff " << q["hausdorff_percent_of_height"].get<double>()
+                << "% of the head height\n";
+    }
+  });
+}
+
+const CommandRegistrar kRegistrar(50, registerFitCommand);
+}  // namespace
+
+}  // namespace app

@@ -1,0 +1,228 @@
+#include "fit_face.h"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+#include "calibrate/measure.h"
+#include "common/error.h"
+#include "common/json_file.h"
+#include "common/obj_io.h"
+#include "face_folder.h"
+#include "faps/face_rig.h"
+#include "measure_json.h"
+
+namespace app {
+namespace fs = std::filesystem;
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+nlohmann::json cageJson(const calibrate::Cage& c) {
+  nlohmann::json j = {{"vertices", c.V.rows()},
+                      {"triangles", c.F.rows()},
+                      {"scale", c.scale},
+                      {"offset", c.offset},
+                      {"ray_misses", c.rayMisses},
+                      {"misses_recovered_in_cone", c.missesRecovered},
+                      {"ear_vertices", c.earVertices},
+                      {"folded_triangles", c.foldedTriangles},
+                      {"folds_remaining", c.foldsRemaining},
+                      {"base_triangles_facing_centroid", c.baseFoldedTriangles}};
+  j["notes"] = c.notes;
+  return j;
+}
+
+void writeCage(const fs::path& path, const calibrate::Cage& c, const std::string& header) {
+  th::Mesh m;
+  m.V = c.V;
+  m.F = c.F;
+  th::writeObj(path, m, nullptr, header);
+}
+
+std::string hex(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+}  // namespace
+
+fs::path defaultCacheDir() {
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return fs::path(x) / "talkinghead";
+  if (const char* h = std::getenv("HOME"); h && *h) return fs::path(h) / ".cache" / "talkinghead";
+  return {};
+}
+
+nlohmann::json fitFace(const FitRequest& req) {
+  nlohmann::json report;
+  nlohmann::json& timings = report["timings_s"];
+  const auto total = Clock::now();
+
+  auto t = Clock::now();
+  const Face generic = loadFace(req.generic);
+  timings["load_generic"] = since(t);
+
+  t = Clock::now();
+  const th::Mesh input = th::readObj(req.input);
+  const calibrate::Landmarks inputLandmarks = calibrate::readLandmarks(req.landmarks, input);
+  timings["load_input"] = since(t);
+
+  t = Clock::now();
+  calibrate::CageTopology topology;
+  if (req.cageTopology) {
+    topology = calibrate::readCageTopology(*req.cageTopology);
+  } else {
+    try {
+      topology = calibrate::deriveCageTopology(
+          calibrate::baseCagePoints(generic.landmarks, generic.mesh.V));
+    } catch (const std::invalid_argument& e) {
+      throw th::InputError(generic.manifest.landmarks.string(), 0,
+                           std::string("cannot derive the cage topology: ") + e.what());
+    }
+  }
+  timings["topology"] = since(t);
+
+  t = Clock::now();
+  fs::path cacheFile;
+  if (!req.cacheDir.empty()) {
+    const std::uint64_t key = calibrate::bindingKey(generic.mesh, generic.landmarks, topology,
+                                                    req.options.cage, req.options.harmonic);
+    cacheFile = req.cacheDir / ("binding-" + hex(key) + ".bin");
+  }
+  calibrate::ProgressFn progress;
+  if (req.progress)
+    progress = [](int done, int all) {
+      const int width = 30, filled = width * done / std::max(all, 1);
+      std::cerr << "\rharmonic coordinates [" << std::string(static_cast<size_t>(filled), '#')
+                << std::string(static_cast<size_t>(width - filled), ' ') << "] " << done << "/"
+                << all << (done == all ? "\n" : "") << std::flush;
+    };
+  calibrate::BindReport bind;
+  calibrate::GenericBinding binding;
+  try {
+    binding = calibrate::bindGeneric(generic.mesh, generic.landmarks, topology, req.options,
+                                     cacheFile, &bind, progress);
+  } catch (const std::invalid_argument& e) {
+    throw th::InputError(generic.manifest.mesh.string(), 0,
+                         std::string("cannot bind the generic: ") + e.what());
+  }
+  timings["bind"] = since(t);
+
+  t = Clock::now();
+  calibrate::FitResult fit =
+      calibrate::fitGeneric(binding, generic.mesh, generic.landmarks, input, inputLandmarks,
+                            topology, req.options, req.input.string());
+  timings["input_cage"] = fit.cageSeconds;
+  timings["deform_and_rescale"] = fit.deformSeconds;
+
+  // The fitted face: the generic's topology and UVs, new positions.
+  th::Mesh fitted = generic.mesh;
+  fitted.V = fit.V;
+  fitted.materialLibrary
+      .clear();  // the .mtl stays with the generic; the manifest names the texture
+  fitted.materialName.clear();
+
+  t = Clock::now();
+  calibrate::Landmarks landmarks = generic.landmarks;
+  faps::FeaturePoints points;
+  for (calibrate::Landmark& l : landmarks.points) {
+    if (l.vertex >= 0)
+      l.position = fitted.V.row(l.vertex).transpose();
+    else
+      l.position = fit.V.row(0).transpose();  // unreachable for loadFace'd generics with vertices
+    points[l.name] = l.position;
+  }
+  for (const auto& [name, p] : faps::featurePointsFromFdp(generic.fdp, fitted.V)) points[name] = p;
+  nlohmann::json fapuNotes = nlohmann::json::array();
+  if (!points.count("9.15")) {
+    Eigen::Vector3d sn;
+    if (faps::estimateSubnasale(fitted.V, points, &sn)) {
+      points["9.15"] = sn;
+      fapuNotes.push_back("9.15 (subnasale) estimated from the mid-sagittal profile");
+    }
+  }
+  faps::FapuReport fapuReport;
+  faps::Fapu fapu;
+  try {
+    fapu = faps::measureFapu(points, &fapuReport);
+  } catch (const std::invalid_argument& e) {
+    throw th::InputError(req.input.string(), 0,
+                         std::string("cannot measure FAPU on the fitted face: ") + e.what());
+  }
+  for (const std::string& n : fapuReport.notes) fapuNotes.push_back(n);
+  faps::Fdp fdp = generic.fdp;
+  fdp.headerFapu = faps::FdpHeaderFapu{fapu.ES0, fapu.IRISD0, fapu.ENS0, fapu.MNS0, fapu.MW0};
+  timings["fapu"] = since(t);
+
+  t = Clock::now();
+  fs::create_directories(req.out);
+  const std::string stem = req.input.stem().string();
+  th::writeObj(
+      req.out / "mesh.obj", fitted, nullptr,
+      "talkinghead fit: " + generic.manifest.name + " fitted to " + req.input.filename().string());
+  faps::writeFdp(req.out / "face.fdp", fdp);
+  calibrate::writeLandmarks(req.out / "landmarks.json", landmarks, "mesh.obj");
+  writeCage(req.out / "generic_cage.obj", binding.cage, "talkinghead fit: the generic's cage");
+  writeCage(req.out / "input_cage.obj", fit.inputCage,
+            "talkinghead fit: the input's cage (same vertex order)");
+  FaceManifest m;
+  m.name = stem;
+  m.mesh = req.out / "mesh.obj";
+  m.fdp = req.out / "face.fdp";
+  m.landmarks = req.out / "landmarks.json";
+  if (generic.manifest.texture) {
+    const fs::path tex = req.out / ("texture" + generic.manifest.texture->extension().string());
+    fs::copy_file(*generic.manifest.texture, tex, fs::copy_options::overwrite_existing);
+    m.texture = tex;
+  }
+  writeFaceManifest(req.out, m);
+  timings["write"] = since(t);
+
+  // Read back what was written: the folder must load as a face.
+  t = Clock::now();
+  const Face check = loadFace(req.out);
+  timings["verify"] = since(t);
+
+  report["generic"] = generic.manifest.manifestPath.string();
+  report["input"] = req.input.string();
+  report["landmarks"] = req.landmarks.string();
+  report["topology"] = topology.origin;
+  report["cache"] = {
+      {"file", cacheFile.string()}, {"used", bind.fromCache}, {"note", bind.cacheNote}};
+  if (!bind.fromCache)
+    report["harmonic"] = {{"grid", {bind.harmonic.nx, bind.harmonic.ny, bind.harmonic.nz}},
+                          {"cell_size", bind.harmonic.cellSize},
+                          {"unknowns", bind.harmonic.unknowns},
+                          {"cut_links", bind.harmonic.cutLinks},
+                          {"cut_fallbacks", bind.harmonic.cutFallbacks},
+                          {"mvc_corners", bind.harmonic.mvcCorners},
+                          {"factor_nonzeros", bind.harmonic.factorNonzeros},
+                          {"cage_s", bind.cageSeconds},
+                          {"solve_s", bind.harmonicSeconds}};
+  report["options"] = {{"resolution", req.options.harmonic.resolution},
+                       {"match_offset", req.options.matchOffset},
+                       {"rescale", req.options.rescale == calibrate::Rescale::PerAxis   ? "per-axis"
+                                   : req.options.rescale == calibrate::Rescale::Uniform ? "uniform"
+                                                                                        : "none"}};
+  report["generic_cage"] = cageJson(binding.cage);
+  report["input_cage"] = cageJson(fit.inputCage);
+  report["rescale_factor"] = {fit.rescaleFactor.x(), fit.rescaleFactor.y(), fit.rescaleFactor.z()};
+  report["fapu"] = {{"IRISD0", fapu.IRISD0}, {"ES0", fapu.ES0}, {"ENS0", fapu.ENS0},
+                    {"MNS0", fapu.MNS0},     {"MW0", fapu.MW0}, {"notes", fapuNotes}};
+  timings["fit_total"] = since(total);
+  if (req.measure) {
+    t = Clock::now();
+    const double h = calibrate::headHeight(input.V, inputLandmarks);
+    report["quality"] = measureJson(calibrate::hausdorffDistance(check.mesh, input), h,
+                                    "input head height, top of head to 2.1");
+    report["quality"]["note"] = "a_to_b = fitted → input, b_to_a = input → fitted";
+    timings["measure"] = since(t);
+  }
+  th::writeJsonFile(req.out / "report.json", report);
+  return report;
+}
+
+}  // namespace app

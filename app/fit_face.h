@@ -1,0 +1,36 @@
+#pragma once
+// `talkinghead fit` as a function (also used by tests): fits a generic face to an input head
+// (calibrate/fit.h) and writes a face folder:
+//   face.json, mesh.obj (the generic's faces, vertex order and UVs, fitted positions),
+//   face.fdp (the generic's items unchanged, the <fapu> header measured on the fitted face),
+//   landmarks.json (the generic's landmark vertices at their fitted positions),
+//   generic_cage.obj, input_cage.obj, texture (copied when the generic has one) and
+//   report.json (per-stage timings, cage statistics, fit quality from calibrate/measure.h).
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "calibrate/fit.h"
+
+namespace app {
+
+struct FitRequest {
+  std::filesystem::path generic;                      // face folder or face.json
+  std::filesystem::path input;                        // head OBJ
+  std::filesystem::path landmarks;                    // the head's landmarks JSON
+  std::filesystem::path out;                          // output folder (created)
+  std::optional<std::filesystem::path> cageTopology;  // seed's cage_topology.json; default: derived
+  std::filesystem::path cacheDir;                     // empty: no cache
+  calibrate::FitOptions options;
+  bool measure = true;    // fit quality in the report
+  bool progress = false;  // progress bar on stderr during the harmonic solve
+};
+
+// Returns the report (also written to out/report.json). Throws th::InputError on bad input.
+nlohmann::json fitFace(const FitRequest& request);
+
+// Default cache folder: $XDG_CACHE_HOME/talkinghead or ~/.cache/talkinghead (empty if neither).
+std::filesystem::path defaultCacheDir();
+
+}  // namespace app

@@ -1,0 +1,31 @@
+#include "measure_json.h"
+
+namespace app {
+namespace {
+nlohmann::json oneSided(const calibrate::OneSidedDistance& d, double height) {
+  nlohmann::json j = {
+      {"samples", d.samples}, {"min", d.min}, {"max", d.max}, {"mean", d.mean}, {"rms", d.rms}};
+  if (height > 0)
+    j["percent_of_height"] = {{"min", 100 * d.min / height},
+                              {"max", 100 * d.max / height},
+                              {"mean", 100 * d.mean / height},
+                              {"rms", 100 * d.rms / height}};
+  return j;
+}
+}  // namespace
+
+nlohmann::json measureJson(const calibrate::HausdorffDistance& d, double height,
+                           const std::string& heightSource) {
+  nlohmann::json j;
+  j["a_to_b"] = oneSided(d.ab, height);
+  j["b_to_a"] = oneSided(d.ba, height);
+  j["hausdorff"] = d.hausdorff;
+  if (height > 0) {
+    j["height"] = height;
+    j["height_source"] = heightSource;
+    j["hausdorff_percent_of_height"] = 100 * d.hausdorff / height;
+  }
+  return j;
+}
+
+}  // namespace app
