@@ -356,7 +356,8 @@ Cage buildCage(const th::Mesh& mesh, const Landmarks& landmarks, const CageTopol
     return t;
   };
   auto outermost = [&](const Eigen::Vector3d& u, double tMax) {
-    const auto hits = bvh.intersect(c, u, 1e-12 * diag, tMax);
+    // Rays through landmark vertices must not slip between their triangles.
+    const auto hits = bvh.intersect(c, u, 1e-12 * diag, tMax, 1e-9);
     return hits.empty() ? -1.0 : hits.back().t;
   };
   for (Eigen::Index i = 0; i < n; ++i) {

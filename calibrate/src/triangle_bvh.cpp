@@ -143,7 +143,7 @@ SurfacePoint TriangleBvh::closest(const Eigen::Vector3d& q) const {
 }
 
 std::vector<RayHit> TriangleBvh::intersect(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                                           double tMin, double tMax) const {
+                                           double tMin, double tMax, double edgeTolerance) const {
   std::vector<RayHit> hits;
   if (m_nodes.empty()) return hits;
   const Eigen::Vector3d invD = d.cwiseInverse();
@@ -170,10 +170,11 @@ std::vector<RayHit> TriangleBvh::intersect(const Eigen::Vector3d& o, const Eigen
       const double inv = 1.0 / det;
       const Eigen::Vector3d s = o - a;
       const double u = s.dot(p) * inv;
-      if (u < 0 || u > 1) continue;
+      const double tol = edgeTolerance;
+      if (u < -tol || u > 1 + tol) continue;
       const Eigen::Vector3d qv = s.cross(e1);
       const double v = d.dot(qv) * inv;
-      if (v < 0 || u + v > 1) continue;
+      if (v < -tol || u + v > 1 + tol) continue;
       const double t = e2.dot(qv) * inv;
       if (t < tMin || t > tMax) continue;
       hits.push_back({t, f, {1 - u - v, u, v}, d.dot(e1.cross(e2)) > 0 ? 1.0 : -1.0});

@@ -36,8 +36,11 @@ class TriangleBvh {
   SurfacePoint closest(const Eigen::Vector3d& q) const;
 
   // Every intersection with t in [tMin, tMax], sorted by t. `direction` need not be unit length.
+  // edgeTolerance > 0 widens each triangle by that much in barycentric terms, so a ray through
+  // a vertex or along an edge is never lost to rounding (it may then be reported twice: use it
+  // for nearest/farthest hits, not for crossing counts).
   std::vector<RayHit> intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                                double tMin, double tMax) const;
+                                double tMin, double tMax, double edgeTolerance = 0) const;
 
   const th::MatX3d& vertices() const { return m_V; }
   const th::MatX3i& faces() const { return m_F; }

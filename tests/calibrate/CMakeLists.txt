@@ -1,0 +1,9 @@
+add_executable(test_calibrate
+  test_binding_cache.cpp
+  test_cage.cpp
+  test_fit.cpp
+  test_harmonic.cpp
+  test_measure.cpp
+)
+target_link_libraries(test_calibrate PRIVATE th_calibrate th_app th_test_support th_warnings)
+gtest_discover_tests(test_calibrate DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,112 @@
+// The on-disk binding cache (calibrate/binding_cache.h): round trip, and every way a file can be
+// stale or broken is detected (the caller rebuilds).
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "calibrate/binding_cache.h"
+#include "test_support.h"
+
+namespace {
+using namespace calibrate;
+
+GenericBinding sample() {
+  GenericBinding b;
+  b.cage.V = th::MatX3d::Random(10, 3);
+  b.cage.F.resize(4, 3);
+  b.cage.F << 0, 1, 2, 2, 3, 4, 5, 6, 7, 7, 8, 9;
+  b.cage.scale = 1.41;
+  b.cage.offset = 0.125;
+  b.cage.rayMisses = 3;
+  b.cage.earVertices = 7;
+  b.H = RowMatrix::Random(20, 10).cwiseAbs();
+  return b;
+}
+
+std::string readAll(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+void writeAll(const std::filesystem::path& p, const std::string& s) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out << s;
+}
+
+TEST(BindingCache, RoundTrip) {
+  const auto dir = th::test::freshTempDir("binding_cache_rt");
+  const GenericBinding b = sample();
+  writeBindingCache(dir / "c.bin", 42, b);
+  std::string why;
+  const auto r = readBindingCache(dir / "c.bin", 42, &why);
+  ASSERT_TRUE(r) << why;
+  EXPECT_EQ(r->cage.V, b.cage.V);
+  EXPECT_EQ(r->cage.F, b.cage.F);
+  EXPECT_DOUBLE_EQ(r->cage.scale, 1.41);
+  EXPECT_DOUBLE_EQ(r->cage.offset, 0.125);
+  EXPECT_EQ(r->cage.rayMisses, 3);
+  EXPECT_EQ(r->cage.earVertices, 7);
+  EXPECT_LT((r->H - b.H).cwiseAbs().maxCoeff(), 1e-7);  // stored as float32
+}
+
+TEST(BindingCache, StaleOrBrokenFilesAreRejected) {
+  const auto dir = th::test::freshTempDir("binding_cache_bad");
+  const auto path = dir / "c.bin";
+  writeBindingCache(path, 42, sample());
+  const std::string good = readAll(path);
+  std::string why;
+  EXPECT_FALSE(readBindingCache(dir / "missing.bin", 42, &why));
+  EXPECT_FALSE(readBindingCache(path, 43, &why));
+  EXPECT_NE(why.find("another"), std::string::npos) << why;
+
+  writeAll(path, good.substr(0, good.size() / 2));
+  EXPECT_FALSE(readBindingCache(path, 42, &why));
+  EXPECT_NE(why.find("truncated"), std::string::npos) << why;
+
+  writeAll(path, good.substr(0, 10));
+  EXPECT_FALSE(readBindingCache(path, 42, &why));
+
+  std::string flipped = good;
+  flipped[flipped.size() / 2] ^= 0x40;
+  writeAll(path, flipped);
+  EXPECT_FALSE(readBindingCache(path, 42, &why));
+  EXPECT_NE(why.find("checksum"), std::string::npos) << why;
+
+  std::string version = good;
+  version[8] = static_cast<char>(kBindingCacheVersion + 1);  // first byte of the version field
+  writeAll(path, version);
+  EXPECT_FALSE(readBindingCache(path, 42, &why));
+  EXPECT_NE(why.find("version"), std::string::npos) << why;
+
+  writeAll(path, "not a cache at all, just text");
+  EXPECT_FALSE(readBindingCache(path, 42, &why));
+
+  writeAll(path, good);
+  EXPECT_TRUE(readBindingCache(path, 42, &why)) << why;
+}
+
+TEST(BindingCache, KeyDependsOnEveryInput) {
+  th::Mesh m;
+  m.V = th::MatX3d::Random(5, 3);
+  m.F.resize(1, 3);
+  m.F << 0, 1, 2;
+  Landmarks l;
+  l.points.resize(2);
+  CageTopology t;
+  t.F = m.F;
+  const std::uint64_t k = bindingKey(m, l, t, {}, {});
+  EXPECT_EQ(k, bindingKey(m, l, t, {}, {}));
+  th::Mesh m2 = m;
+  m2.V(2, 1) += 1e-9;
+  EXPECT_NE(k, bindingKey(m2, l, t, {}, {}));
+  Landmarks l2 = l;
+  l2.points[1].position.x() = 1;
+  EXPECT_NE(k, bindingKey(m, l2, t, {}, {}));
+  HarmonicOptions h;
+  h.resolution += 1;
+  EXPECT_NE(k, bindingKey(m, l, t, {}, h));
+  CageOptions c;
+  c.earWeight = 0.6;
+  EXPECT_NE(k, bindingKey(m, l, t, c, {}));
+}
+
+}  // namespace

@@ -1,0 +1,148 @@
+// End to end: `fit` (app/fit_face.h) of the seed's generic onto shared heads, the binding
+// cache's reuse and rebuild, and linear precision of the generic's harmonic coordinates.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "calibrate/fit.h"
+#include "common/error.h"
+#include "common/json_file.h"
+#include "common/obj_io.h"
+#include "face_folder.h"
+#include "fit_face.h"
+#include "test_support.h"
+
+namespace {
+namespace fs = std::filesystem;
+
+// A face folder whose manifest points into ../shared (nothing copied).
+fs::path seedGenericFace(const fs::path& sm, const std::string& name) {
+  const fs::path dir = th::test::freshTempDir(name);
+  nlohmann::json j = {{"format", "talkinghead-face"},
+                      {"version", 1},
+                      {"name", "standardizeme-generic"},
+                      {"mesh", (sm / "generic_model.obj").string()},
+                      {"fdp", (sm / "generic_model.fdp").string()},
+                      {"landmarks", (sm / "generic_landmarks.json").string()},
+                      {"texture", (sm / "texture.png").string()}};
+  th::writeJsonFile(dir / "face.json", j);
+  return dir;
+}
+
+app::FitRequest request(const fs::path& generic, const fs::path& heads, const std::string& head,
+                        const fs::path& out) {
+  app::FitRequest r;
+  r.generic = generic;
+  r.input = heads / (head + ".obj");
+  r.landmarks = heads / (head + ".landmarks.json");
+  r.out = out;
+  r.options.harmonic.resolution = 20;  // coarse: fast; the bench measures the real setting
+  return r;
+}
+
+TEST(Fit, WritesALoadableFaceFolderAndReusesTheCache) {
+  TH_REQUIRE_SHARED(sm, "standardizeme");
+  TH_REQUIRE_SHARED(heads, "heads");
+  const fs::path generic = seedGenericFace(sm, "fit_generic");
+  const fs::path tmp = th::test::freshTempDir("fit_e2e");
+  app::FitRequest r = request(generic, heads, "standardizeme_example", tmp / "out");
+  r.cacheDir = tmp / "cache";
+  const nlohmann::json rep = app::fitFace(r);
+  EXPECT_FALSE(rep["cache"]["used"].get<bool>());
+
+  const app::Face g = app::loadFace(generic);
+  const app::Face f = app::loadFace(tmp / "out");
+  EXPECT_EQ(f.mesh.vertexCount(), g.mesh.vertexCount());
+  EXPECT_EQ(f.mesh.F, g.mesh.F);
+  EXPECT_EQ(f.mesh.UV, g.mesh.UV);
+  EXPECT_EQ(f.mesh.FUV, g.mesh.FUV);
+  EXPECT_EQ(f.fdp.items, g.fdp.items);
+  ASSERT_TRUE(f.fdp.headerFapu);
+  EXPECT_NEAR(f.fdp.headerFapu->ES0, f.fapu.ES0, 1e-6 * f.fapu.ES0);  // measured on the fit
+  EXPECT_NEAR(f.fdp.headerFapu->MW0, f.fapu.MW0, 1e-6 * f.fapu.MW0);
+  for (size_t i = 0; i < f.landmarks.points.size(); ++i) {
+    EXPECT_EQ(f.landmarks.points[i].vertex, g.landmarks.points[i].vertex);
+    EXPECT_EQ(f.landmarks.points[i].position,
+              Eigen::Vector3d(f.mesh.V.row(f.landmarks.points[i].vertex).transpose()));
+  }
+  for (const char* cage : {"generic_cage.obj", "input_cage.obj"}) {
+    const th::Mesh c = th::readObj(tmp / "out" / cage);
+    EXPECT_EQ(c.vertexCount(), 994) << cage;
+  }
+  // The fitted face is close to the input (the seed's pipeline: mean 1.2–3 % of head height).
+  const auto& q = rep["quality"];
+  EXPECT_LT(q["a_to_b"]["percent_of_height"]["mean"].get<double>(), 3.0);
+  EXPECT_GT(q["a_to_b"]["samples"].get<long long>(), g.mesh.vertexCount());
+  for (const char* stage :
+       {"load_generic", "bind", "input_cage", "deform_and_rescale", "write", "measure"})
+    EXPECT_TRUE(rep["timings_s"].contains(stage)) << stage;
+
+  // Second run: the cache is used and gives the same face.
+  const nlohmann::json rep2 = app::fitFace(r);
+  EXPECT_TRUE(rep2["cache"]["used"].get<bool>());
+  EXPECT_LT((app::loadFace(tmp / "out").mesh.V - f.mesh.V).cwiseAbs().maxCoeff(), 1e-5);
+
+  // A truncated cache is rebuilt, not trusted.
+  const fs::path cacheFile = rep["cache"]["file"].get<std::string>();
+  fs::resize_file(cacheFile, fs::file_size(cacheFile) / 3);
+  const nlohmann::json rep3 = app::fitFace(r);
+  EXPECT_FALSE(rep3["cache"]["used"].get<bool>());
+  EXPECT_NE(rep3["cache"]["note"].get<std::string>().find("truncated"), std::string::npos);
+  EXPECT_TRUE(app::fitFace(r)["cache"]["used"].get<bool>());
+}
+
+TEST(Fit, EveryHeadFitsWithTheSeedTopologyToo) {
+  TH_REQUIRE_SHARED(sm, "standardizeme");
+  TH_REQUIRE_SHARED(heads, "heads");
+  const fs::path generic = seedGenericFace(sm, "fit_generic_seedtopo");
+  const fs::path tmp = th::test::freshTempDir("fit_all");
+  for (const char* head : {"lee_perry_smith", "makehuman_base", "ict_identity_s7"}) {
+    SCOPED_TRACE(head);
+    app::FitRequest r = request(generic, heads, head, tmp / head);
+    r.cageTopology = sm / "cage_topology.json";
+    r.cacheDir = tmp / "cache";
+    const nlohmann::json rep = app::fitFace(r);
+    EXPECT_LT(rep["quality"]["a_to_b"]["percent_of_height"]["mean"].get<double>(), 3.0);
+    EXPECT_EQ(rep["input_cage"]["folds_remaining"].get<int>(), 0);
+  }
+}
+
+TEST(Fit, BadInputIsAnInputError) {
+  TH_REQUIRE_SHARED(sm, "standardizeme");
+  TH_REQUIRE_SHARED(heads, "heads");
+  const fs::path generic = seedGenericFace(sm, "fit_generic_bad");
+  const fs::path tmp = th::test::freshTempDir("fit_bad");
+  // Landmarks of another head: indices and positions do not match this mesh.
+  app::FitRequest r = request(generic, heads, "makehuman_base", tmp / "out");
+  r.landmarks = heads / "ict_neutral.landmarks.json";
+  EXPECT_THROW(app::fitFace(r), th::InputError);
+  // A missing landmark.
+  nlohmann::json lm = th::readJsonFile(heads / "makehuman_base.landmarks.json");
+  lm["landmarks"].erase(lm["landmarks"].begin() + 5);
+  th::writeJsonFile(tmp / "missing.json", lm);
+  r.landmarks = tmp / "missing.json";
+  EXPECT_THROW(app::fitFace(r), th::InputError);
+  EXPECT_FALSE(fs::exists(tmp / "out" / "face.json"));  // nothing written on failure
+}
+
+TEST(Fit, GenericHarmonicCoordinatesAreLinearlyPrecise) {
+  TH_REQUIRE_SHARED(sm, "standardizeme");
+  const th::Mesh g = th::readObj(sm / "generic_model.obj");
+  const calibrate::Landmarks l = calibrate::readLandmarks(sm / "generic_landmarks.json", g);
+  const calibrate::CageTopology t =
+      calibrate::deriveCageTopology(calibrate::baseCagePoints(l, g.V));
+  calibrate::FitOptions o;
+  o.harmonic.resolution = 20;
+  const calibrate::GenericBinding b = calibrate::bindGeneric(g, l, t, o, {});
+  EXPECT_LT((b.H.rowwise().sum().array() - 1).abs().maxCoeff(), 1e-10);
+  EXPECT_GT(b.H.minCoeff(), -1e-3);  // MVC at outside corners may dip slightly below 0
+  Eigen::Matrix3d A;
+  A << 0.9, 0.3, 0, -0.2, 1.2, 0.1, 0.05, 0, 1.4;
+  const Eigen::RowVector3d shift(3, -1, 2);
+  const th::MatX3d moved = b.H * ((b.cage.V * A.transpose()).rowwise() + shift);
+  const th::MatX3d expected = (g.V * A.transpose()).rowwise() + shift;
+  const double diag = th::boundingBox(g.V).extent().norm();
+  EXPECT_LT((moved - expected).rowwise().norm().maxCoeff() / diag, 1e-6);  // solver precision
+}
+
+}  // namespace
