@@ -21,9 +21,9 @@
 namespace calibrate {
 
 struct HarmonicOptions {
-  int resolution = 64;  // grid cells along the longest axis of the cage's bounding box
+  int resolution = 32;  // grid cells along the longest side of the cage's box (bench: refinement)
   int padding = 2;      // empty cells around the box
-  int blockSize = 96;   // right-hand sides per solve
+  int blockSize = 512;  // right-hand sides per solve (larger: faster BLAS-3, more memory)
 };
 
 struct HarmonicStats {
