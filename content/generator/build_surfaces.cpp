@@ -14,7 +14,7 @@ th::Mesh buildSkin(double gridStep) {
   th::Mesh m = surfaceNets(f, Vec3(-9.2, -16.6, -11.0), Vec3(9.2, 13.2, 12.2), gridStep);
   for (Eigen::Index i = 0; i < m.V.rows(); ++i) {
     Vec3 p = m.V.row(i).transpose();
-    projectToSurface(f, p);
+    projectToSurface(f, p, 4, 0.9 * gridStep);  // within its cell, or not at all
     m.V.row(i) = p.transpose();
   }
   const Field target = [](const Vec3& p) { return targetEdgeLength(p); };
@@ -29,7 +29,7 @@ th::Mesh buildSmallPart(double (*sdf)(const Eigen::Vector3d&), const Eigen::Vect
   th::Mesh m = surfaceNets(f, lo, hi, gridStep);
   for (Eigen::Index i = 0; i < m.V.rows(); ++i) {
     Vec3 p = m.V.row(i).transpose();
-    projectToSurface(f, p);
+    projectToSurface(f, p, 4, 0.9 * gridStep);  // within its cell, or not at all
     m.V.row(i) = p.transpose();
   }
   const Field target = [edgeLength](const Vec3&) { return edgeLength; };

@@ -201,8 +201,10 @@ double teethArch(const Vec3& p, double front, double y0, double y1, double halfW
 }
 }  // namespace
 
-double upperTeethSdf(const Vec3& p) { return teethArch(p, 8.35, -4.54, -3.95, 1.75); }
-double lowerTeethSdf(const Vec3& p) { return teethArch(p, 8.18, -5.25, -4.6, 1.65); }
+// The rows nearly meet (closed mouth) with 0.04 cm between the upper row's bottom surface and
+// the lower row's top surface.
+double upperTeethSdf(const Vec3& p) { return teethArch(p, 8.35, -4.5, -3.95, 1.75); }
+double lowerTeethSdf(const Vec3& p) { return teethArch(p, 8.18, -5.25, -4.62, 1.65); }
 double tongueSdf(const Vec3& p) {
   return ellipsoid(p, Vec3(0, -5.0, 6.3), Vec3(1.4, 0.38, 1.15));
 }

@@ -24,18 +24,24 @@ double triangleQuality(const Vec3& a, const Vec3& b, const Vec3& c) {
 
 }  // namespace
 
-void projectToSurface(const Field& f, Vec3& p, int iterations) {
+bool projectToSurface(const Field& f, Vec3& p, int iterations, double maxMove) {
+  const Vec3 start = p;
   for (int it = 0; it < iterations; ++it) {
     const double d = f(p);
-    if (std::abs(d) < 1e-5) return;
+    if (std::abs(d) < 1e-5) break;
     const Vec3 g = gradient(f, p, d);
     const double g2 = g.squaredNorm();
-    if (g2 < 1e-12) return;
+    if (g2 < 1e-12) break;
     Vec3 step = d * g / g2;
     const double len = step.norm();
     if (len > 0.2) step *= 0.2 / len;  // stay local near thin features
     p -= step;
   }
+  if ((p - start).norm() > maxMove) {
+    p = start;
+    return false;
+  }
+  return true;
 }
 
 th::Mesh surfaceNets(const Field& f, const Vec3& lo, const Vec3& hi, double h) {
@@ -258,8 +264,7 @@ void adaptiveDecimate(th::Mesh& mesh, const Field& f, const Field& targetLength,
     if (common.size() != 2) continue;
     if (nu.size() <= 3 || nv.size() <= 3) continue;
     Vec3 p = 0.5 * (w.V[u] + w.V[v]);
-    projectToSurface(f, p, 2);
-    if ((p - 0.5 * (w.V[u] + w.V[v])).norm() > 0.5 * (w.V[u] - w.V[v]).norm() + 0.05) continue;
+    if (!projectToSurface(f, p, 2, 0.3 * (w.V[u] - w.V[v]).norm() + 0.01)) continue;
     bool ok = true;
     for (size_t side : {u, v}) {
       for (int fi : w.vf[side]) {
@@ -336,7 +341,7 @@ void relaxTangential(th::Mesh& mesh, const Field& f, int iterations) {
       Vec3 d = c - p;
       d -= nn * nn.dot(d);
       Vec3 q = p + 0.5 * d;
-      projectToSurface(f, q, 3);
+      if (!projectToSurface(f, q, 3, 0.05 + 0.1 * d.norm())) q = p;
       next.row(i) = q.transpose();
     }
     mesh.V = next;

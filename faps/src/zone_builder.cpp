@@ -37,43 +37,43 @@ struct Rule {
 const std::vector<Rule>& rules() {
   static const std::vector<Rule> kRules = {
       {"2.1", 1.7, Scale::MW, Mask::Jaw, {3, 14, 15}},
-      {"2.2", 0.5, Scale::MW, Mask::UpperLip, {4, 17}},
-      {"2.3", 0.5, Scale::MW, Mask::LowerLip, {5, 16}},
-      {"2.4", 0.45, Scale::MW, Mask::None, {6, 12}},
-      {"2.5", 0.45, Scale::MW, Mask::None, {7, 13}},
-      {"2.6", 0.4, Scale::MW, Mask::UpperLip, {8}},
-      {"2.7", 0.4, Scale::MW, Mask::UpperLip, {9}},
-      {"2.8", 0.4, Scale::MW, Mask::LowerLip, {10}},
-      {"2.9", 0.4, Scale::MW, Mask::LowerLip, {11}},
-      {"2.10", 0.45, Scale::MW, Mask::LowerLip, {18}},
-      {"3.1", 1.6, Scale::IRISD, Mask::UpperLidL, {19}},
-      {"3.2", 1.6, Scale::IRISD, Mask::UpperLidR, {20}},
-      {"3.3", 1.3, Scale::IRISD, Mask::LowerLidL, {21}},
-      {"3.4", 1.3, Scale::IRISD, Mask::LowerLidR, {22}},
+      {"2.2", 0.65, Scale::MW, Mask::UpperLip, {4, 17}},
+      {"2.3", 0.65, Scale::MW, Mask::LowerLip, {5, 16}},
+      {"2.4", 0.55, Scale::MW, Mask::None, {6, 12}},
+      {"2.5", 0.55, Scale::MW, Mask::None, {7, 13}},
+      {"2.6", 0.55, Scale::MW, Mask::UpperLip, {8}},
+      {"2.7", 0.55, Scale::MW, Mask::UpperLip, {9}},
+      {"2.8", 0.55, Scale::MW, Mask::LowerLip, {10}},
+      {"2.9", 0.55, Scale::MW, Mask::LowerLip, {11}},
+      {"2.10", 0.6, Scale::MW, Mask::LowerLip, {18}},
+      {"3.1", 1.8, Scale::IRISD, Mask::UpperLidL, {19}},
+      {"3.2", 1.8, Scale::IRISD, Mask::UpperLidR, {20}},
+      {"3.3", 1.5, Scale::IRISD, Mask::LowerLidL, {21}},
+      {"3.4", 1.5, Scale::IRISD, Mask::LowerLidR, {22}},
       {"3.5", 0.6, Scale::IRISD, Mask::IrisL, {29}},
       {"3.6", 0.6, Scale::IRISD, Mask::IrisR, {30}},
-      {"4.1", 0.3, Scale::ES, Mask::BrowL, {31, 37}},
-      {"4.2", 0.3, Scale::ES, Mask::BrowR, {32, 38}},
-      {"4.3", 0.3, Scale::ES, Mask::BrowL, {33}},
-      {"4.4", 0.3, Scale::ES, Mask::BrowR, {34}},
-      {"4.5", 0.3, Scale::ES, Mask::BrowL, {35}},
-      {"4.6", 0.3, Scale::ES, Mask::BrowR, {36}},
+      {"4.1", 0.38, Scale::ES, Mask::BrowL, {31, 37}},
+      {"4.2", 0.38, Scale::ES, Mask::BrowR, {32, 38}},
+      {"4.3", 0.38, Scale::ES, Mask::BrowL, {33}},
+      {"4.4", 0.38, Scale::ES, Mask::BrowR, {34}},
+      {"4.5", 0.38, Scale::ES, Mask::BrowL, {35}},
+      {"4.6", 0.38, Scale::ES, Mask::BrowR, {36}},
       {"5.1", 0.4, Scale::ES, Mask::CheekL, {39}},
       {"5.2", 0.4, Scale::ES, Mask::CheekR, {40}},
-      {"5.3", 0.3, Scale::ES, Mask::CheekL, {41}},
-      {"5.4", 0.3, Scale::ES, Mask::CheekR, {42}},
+      {"5.3", 0.4, Scale::ES, Mask::CheekL, {41}},
+      {"5.4", 0.4, Scale::ES, Mask::CheekR, {42}},
       {"6.1", 0.5, Scale::MW, Mask::TongueTip, {43, 44, 45}},
       {"6.2", 10.0, Scale::MW, Mask::TongueAll, {46}},
       {"6.3", 10.0, Scale::MW, Mask::TongueLeft, {47}},
       {"6.4", 10.0, Scale::MW, Mask::TongueRight, {47}},
-      {"8.1", 0.5, Scale::MW, Mask::UpperLip, {51}},
-      {"8.2", 0.5, Scale::MW, Mask::LowerLip, {52}},
-      {"8.3", 0.45, Scale::MW, Mask::None, {53, 59}},
-      {"8.4", 0.45, Scale::MW, Mask::None, {54, 60}},
-      {"8.5", 0.4, Scale::MW, Mask::UpperLip, {55}},
-      {"8.6", 0.4, Scale::MW, Mask::UpperLip, {56}},
-      {"8.7", 0.4, Scale::MW, Mask::LowerLip, {57}},
-      {"8.8", 0.4, Scale::MW, Mask::LowerLip, {58}},
+      {"8.1", 0.65, Scale::MW, Mask::UpperLip, {51}},
+      {"8.2", 0.65, Scale::MW, Mask::LowerLip, {52}},
+      {"8.3", 0.55, Scale::MW, Mask::None, {53, 59}},
+      {"8.4", 0.55, Scale::MW, Mask::None, {54, 60}},
+      {"8.5", 0.55, Scale::MW, Mask::UpperLip, {55}},
+      {"8.6", 0.55, Scale::MW, Mask::UpperLip, {56}},
+      {"8.7", 0.55, Scale::MW, Mask::LowerLip, {57}},
+      {"8.8", 0.55, Scale::MW, Mask::LowerLip, {58}},
       {"9.1", 0.15, Scale::ES, Mask::Nose, {61}},
       {"9.2", 0.15, Scale::ES, Mask::Nose, {62}},
       {"9.3", 0.3, Scale::ES, Mask::Nose, {63, 64}},
@@ -166,6 +166,9 @@ double pointTriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
   return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
 }
 
+Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const std::string& meshName,
+                 const std::string& source, ZoneBuildReport* report);
+
 bool isKnownName(const std::string& name) {
   return findFeaturePoint(name) != nullptr ||
          (name.size() == 4 && name.rfind("3.9", 0) == 0 && name[3] >= '2' && name[3] <= '9');
@@ -188,6 +191,37 @@ Fdp buildFdp(const th::Mesh& mesh, const FeaturePointVertices& points, const std
                            std::to_string(n) + " vertices",
                        name);
   }
+  FeaturePointVertices withEstimates = points;
+  if (!withEstimates.count("9.15")) {
+    // Heads marked with only the 56 cage landmarks lack the subnasale; estimate it from the
+    // mid-sagittal profile (fapu.h) and say so.
+    FeaturePoints known;
+    for (const auto& [name, v] : points) known[name] = mesh.V.row(v).transpose();
+    Eigen::Vector3d sn;
+    if (estimateSubnasale(mesh.V, known, &sn)) {
+      int best = 0;
+      double bestD = kInf;
+      for (int v = 0; v < n; ++v) {
+        const double dv = (mesh.V.row(v).transpose() - sn).squaredNorm();
+        if (dv < bestD) {
+          bestD = dv;
+          best = v;
+        }
+      }
+      withEstimates["9.15"] = best;
+      note("FP 9.15 absent: estimated at vertex " + std::to_string(best) + " from the mid-line profile");
+    }
+  }
+  return buildFdpFrom(mesh, withEstimates, meshName, source, report);
+}
+
+namespace {
+Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const std::string& meshName,
+                 const std::string& source, ZoneBuildReport* report) {
+  auto note = [&](const std::string& s) {
+    if (report) report->notes.push_back(s);
+  };
+  const int n = mesh.vertexCount();
   for (const char* needed : {"3.1", "3.3", "3.5", "3.6", "9.15", "2.2", "8.3", "8.4"})
     if (!points.count(needed))
       throw InputError(source, 0,
@@ -348,6 +382,7 @@ Fdp buildFdp(const th::Mesh& mesh, const FeaturePointVertices& points, const std
   fdp.headerFapu = header;
   return fdp;
 }
+}  // namespace
 
 FeaturePointVertices readFeaturePointVertices(const std::string& path, const th::Mesh& mesh, double maxOffSurface) {
   const nlohmann::json doc = th::readJsonFile(path);
