@@ -11,7 +11,7 @@ namespace content {
 
 th::Mesh buildSkin(double gridStep) {
   const Field f = [](const Vec3& p) { return skinSdf(p); };
-  th::Mesh m = surfaceNets(f, Vec3(-9.2, -16.6, -11.0), Vec3(9.2, 13.2, 12.2), gridStep);
+  th::Mesh m = surfaceNets(f, Vec3(-9.2, -13.1, -11.0), Vec3(9.2, 13.2, 12.2), gridStep);
   for (Eigen::Index i = 0; i < m.V.rows(); ++i) {
     Vec3 p = m.V.row(i).transpose();
     projectToSurface(f, p, 4, 0.9 * gridStep);  // within its cell, or not at all

@@ -171,7 +171,7 @@ double neck(const Vec3& p) {
   const double rx = 4.6, rz = 5.0, zc = -1.8;
   const double k = std::hypot(p.x() / rx, (p.z() - zc) / rz);
   const double tube = (k - 1.0) * std::min(rx, rz);
-  return sint(std::max(tube, p.y() + 2.0), kShape.neckBottomY - p.y(), 0.6);
+  return sint(std::max(tube, p.y() + 2.0), kShape.neckBottomY - p.y(), 1.2);
 }
 
 }  // namespace
@@ -265,6 +265,8 @@ double targetEdgeLength(const Vec3& p) {
     return fine + (0.85 - fine) * smooth01(dist / falloff);
   };
   double len = 0.85;
+  // The rounded rim of the neck cut curves tightly.
+  len = std::min(len, region(p.y() - kShape.neckBottomY - 0.8, 0.4, 0.8));
   // Face front.
   if (p.z() > 3.0 && p.y() > -10.5 && p.y() < 7.5) len = std::min(len, 0.42);
   len = std::min(len, region((pl - kShape.eyeCentre).norm() - 1.8, 0.16, 1.2));

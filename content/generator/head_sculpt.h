@@ -34,7 +34,7 @@ struct HeadShape {
   double noseTipRadius = 0.85;
   Vec3 subnasale{0, -2.3, 9.45};
   // Neck cut and spine.
-  double neckBottomY = -16.0;
+  double neckBottomY = -12.5;
   Vec3 spineTop{0, -3.6, -2.0};   // FP 7.1, the head's rotation centre
 };
 

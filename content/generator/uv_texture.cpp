@@ -23,7 +23,7 @@ const Vec2 kTeethSwatch(0.6, 0.125), kTongueSwatch(0.72, 0.125), kMouthSwatch(0.
     kSocketSwatch(0.93, 0.2), kNostrilSwatch(0.93, 0.06);
 const double kSwatchHalf = 0.04;
 
-const double kYLow = -16.3, kYHigh = 13.0, kAxisZ = -0.5;
+const double kYLow = -12.8, kYHigh = 13.0, kAxisZ = -0.5;
 
 double cylU(const Vec3& p) { return 0.5 + std::atan2(p.x(), p.z() - kAxisZ) / (2 * std::numbers::pi); }
 double cylV(const Vec3& p) { return 0.25 + 0.75 * (p.y() - kYLow) / (kYHigh - kYLow); }
