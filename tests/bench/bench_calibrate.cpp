@@ -155,11 +155,13 @@ int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "precompute";
   try {
     if (mode == "precompute")
-      return precompute(argc > 2 ? std::atoi(argv[2]) : 40, argc > 3 ? std::atoi(argv[3]) : 96);
+      return precompute(argc > 2 ? std::atoi(argv[2]) : calibrate::HarmonicOptions{}.resolution,
+                        argc > 3 ? std::atoi(argv[3]) : calibrate::HarmonicOptions{}.blockSize);
     if (mode == "refine")
       return refine(argc > 2 ? std::atoi(argv[2]) : 32, argc > 3 ? std::atoi(argv[3]) : 64);
     if (mode == "fit")
-      return fit(argc > 2 ? std::atoi(argv[2]) : 40, argc > 3 ? argv[3] : "ict_neutral");
+      return fit(argc > 2 ? std::atoi(argv[2]) : calibrate::HarmonicOptions{}.resolution,
+                 argc > 3 ? argv[3] : "ict_neutral");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -181,3 +181,33 @@ TEST(Cage, EmptyMeshIsAnInputError) {
 }
 
 }  // namespace
+
+namespace {
+TEST(Cage, DegenerateAndNonManifoldTrianglesDoNotChangeTheCage) {
+  TH_REQUIRE_SHARED(obj, "heads/makehuman_base.obj");
+  TH_REQUIRE_SHARED(lm, "heads/makehuman_base.landmarks.json");
+  Head h;
+  h.mesh = th::readObj(obj);
+  h.landmarks = readLandmarks(lm, h.mesh);
+  const CageTopology t = deriveCageTopology(baseCagePoints(h.landmarks, h.mesh.V));
+  const Cage clean = buildCage(h.mesh, h.landmarks, t, CageTarget::OnSurface);
+  // Append zero-area (collinear) triangles, a duplicated face (three faces on one edge) and a
+  // flipped copy of another: an open, non-manifold, inconsistently wound mesh.
+  Head dirty = h;
+  const int n = static_cast<int>(h.mesh.V.rows());
+  dirty.mesh.V.conservativeResize(n + 3, 3);
+  const Eigen::RowVector3d a = h.mesh.V.row(0), b = h.mesh.V.row(1);
+  dirty.mesh.V.row(n) = a;
+  dirty.mesh.V.row(n + 1) = 0.5 * (a + b);
+  dirty.mesh.V.row(n + 2) = b;
+  const Eigen::Index f = h.mesh.F.rows();
+  dirty.mesh.F.conservativeResize(f + 3, 3);
+  dirty.mesh.F.row(f) << n, n + 1, n + 2;
+  dirty.mesh.F.row(f + 1) = h.mesh.F.row(10);
+  dirty.mesh.F.row(f + 2) << h.mesh.F(20, 0), h.mesh.F(20, 2), h.mesh.F(20, 1);
+  const Cage c = buildCage(dirty.mesh, dirty.landmarks, t, CageTarget::OnSurface);
+  EXPECT_EQ(c.foldsRemaining, 0);
+  EXPECT_LT((c.V - clean.V).cwiseAbs().maxCoeff(),
+            1e-9 * th::boundingBox(h.mesh.V).extent().norm());
+}
+}  // namespace
