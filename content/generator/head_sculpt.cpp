@@ -95,7 +95,7 @@ double unionNear(double d, const Vec3& p, const Vec3& centre, double radius, dou
   return smin(d, part(), k);
 }
 
-double craniumAndFace(const Vec3& p) {
+double craniumAndFace(const Vec3& p, bool withEars = true) {
   const Vec3 pl = left(p);
   // Cranium: the main ellipsoid and a broader parietal vault.
   double d = ellipsoid(p, Vec3(0, 4.0, -0.8), Vec3(7.2, 8.5, 9.4));
@@ -140,7 +140,7 @@ double craniumAndFace(const Vec3& p) {
   d = unionNear(d, pl, ec, 1.7, 0.45,
                 [&] { return ellipsoid(pl, ec + Vec3(0, 0.05, 0.0), Vec3(1.5, 1.5, 1.48)); });
   // Ears.
-  d = unionNear(d, pl, Vec3(6.9, 1.1, -1.1), 3.7, 0.35, [&] { return earSdf(pl); });
+  if (withEars) d = unionNear(d, pl, Vec3(6.9, 1.1, -1.1), 3.7, 0.35, [&] { return earSdf(pl); });
   return d;
 }
 
@@ -178,6 +178,7 @@ double neck(const Vec3& p) {
 
 const HeadShape& headShape() { return kShape; }
 double earDistance(const Vec3& p) { return earSdf(left(p)); }
+double headWithoutEarsDistance(const Vec3& p) { return craniumAndFace(p, false); }
 double lipDistance(const Vec3& p) { return std::min(upperLip(p), lowerLip(p)); }
 
 double skinSdf(const Vec3& p) {
@@ -239,20 +240,14 @@ Eigen::Vector3d skinColour(const Vec3& p) {
     const Eigen::Vector3d brow(0.24, 0.16, 0.11);
     c += bw * (brow - c);
   }
-  // Hair: a short-cropped cap over the scalp, hairline at the forehead, temples and nape.
+  // Hair: a short-cropped cap above a hairline that runs round the head — forehead (y 8),
+  // above the ears (y 4.5), down to the nape (y −1): y = 4.25 + 4.5 cos θ − 0.75 cos 2θ with θ
+  // the angle from the front around the vertical axis.
   {
-    const Vec3 q = p - Vec3(0, 4.2, -0.6);
-    const double front = p.z() - (7.9 - 0.35 * sq(p.x() / 3.0));  // forehead hairline plane
-    const double hairlineY = 8.1 - 0.25 * sq(p.x() / 3.0);
-    double hair = smooth01((p.y() - hairlineY) / 0.4 + 0.5);
-    // Behind the forehead the hair comes down to the ears and the nape.
-    const double sideY = p.z() < 4.5 ? (pl.x() > 6.0 ? 4.8 - 1.2 * smooth01((4.5 - p.z()) / 5.0) : 3.5) : 8.0;
-    const double side = smooth01((p.y() - sideY) / 0.5 + 0.5) * smooth01((4.0 - p.z()) / 1.5 + 0.5);
-    const double nape = smooth01((p.y() + 1.5) / 0.8 + 0.5) * smooth01((-3.5 - p.z()) / 1.0 + 0.5);
-    hair = std::max({hair * smooth01(-front / 0.6 + 0.5), side, nape});
-    // Not on the ears themselves.
-    if (earSdf(pl) < 0.05) hair = 0.0;
-    (void)q;
+    const double theta = std::atan2(std::abs(p.x()), p.z() + 0.5);
+    const double hairlineY = 4.25 + 4.5 * std::cos(theta) - 0.75 * std::cos(2 * theta);
+    double hair = smooth01((p.y() - hairlineY) / 0.5 + 0.5);
+    if (hair > 0 && earSdf(pl) < 0.05 && craniumAndFace(p, false) > 0.02) hair = 0.0;  // not on the ears
     const Eigen::Vector3d hairC(0.17, 0.11, 0.07);
     c += hair * (hairC - c);
   }

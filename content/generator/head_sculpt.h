@@ -48,6 +48,8 @@ double tongueSdf(const Vec3& p);
 
 // Signed distance to the ear sculpt alone (for classifying ear vertices).
 double earDistance(const Vec3& p);
+// Signed distance to the head sculpt without its ears (what of an ear stands off the head).
+double headWithoutEarsDistance(const Vec3& p);
 // Signed distances to the lip tubes alone (lip colour and the outer lip contour).
 double lipDistance(const Vec3& p);
 

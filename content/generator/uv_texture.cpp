@@ -19,9 +19,18 @@ using Vec2 = Eigen::Vector2d;
 // Swatch centres in the bottom strip (u, v).
 const Vec2 kLeftEyeDisc(0.12, 0.125), kRightEyeDisc(0.37, 0.125);
 const double kEyeDiscRadius = 0.11;
-const Vec2 kTeethSwatch(0.6, 0.125), kTongueSwatch(0.72, 0.125), kMouthSwatch(0.84, 0.125),
-    kSocketSwatch(0.93, 0.2), kNostrilSwatch(0.93, 0.06);
-const double kSwatchHalf = 0.04;
+// Ears get planar charts (seen along x): the cylinder would overlap them with the scalp.
+const Vec2 kLeftEarOrigin(0.5, 0.02), kRightEarOrigin(0.64, 0.02);
+const double kEarScale = 0.028;  // chart units per cm; ears span z ∈ [−4, 1], y ∈ [−3, 5]
+const Vec2 kTeethSwatch(0.84, 0.05), kTongueSwatch(0.84, 0.14), kMouthSwatch(0.84, 0.23),
+    kSocketSwatch(0.94, 0.19), kNostrilSwatch(0.94, 0.06);
+const double kSwatchHalf = 0.035;
+Vec2 earUv(const Vec3& p) {
+  return (p.x() > 0 ? kLeftEarOrigin : kRightEarOrigin) + kEarScale * Vec2(p.z() + 4.0, p.y() + 3.0);
+}
+bool isEarFace(const Vec3& centroid) {
+  return std::abs(centroid.x()) > 5.8 && earDistance(centroid) < 0.03 && headWithoutEarsDistance(centroid) > 0.05;
+}
 
 const double kYLow = -12.8, kYHigh = 13.0, kAxisZ = -0.5;
 
@@ -167,6 +176,11 @@ Texture assignUvAndBake(th::Mesh& mesh, const std::vector<int>& partOfVertex, in
         mesh.FUV.row(f).setConstant(nostrilUv);
         continue;
       }
+      if (isEarFace(centroid)) {
+        for (int k = 0; k < 3; ++k) mesh.FUV(f, k) = addUv(earUv(mesh.V.row(mesh.F(f, k)).transpose()));
+        skinFaces.push_back({static_cast<int>(f), centroid});
+        continue;
+      }
       double u[3];
       for (int k = 0; k < 3; ++k) u[k] = cylU(mesh.V.row(mesh.F(f, k)).transpose());
       const bool seam = std::max({u[0], u[1], u[2]}) - std::min({u[0], u[1], u[2]}) > 0.5;
@@ -192,10 +206,6 @@ Texture assignUvAndBake(th::Mesh& mesh, const std::vector<int>& partOfVertex, in
   }
   mesh.UV.resize(static_cast<Eigen::Index>(uvs.size()), 2);
   for (size_t i = 0; i < uvs.size(); ++i) mesh.UV.row(static_cast<Eigen::Index>(i)) = uvs[i].transpose();
-  // Bake: ears last, so where the cylinder chart overlaps itself behind an ear the ear wins.
-  std::stable_sort(skinFaces.begin(), skinFaces.end(), [](const auto& x, const auto& y) {
-    return (earDistance(x.second) < 0.1) < (earDistance(y.second) < 0.1);
-  });
   for (const auto& [f, centroid] : skinFaces) {
     Vec2 uv[3];
     Vec3 p[3];
