@@ -146,3 +146,35 @@ TEST(Fit, GenericHarmonicCoordinatesAreLinearlyPrecise) {
 }
 
 }  // namespace
+
+namespace {
+TEST(Fit, AHeadAHundredTimesLargerFitsTheSameUpToScale) {
+  TH_REQUIRE_SHARED(sm, "standardizeme");
+  TH_REQUIRE_SHARED(heads, "heads");
+  const fs::path generic = seedGenericFace(sm, "fit_generic_scaled");
+  const fs::path tmp = th::test::freshTempDir("fit_scaled");
+  for (double s : {100.0, 0.01}) {
+    SCOPED_TRACE(s);
+    th::Mesh head = th::readObj(heads / "makehuman_base.obj");
+    head.V *= s;
+    th::writeObj(tmp / "head.obj", head);
+    nlohmann::json lm = th::readJsonFile(heads / "makehuman_base.landmarks.json");
+    for (auto& l : lm["landmarks"])
+      for (auto& x : l["position"]) x = x.get<double>() * s;
+    th::writeJsonFile(tmp / "head.landmarks.json", lm);
+    app::FitRequest plain = request(generic, heads, "makehuman_base", tmp / "plain");
+    plain.cacheDir = tmp / "cache";
+    plain.measure = false;
+    app::fitFace(plain);
+    app::FitRequest scaled = plain;
+    scaled.input = tmp / "head.obj";
+    scaled.landmarks = tmp / "head.landmarks.json";
+    scaled.out = tmp / "scaled";
+    app::fitFace(scaled);
+    const th::Mesh a = th::readObj(tmp / "plain" / "mesh.obj"),
+                   b = th::readObj(tmp / "scaled" / "mesh.obj");
+    const double diag = th::boundingBox(a.V).extent().norm();
+    EXPECT_LT((b.V / s - a.V).cwiseAbs().maxCoeff(), 1e-4 * diag);
+  }
+}
+}  // namespace
