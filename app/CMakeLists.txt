@@ -10,6 +10,10 @@ add_library(th_app STATIC
 )
 target_include_directories(th_app PUBLIC .)
 target_link_libraries(th_app PUBLIC th_faps th_calibrate th_common CLI11::CLI11 PRIVATE th_warnings)
+if(TH_DEFAULT_FACE_DIR)
+  # The generated default face (content/) is what commands use when no face is given.
+  target_compile_definitions(th_app PRIVATE TH_BUILTIN_FACE_DIR="${TH_DEFAULT_FACE_DIR}")
+endif()
 
 # Subcommands register themselves (commands.h); compile them into the executable directly so
 # the linker keeps every registrar.
@@ -20,6 +24,9 @@ if(NOT TARGET th_engine)
 endif()
 add_executable(talkinghead main.cpp ${TH_COMMAND_SOURCES})
 target_link_libraries(talkinghead PRIVATE th_app th_warnings)
+if(TARGET th_default_face)
+  add_dependencies(talkinghead th_default_face)
+endif()
 if(TARGET th_engine)
   # The bridge from faces/rigs to the engine's deformable mesh (also used by engine tests).
   add_library(th_app_engine STATIC engine_face.cpp wav_info.cpp video_export.cpp)

@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "common/error.h"
+#include "face_folder.h"
 #include "fit_face.h"
 
 namespace app {
@@ -16,7 +17,7 @@ void registerFitCommand(CLI::App& cli) {
   static std::string generic, input, landmarks, out, topology, cacheDir, rescale = "axis";
   static bool noCache = false, paperOffset = false, noMeasure = false, quiet = false;
   static int resolution = calibrate::HarmonicOptions{}.resolution;
-  cmd->add_option("--generic", generic, "generic face folder (or its face.json)")->required();
+  cmd->add_option("--generic", generic, "generic face folder (or its face.json); default: the built-in generic face");
   cmd->add_option("--input", input, "input head (OBJ)")->required();
   cmd->add_option("--landmarks", landmarks, "the head's 56 landmarks (JSON)")->required();
   cmd->add_option("--out", out, "output face folder")->required();
@@ -36,7 +37,7 @@ void registerFitCommand(CLI::App& cli) {
   cmd->add_flag("--quiet", quiet, "no progress bar");
   cmd->callback([] {
     FitRequest r;
-    r.generic = generic;
+    r.generic = faceOrDefault(generic, "--generic");
     r.input = input;
     r.landmarks = landmarks;
     r.out = out;

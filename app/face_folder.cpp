@@ -1,5 +1,7 @@
 #include "face_folder.h"
 
+#include <cstdlib>
+
 #include "common/error.h"
 #include "common/json_file.h"
 #include "common/obj_io.h"
@@ -44,6 +46,26 @@ FaceManifest readFaceManifest(const fs::path& folderOrManifest) {
   if (m.texture && !fs::exists(*m.texture, ec))
     throw InputError(file, 0, "file not found: " + m.texture->string(), "texture");
   return m;
+}
+
+fs::path defaultFacePath() {
+  if (const char* env = std::getenv("TALKINGHEAD_DEFAULT_FACE"); env && *env) return env;
+#ifdef TH_BUILTIN_FACE_DIR
+  return TH_BUILTIN_FACE_DIR;
+#else
+  return {};
+#endif
+}
+
+fs::path faceOrDefault(const std::string& given, const std::string& option) {
+  if (!given.empty()) return given;
+  const fs::path p = defaultFacePath();
+  std::error_code ec;
+  if (p.empty() || !fs::exists(p / "face.json", ec))
+    throw InputError(option, 0,
+                     "no face given and the built-in default face is missing (" + p.string() +
+                         "; build the th_default_face target or set TALKINGHEAD_DEFAULT_FACE)");
+  return p;
 }
 
 void writeFaceManifest(const fs::path& folder, const FaceManifest& m) {

@@ -40,6 +40,13 @@ struct Face {
 };
 
 FaceManifest readFaceManifest(const std::filesystem::path& folderOrManifest);
+
+// The project's own generic face (content/, generated at build time): $TALKINGHEAD_DEFAULT_FACE
+// when set, else the build tree's content/default-face. Commands use it when no face is given.
+std::filesystem::path defaultFacePath();
+// `given` when not empty, else defaultFacePath(); th::InputError naming `option` when that
+// folder does not exist either.
+std::filesystem::path faceOrDefault(const std::string& given, const std::string& option);
 void writeFaceManifest(const std::filesystem::path& folder, const FaceManifest& manifest);
 
 // Loads and validates every part; throws th::InputError naming the file and field.
