@@ -319,7 +319,7 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
           break;
         }
         case Mask::TongueTip:
-        case Mask::TongueAll: keep = keep; break;
+        case Mask::TongueAll: break;  // every tongue vertex the geodesic reaches
         case Mask::TongueLeft: keep = keep && nearer(vs, {"6.3"}, {"6.4"}); break;
         case Mask::TongueRight: keep = keep && nearer(vs, {"6.4"}, {"6.3"}); break;
         case Mask::IrisL:
