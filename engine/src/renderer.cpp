@@ -180,10 +180,14 @@ VkPipeline graphicsPipeline(VkDevice dev, VkPipelineLayout layout, const Graphic
                                             .topology = d.topology};
   VkPipelineViewportStateCreateInfo vp{.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
                                        .viewportCount = 1, .scissorCount = 1};
-  // No culling: the mouth cavity and eyelids are seen from both sides (the shader flips normals).
+  // Back faces culled: on lavapipe this saves about a third of the frame (the far side of
+  // the head is never rasterised), and an open mouth without a mouth bag shows a dark opening
+  // instead of the inside of the skull. Points (overlay) are not culled.
   VkPipelineRasterizationStateCreateInfo rs{.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
                                             .polygonMode = VK_POLYGON_MODE_FILL,
-                                            .cullMode = VK_CULL_MODE_NONE,
+                                            .cullMode = d.topology == VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST
+                                                            ? VkCullModeFlags(VK_CULL_MODE_BACK_BIT)
+                                                            : VkCullModeFlags(VK_CULL_MODE_NONE),
                                             .frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE,
                                             .lineWidth = 1.0f};
   VkPipelineMultisampleStateCreateInfo ms{.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,

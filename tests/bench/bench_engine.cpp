@@ -29,15 +29,27 @@ double medianMs(std::vector<double> v) {
   return v.empty() ? 0 : v[v.size() / 2];
 }
 
+double processCpuMs() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 + (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-3;
+}
+
+// CPU time (all threads, user + sys) per call of the last timeEach: robust to other processes
+// sharing the machine, unlike wall time; wall ≈ CPU / threads when nothing else runs.
+double g_cpuMsPerCall = 0;
+
 template <class F>
 std::vector<double> timeEach(int n, F&& f) {
   std::vector<double> ms;
   f(0);  // warm-up: lavapipe compiles shaders at first use
+  const double cpu0 = processCpuMs();
   for (int i = 0; i < n; ++i) {
     const auto t0 = Clock::now();
     f(i + 1);
     ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
   }
+  g_cpuMsPerCall = (processCpuMs() - cpu0) / n;
   return ms;
 }
 
@@ -82,15 +94,16 @@ int main(int argc, char** argv) {
       const engine::Camera cam = engine::presetCamera(engine::CameraPreset::Front, app::faceBox(rig), 1, 0, 1);
       const auto ms = timeEach(frames, [&](int i) { r.render(inputs[static_cast<size_t>(i) % inputs.size()], cam); });
       const double med = medianMs(ms);
-      std::printf("full frame %4d²  (%s, MSAA %dx): median %.2f ms = %.0f fps\n", side, r.device().name.c_str(), samples, med,
-                  1000.0 / med);
+      std::printf("full frame %4d²  (%s, MSAA %dx): median %.2f ms = %.0f fps wall; %.2f ms CPU (all threads)\n", side,
+                  r.device().name.c_str(), samples, med, 1000.0 / med, g_cpuMsPerCall);
       if (side == 512) {
         const auto gpu = timeEach(frames, [&](int i) { r.deform(inputs[static_cast<size_t>(i) % inputs.size()]); });
+        const double gpuCpu = g_cpuMsPerCall;
         th::MatX3d out;
         const auto cpu = timeEach(frames, [&](int i) { rig.deform(values[static_cast<size_t>(i) % values.size()], out); });
-        std::printf("deformation per frame: GPU pass (deform + normals, submit + wait + readback) %.3f ms; "
-                    "CPU reference (FaceRig::deform, dense double) %.3f ms\n",
-                    medianMs(gpu), medianMs(cpu));
+        std::printf("deformation per frame: GPU pass (deform + normals, submit + wait + readback) %.3f ms wall "
+                    "(%.3f ms CPU); CPU reference (FaceRig::deform, dense double, 1 thread) %.3f ms\n",
+                    medianMs(gpu), gpuCpu, medianMs(cpu));
       }
     }
     rusage ru{};
