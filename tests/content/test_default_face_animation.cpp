@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <set>
 
 #include "face_folder.h"
@@ -171,14 +172,18 @@ TEST(DefaultFaceAnimation, BlinkClosesTheLidsOverTheEye) {
   }
 }
 
-TEST(DefaultFaceAnimation, EverySharedStreamPlaysWithoutInvertedTrianglesOrRunaways) {
-  const std::filesystem::path dir = th::test::sharedData("faps");
-  if (dir.empty()) GTEST_SKIP() << "shared FAP streams not found (../shared/data/faps)";
+TEST(DefaultFaceAnimation, EveryStreamPlaysWithoutInvertedTrianglesOrRunaways) {
+  // The shared streams when ../shared is there, and always the project's own demo stream.
   std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::directory_iterator(dir))
-    if (e.path().extension() == ".fap") files.push_back(e.path());
+  for (const std::filesystem::path& dir : {th::test::sharedData("faps"), th::test::sourceDir() / "content" / "faps"}) {
+    if (dir.empty() || !std::filesystem::is_directory(dir)) continue;
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (e.path().extension() == ".fap") files.push_back(e.path());
+  }
   std::sort(files.begin(), files.end());
-  ASSERT_FALSE(files.empty());
+  ASSERT_FALSE(files.empty()) << "no FAP stream found";
+  if (th::test::sharedData("faps").empty())
+    std::cout << "[ NOTE     ] ../shared/data/faps absent: playing only content/faps/*.fap\n";
   const th::Mesh& m = face().mesh;
   const th::Aabb box = th::boundingBox(m.V);
   const double slack = 0.3 * box.extent().norm();
