@@ -16,8 +16,11 @@ layout(location = 2) in vec2 vUv;
 layout(location = 3) flat in uint vMaterial;
 layout(location = 0) out vec4 outColor;
 
-vec3 srgbToLinear(vec3 c) { return pow(c, vec3(2.2)); }
-vec3 linearToSrgb(vec3 c) { return pow(clamp(c, 0.0, 1.0), vec3(1.0 / 2.2)); }
+// Gamma 2 instead of the sRGB curve, and Schlick's rational stand-in for pow(x, n): lavapipe
+// runs this shader on the CPU, where pow() is most of the cost of a fragment.
+vec3 srgbToLinear(vec3 c) { return c * c; }
+vec3 linearToSrgb(vec3 c) { return sqrt(clamp(c, 0.0, 1.0)); }
+float powSchlick(float x, float n) { return x / (n - n * x + x); }
 
 void main() {
   vec3 right = pc.cameraRight.xyz;
@@ -46,11 +49,12 @@ void main() {
     vec3 scatter = vMaterial == 0u ? vec3(0.22, 0.05, 0.02) * max(diffuse - max(ndl, 0.0), 0.0)
                                    : vec3(0.0);
     vec3 h = normalize(lightDir[l] + toEye);
-    float spec = specStrength * pow(max(dot(n, h), 0.0), specPower) * step(0.0, ndl);
+    float spec = specStrength * powSchlick(max(dot(n, h), 0.0), specPower) * step(0.0, ndl);
     color += lightColor[l] * (albedo * (diffuse + scatter) + spec);
   }
   // Fresnel-ish rim so the silhouette separates from the background.
-  float rim = pow(1.0 - max(dot(n, toEye), 0.0), 3.0);
+  float facing = 1.0 - max(dot(n, toEye), 0.0);
+  float rim = facing * facing * facing;
   color += 0.08 * rim * vec3(0.9, 0.9, 1.0);
   outColor = vec4(linearToSrgb(color * lightScale), 1.0);
 }
