@@ -90,6 +90,8 @@ const std::vector<std::string> kLowerLip = {"2.3", "2.8", "2.9", "8.2", "8.7", "
 const std::vector<std::string> kUpperLidL = {"3.1", "3.13", "3.96", "3.97"}, kUpperLidR = {"3.2", "3.14", "3.93", "3.92"};
 const std::vector<std::string> kLowerLidL = {"3.3", "3.9", "3.98", "3.99"}, kLowerLidR = {"3.4", "3.10", "3.95", "3.94"};
 const std::vector<std::string> kBrowL = {"4.1", "4.3", "4.5"}, kBrowR = {"4.2", "4.4", "4.6"};
+const std::vector<std::string> kInnerLip = {"2.2", "2.3", "2.4", "2.5", "2.6", "2.7", "2.8", "2.9"};
+const std::vector<std::string> kOuterLip = {"8.1", "8.2", "8.3", "8.4", "8.5", "8.6", "8.7", "8.8"};
 const std::vector<std::string> kNose = {"9.1", "9.2", "9.3", "9.4", "9.5", "9.15"};
 const std::vector<std::string> kCheekL = {"5.1", "5.3"}, kCheekR = {"5.2", "5.4"};
 
@@ -282,6 +284,9 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
       const double t = std::clamp((x - pa.x()) / (pb.x() - pa.x()), 0.0, 1.0);
       return pa.y() + t * (pb.y() - pa.y());
     };
+    const std::string pointName = rule.point;
+    const bool innerLip = std::find(kInnerLip.begin(), kInnerLip.end(), pointName) != kInnerLip.end();
+    const bool outerLip = std::find(kOuterLip.begin(), kOuterLip.end(), pointName) != kOuterLip.end();
     std::vector<int> zone;
     for (int v = 0; v < n; ++v) {
       const size_t vs = static_cast<size_t>(v);
@@ -308,14 +313,16 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
                  nearer(vs, left ? kLowerLidL : kLowerLidR, left ? kCheekL : kCheekR);
           break;
         }
-        case Mask::BrowL: keep = keep && nearer(vs, kBrowL, kUpperLidL); break;
-        case Mask::BrowR: keep = keep && nearer(vs, kBrowR, kUpperLidR); break;
+        // Brows and cheeks fade out over the lids instead of stopping at a mask edge: a hard
+        // edge under a lowered brow or a lifted cheek folds the skin (the raised cosine is not
+        // zero there); a little lid motion is what a real brow or cheek does too.
+        case Mask::BrowL:
+        case Mask::BrowR: keep = keep && component[vs] == component[static_cast<size_t>(c)]; break;
         case Mask::Nose: keep = keep && nearer(vs, kNose, kUpperLip); break;
         case Mask::CheekL:
         case Mask::CheekR: {
           const auto& own = rule.mask == Mask::CheekL ? kCheekL : kCheekR;
-          keep = keep && nearer(vs, own, kUpperLip) && nearer(vs, own, kLowerLip) &&
-                 nearer(vs, own, rule.mask == Mask::CheekL ? kLowerLidL : kLowerLidR);
+          keep = keep && nearer(vs, own, kUpperLip) && nearer(vs, own, kLowerLip);
           break;
         }
         case Mask::TongueTip:
@@ -330,6 +337,11 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
                  (p - cp).norm() <= radius;
           break;
       }
+      // Inner (2.2–2.9) and outer (8.1–8.8) lip items split the lips between them, so a stream
+      // that sends both contours (or lip coupling that copies one to the other) moves each
+      // point once, not twice.
+      if (keep && innerLip) keep = nearer(vs, kInnerLip, kOuterLip);
+      if (keep && outerLip) keep = nearer(vs, kOuterLip, kInnerLip);
       if (keep) zone.push_back(v);
     }
     if (rule.mask == Mask::Jaw) {

@@ -10,7 +10,8 @@
 //   masks = geodesic Voronoi tests between opposing point sets: an upper-lip zone keeps only
 //          vertices geodesically nearer the upper-lip points than the lower-lip points (and vice
 //          versa), an upper-lid zone only the lid above the eye's corners and nearer the lid
-//          than the brow, a brow zone nothing nearer the lids;
+//          than the brow, a cheek zone nothing nearer the lips; brow and cheek zones fade out
+//          over the lids (a mask edge there would fold the skin when a brow drops);
 //   parts = the jaw item (2.1) also carries the lower-teeth part (the component of 9.9/9.11)
 //          and the tongue (component of 6.x); tongue FAPs act on the tongue component only
 //          (6.3/6.4 split it into left and right halves); pupil dilation acts on the iris
