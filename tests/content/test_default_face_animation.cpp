@@ -70,6 +70,26 @@ TEST(DefaultFaceAnimation, TranslationFapsMoveTheirPointByValueTimesFapuInsideTh
   }
 }
 
+TEST(DefaultFaceAnimation, InnerAndOuterLipFapsTogetherMoveEachPointOnce) {
+  // Streams (and lip coupling) send both contours; each corner must move by its own value, not
+  // by the sum of two overlapping zones.
+  const double value = 300;
+  for (auto [inner, outer, innerPoint, outerPoint] :
+       {std::tuple{6, 53, "2.4", "8.3"}, std::tuple{7, 54, "2.5", "8.4"}, std::tuple{4, 51, "2.2", "8.1"}, std::tuple{5, 52, "2.3", "8.2"}}) {
+    std::array<double, faps::kFapCount> v{};
+    v[static_cast<size_t>(inner - 1)] = v[static_cast<size_t>(outer - 1)] = value;
+    th::MatX3d out;
+    rig().deform(v, out);
+    for (auto [fap, point] : {std::pair{inner, innerPoint}, std::pair{outer, outerPoint}}) {
+      const faps::FapInfo& info = faps::fapInfo(fap);
+      const int c = vertexOf(point);
+      const double along = (out.row(c) - face().mesh.V.row(c)).dot(info.direction.transpose());
+      const double expected = value * face().fapu.unitValue(info.unit);
+      EXPECT_NEAR(along, expected, 0.25 * expected) << "FAPs " << inner << "+" << outer << " at " << point;
+    }
+  }
+}
+
 TEST(DefaultFaceAnimation, ZonesRespectTheRegionMasks) {
   auto zone = [](const char* fp) {
     const faps::FdpItem* item = face().fdp.find(fp);
