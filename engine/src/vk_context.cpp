@@ -2,6 +2,10 @@
 // CPU device (lavapipe). Requires Vulkan 1.3 (dynamic rendering, synchronization2).
 #include "vk_context.h"
 
+#if defined(__SANITIZE_ADDRESS__)
+#include <dlfcn.h>
+#endif
+
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -102,6 +106,12 @@ Context::Context(const ContextOptions& options) {
 }
 
 void Context::init(const ContextOptions& options) {
+#if defined(__SANITIZE_ADDRESS__)
+  // The loader dlcloses lavapipe at instance destruction, orphaning a few static allocations
+  // that LeakSanitizer then reports from an unknown module. Keeping the ICD loaded avoids that.
+  static void* const keepLavapipe = dlopen("libvulkan_lvp.so", RTLD_NOW | RTLD_NODELETE);
+  (void)keepLavapipe;
+#endif
   bool validation = options.validation;
   if (const char* env = std::getenv("TH_VK_VALIDATION")) validation = validation || std::strcmp(env, "1") == 0;
 
