@@ -77,12 +77,13 @@ int main(int argc, char** argv) {
       values.push_back(faps::lowLevelValues(r));
       inputs.push_back(app::frameInput(rig, values.back()));
     }
-    size_t nnz = 0;
-    for (float x : mesh.basis) nnz += x != 0.0f;
+    size_t pairs = 0;  // (vertex, coefficient) pairs with a non-zero displacement
+    for (size_t e = 0; e + 2 < mesh.basis.size(); e += 3)
+      pairs += mesh.basis[e] != 0.0f || mesh.basis[e + 1] != 0.0f || mesh.basis[e + 2] != 0.0f;
     std::printf("face: %s, %d vertices, %d triangles, basis %d coefficients, %.1f non-zero (vertex, coefficient) "
                 "pairs per vertex (exact: only zero entries dropped, no truncation)\n",
                 facePath.c_str(), mesh.vertexCount(), mesh.triangleCount(), mesh.coefficientCount,
-                static_cast<double>(nnz) / 3.0 / mesh.vertexCount());
+                static_cast<double>(pairs) / mesh.vertexCount());
     std::printf("stream: %s, %zu frames\n", fapPath.c_str(), inputs.size());
 
     for (int side : {512, 1024}) {
