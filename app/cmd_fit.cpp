@@ -15,9 +15,14 @@ void registerFitCommand(CLI::App& cli) {
   CLI::App* cmd =
       cli.add_subcommand("fit", "Fit the generic face to a head (cages + harmonic coordinates)");
   static std::string generic, input, landmarks, out, topology, cacheDir, rescale = "axis";
-  static bool noCache = false, paperOffset = false, noMeasure = false, quiet = false;
+  static bool noCache = false, paperOffset = false, noMeasure = false, quiet = false,
+              compare = false;
+  static std::string method = "paper";
+  static bool noProjection = false;
+  static double smoothness = calibrate::RefineOptions{}.smoothness;
   static int resolution = calibrate::HarmonicOptions{}.resolution;
-  cmd->add_option("--generic", generic, "generic face folder (or its face.json); default: the built-in generic face");
+  cmd->add_option("--generic", generic,
+                  "generic face folder (or its face.json); default: the built-in generic face");
   cmd->add_option("--input", input, "input head (OBJ)")->required();
   cmd->add_option("--landmarks", landmarks, "the head's 56 landmarks (JSON)")->required();
   cmd->add_option("--out", out, "output face folder")->required();
@@ -33,6 +38,15 @@ void registerFitCommand(CLI::App& cli) {
   cmd->add_flag(
       "--paper-offset", paperOffset,
       "input cage exactly on the input surface (the paper) instead of offset like the generic's");
+  cmd->add_option(
+         "--method", method,
+         "paper (default: exactly the paper) or refined (the paper's cage optimised to hug "
+         "the head, then a small surface projection)")
+      ->check(CLI::IsMember({"refined", "paper"}));
+  cmd->add_option("--smoothness", smoothness, "refined: cage smoothness weight α (scale-free)")
+      ->check(CLI::Range(0.0, 1e3));
+  cmd->add_flag("--no-projection", noProjection, "refined: skip the final surface projection");
+  cmd->add_flag("--compare", compare, "refined: also measure the paper's result in report.json");
   cmd->add_flag("--no-measure", noMeasure, "skip the fit-quality measurement");
   cmd->add_flag("--quiet", quiet, "no progress bar");
   cmd->callback([] {
@@ -49,6 +63,11 @@ void registerFitCommand(CLI::App& cli) {
     r.options.rescale = rescale == "axis"      ? calibrate::Rescale::PerAxis
                         : rescale == "uniform" ? calibrate::Rescale::Uniform
                                                : calibrate::Rescale::None;
+    r.options.method =
+        method == "paper" ? calibrate::FitMethod::Paper : calibrate::FitMethod::Refined;
+    r.compare = compare;
+    r.options.projectToSurface = !noProjection;
+    r.options.refine.smoothness = smoothness;
     r.measure = !noMeasure;
     r.progress = !quiet;
     const nlohmann::json rep = fitFace(r);
@@ -62,7 +81,13 @@ void registerFitCommand(CLI::App& cli) {
       std::cout << "  fitted→input mean " << q["a_to_b"]["percent_of_height"]["mean"].get<double>()
                 << "% max " << q["a_to_b"]["percent_of_height"]["max"].get<double>()
                 << "%, Hausdorff " << q["hausdorff_percent_of_height"].get<double>()
-                << "% of the head height\n";
+                << "% of the head height (" << rep["method"].get<std::string>() << ")\n";
+      if (rep.contains("quality_paper"))
+        std::cout << "  paper method: fitted→input mean "
+                  << rep["quality_paper"]["a_to_b"]["percent_of_height"]["mean"].get<double>()
+                  << "% max "
+                  << rep["quality_paper"]["a_to_b"]["percent_of_height"]["max"].get<double>()
+                  << "%\n";
     }
   });
 }

@@ -117,6 +117,7 @@ nlohmann::json fitFace(const FitRequest& req) {
                             topology, req.options, req.input.string());
   timings["input_cage"] = fit.cageSeconds;
   timings["deform_and_rescale"] = fit.deformSeconds;
+  if (req.options.method == calibrate::FitMethod::Refined) timings["refine"] = fit.refineSeconds;
 
   // The fitted face: the generic's topology and UVs, new positions.
   th::Mesh fitted = generic.mesh;
@@ -209,6 +210,17 @@ nlohmann::json fitFace(const FitRequest& req) {
                                                                                         : "none"}};
   report["generic_cage"] = cageJson(binding.cage);
   report["input_cage"] = cageJson(fit.inputCage);
+  report["method"] = req.options.method == calibrate::FitMethod::Refined ? "refined" : "paper";
+  if (req.options.method == calibrate::FitMethod::Refined) {
+    nlohmann::json its = nlohmann::json::array();
+    for (const calibrate::RefineIteration& it : fit.refineIterations)
+      its.push_back({{"pairs", it.pairs},
+                     {"mean_distance", it.meanDistance},
+                     {"cage_motion", it.cageMotion}});
+    report["refine"] = {{"iterations", its},
+                        {"weights_per_vertex", req.options.refineWeightsPerVertex},
+                        {"truncated_mass_max", fit.truncatedMass}};
+  }
   report["rescale_factor"] = {fit.rescaleFactor.x(), fit.rescaleFactor.y(), fit.rescaleFactor.z()};
   report["fapu"] = {{"IRISD0", fapu.IRISD0}, {"ES0", fapu.ES0}, {"ENS0", fapu.ENS0},
                     {"MNS0", fapu.MNS0},     {"MW0", fapu.MW0}, {"notes", fapuNotes}};
@@ -219,6 +231,32 @@ nlohmann::json fitFace(const FitRequest& req) {
     report["quality"] = measureJson(calibrate::hausdorffDistance(check.mesh, input), h,
                                     "input head height, top of head to 2.1");
     report["quality"]["note"] = "a_to_b = fitted → input, b_to_a = input → fitted";
+    if (req.compare && fit.paperV.rows() == fitted.V.rows()) {
+      th::Mesh paper = fitted;
+      paper.V = fit.paperV;
+      report["quality_paper"] = measureJson(calibrate::hausdorffDistance(paper, input), h,
+                                            "input head height, top of head to 2.1");
+    }
+    // Inverted triangles: fitted normals that turned against the generic's own.
+    const th::MatX3d before = th::vertexNormals(generic.mesh.V, generic.mesh.F);
+    int inverted = 0;
+    for (Eigen::Index f = 0; f < fitted.F.rows(); ++f) {
+      const Eigen::Vector3d a = fitted.V.row(fitted.F(f, 0)), b = fitted.V.row(fitted.F(f, 1)),
+                            c = fitted.V.row(fitted.F(f, 2));
+      const Eigen::Vector3d n = (b - a).cross(c - a);
+      Eigen::Vector3d ref = Eigen::Vector3d::Zero();
+      for (int k = 0; k < 3; ++k) ref += before.row(fitted.F(f, k)).transpose();
+      inverted += n.dot(ref) < 0;
+    }
+    report["quality"]["inverted_triangles"] = inverted;
+    double worstLandmark = 0;
+    for (const calibrate::Landmark& l : inputLandmarks.points) {
+      const calibrate::Landmark* g = generic.landmarks.find(l.name);
+      if (g && g->vertex >= 0)
+        worstLandmark =
+            std::max(worstLandmark, (fitted.V.row(g->vertex).transpose() - l.position).norm());
+    }
+    report["quality"]["landmark_max_percent_of_height"] = 100 * worstLandmark / h;
     timings["measure"] = since(t);
   }
   th::writeJsonFile(req.out / "report.json", report);

@@ -24,6 +24,7 @@ struct FitRequest {
   std::filesystem::path cacheDir;                     // empty: no cache
   calibrate::FitOptions options;
   bool measure = true;    // fit quality in the report
+  bool compare = false;   // refined: also measure the paper's result (report "quality_paper")
   bool progress = false;  // progress bar on stderr during the harmonic solve
 };
 

@@ -1,5 +1,6 @@
 #include "calibrate/cage_refine.h"
 
+#include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cassert>
@@ -38,7 +39,8 @@ SpMat cageLaplacian(const th::MatX3i& F, int n) {
 }  // namespace
 
 SparseWeights truncateWeights(
-    const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>& H,
+    const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>&
+        H,
     int k, double floor, double* maxRowError) {
   const Eigen::Index rows = H.rows(), cols = H.cols();
   k = std::max(1, std::min<int>(k, static_cast<int>(cols)));
@@ -71,11 +73,14 @@ SparseWeights truncateWeights(
   return S;
 }
 
-RefineResult refineCage(const SparseWeights& H, const th::MatX3d& cage0, const th::MatX3i& cageF,
-                        const th::MatX3i& genericF, const std::vector<bool>& dataMask,
-                        const TriangleBvh& input, const th::MatX3d& inputNormals,
-                        const std::vector<LandmarkConstraint>& landmarks, const RefineOptions& options) {
+RefineResult refineCage(const th::MatX3d& P0, const SparseWeights& H, const th::MatX3d& cage0,
+                        const th::MatX3i& cageF, const th::MatX3i& genericF,
+                        const std::vector<bool>& dataMask, const TriangleBvh& input,
+                        const th::MatX3d& inputNormals,
+                        const std::vector<LandmarkConstraint>& landmarks,
+                        const RefineOptions& options) {
   assert(H.cols() == cage0.rows());
+  assert(P0.rows() == H.rows());
   assert(static_cast<Eigen::Index>(dataMask.size()) == H.rows());
   const int nc = static_cast<int>(cage0.rows());
   const Eigen::Index nv = H.rows();
@@ -103,7 +108,13 @@ RefineResult refineCage(const SparseWeights& H, const th::MatX3d& cage0, const t
     HL.setFromTriplets(t.begin(), t.end());
   }
   Eigen::MatrixXd landmarkTargets(static_cast<Eigen::Index>(landmarks.size()), 3);
-  for (size_t l = 0; l < landmarks.size(); ++l) landmarkTargets.row(static_cast<Eigen::Index>(l)) = landmarks[l].target.transpose();
+  // Landmark targets for the correction H̃_l·C' = ℓ_l − P₀_l + H̃_l·C₀.
+  for (size_t l = 0; l < landmarks.size(); ++l) {
+    const Eigen::Index row = static_cast<Eigen::Index>(l);
+    landmarkTargets.row(row) =
+        (landmarks[l].target - P0.row(landmarks[l].vertex).transpose()).transpose();
+  }
+  landmarkTargets += HL * Eigen::MatrixXd(cage0);
   const SpMat HLtHL = SpMat(HL.transpose()) * HL;
   const Eigen::MatrixXd HLtl = HL.transpose() * landmarkTargets;
 
@@ -112,7 +123,7 @@ RefineResult refineCage(const SparseWeights& H, const th::MatX3d& cage0, const t
   const SpMat Hc(H);  // column-major copy for Hᵀ·W·H
   th::MatX3d P(nv, 3);
   for (int iter = 0; iter < options.iterations; ++iter) {
-    P = H * result.cage;
+    P = P0 + H * (result.cage - cage0);
     const th::MatX3d fittedNormals = th::vertexNormals(P, genericF);
     Eigen::VectorXd w = Eigen::VectorXd::Zero(nv);
     th::MatX3d targets = P;
@@ -124,7 +135,8 @@ RefineResult refineCage(const SparseWeights& H, const th::MatX3d& cage0, const t
       const SurfacePoint sp = input.closest(p);
       if (sp.face < 0 || sp.distance > maxDistance) continue;
       Eigen::Vector3d n = Eigen::Vector3d::Zero();
-      for (int k = 0; k < 3; ++k) n += sp.barycentric[k] * inputNormals.row(input.faces()(sp.face, k)).transpose();
+      for (int k = 0; k < 3; ++k)
+        n += sp.barycentric[k] * inputNormals.row(input.faces()(sp.face, k)).transpose();
       if (n.norm() == 0) continue;
       n.normalize();
       if (fittedNormals.row(i).dot(n) < options.minNormalDot) continue;
@@ -146,7 +158,9 @@ RefineResult refineCage(const SparseWeights& H, const th::MatX3d& cage0, const t
     SpMat A = SpMat(Hc.transpose()) * Wd * Hc + alpha * LtL + mu * HLtHL;
     // Keep the pattern stable across iterations (rejected vertices get weight 0, not removal).
     A += 1e-12 * SpMat(Eigen::VectorXd::Ones(nc).asDiagonal());
-    const Eigen::MatrixXd rhs = Hc.transpose() * (w.asDiagonal() * Eigen::MatrixXd(targets)) +
+    // Targets for H̃·C': t − P₀ + H̃·C₀.
+    const Eigen::MatrixXd shifted = Eigen::MatrixXd(targets - P0) + Eigen::MatrixXd(Hc * cage0);
+    const Eigen::MatrixXd rhs = Hc.transpose() * (w.asDiagonal() * shifted) +
                                 alpha * (LtL * Eigen::MatrixXd(cage0)) + mu * HLtl;
     if (!analysed) {
       solver.analyzePattern(A);
@@ -161,7 +175,57 @@ RefineResult refineCage(const SparseWeights& H, const th::MatX3d& cage0, const t
     result.iterations.push_back(stats);
     if (stats.cageMotion < options.convergence * diagonal) break;
   }
+  result.V = P0 + H * (result.cage - cage0);
   return result;
+}
+
+th::MatX3d projectToSurface(const th::MatX3d& V, const th::MatX3i& F,
+                            const std::vector<bool>& dataMask, const TriangleBvh& input,
+                            const th::MatX3d& inputNormals,
+                            const std::vector<LandmarkConstraint>& landmarks,
+                            const ProjectOptions& options) {
+  const int n = static_cast<int>(V.rows());
+  const double diagonal = th::boundingBox(input.vertices()).extent().norm();
+  const double maxDistance = options.maxDistance > 0 ? options.maxDistance : 0.03 * diagonal;
+  const SpMat L = cageLaplacian(F, n);  // the same uniform graph Laplacian, on the face
+  const SpMat LtL = SpMat(L.transpose()) * L;
+  Eigen::SimplicialLDLT<SpMat> solver;
+  bool analysed = false;
+  th::MatX3d P = V;
+  for (int pass = 0; pass < options.passes; ++pass) {
+    const th::MatX3d normals = th::vertexNormals(P, F);
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 3);
+    for (int i = 0; i < n; ++i) {
+      if (!dataMask[static_cast<size_t>(i)]) continue;
+      const Eigen::Vector3d p = P.row(i).transpose();
+      const SurfacePoint sp = input.closest(p);
+      if (sp.face < 0 || sp.distance > maxDistance) continue;
+      Eigen::Vector3d nin = Eigen::Vector3d::Zero();
+      for (int k = 0; k < 3; ++k)
+        nin += sp.barycentric[k] * inputNormals.row(input.faces()(sp.face, k)).transpose();
+      if (nin.norm() == 0 || normals.row(i).dot(nin.normalized()) < options.minNormalDot) continue;
+      w(i) = 1.0;
+      rhs.row(i) = (sp.point - p).transpose();
+    }
+    for (const LandmarkConstraint& l : landmarks) {
+      w(l.vertex) = options.landmarkWeight;
+      rhs.row(l.vertex) =
+          options.landmarkWeight * (l.target - P.row(l.vertex).transpose()).transpose();
+    }
+    SpMat A = SpMat(w.asDiagonal()) + options.stiffness * LtL +
+              1e-6 * SpMat(Eigen::VectorXd::Ones(n).asDiagonal());
+    if (!analysed) {
+      solver.analyzePattern(A);
+      analysed = true;
+    }
+    solver.factorize(A);
+    if (solver.info() != Eigen::Success) break;
+    const Eigen::MatrixXd D = solver.solve(rhs);
+    if (solver.info() != Eigen::Success) break;
+    P += D;
+  }
+  return P;
 }
 
 }  // namespace calibrate

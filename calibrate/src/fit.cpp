@@ -84,6 +84,35 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
               .transpose();
   }
   out.deformSeconds = since(t0);
+  if (options.method == FitMethod::Refined) {
+    t0 = Clock::now();
+    out.paperV = out.V;
+    const SparseWeights Hs =
+        truncateWeights(binding.H, options.refineWeightsPerVertex, 0.0, &out.truncatedMass);
+    // The skin hugs the input; separate parts (eyeballs, teeth, tongue) follow the cage.
+    int components = 0;
+    const std::vector<int> label =
+        th::connectedComponents(generic.vertexCount(), generic.F, &components);
+    std::vector<bool> skin(label.size());
+    for (size_t i = 0; i < label.size(); ++i) skin[i] = label[i] == 0;
+    std::vector<LandmarkConstraint> held;
+    for (const Landmark& g : genericLandmarks.points) {
+      const Landmark* target = inputLandmarks.find(g.name);
+      if (g.vertex >= 0 && target) held.push_back({g.vertex, target->position});
+    }
+    const TriangleBvh bvh(input.V, input.F);
+    const th::MatX3d inputNormals = th::vertexNormals(input.V, input.F);
+    RefineResult refined = refineCage(out.deformed, Hs, out.inputCage.V, out.inputCage.F, generic.F,
+                                      skin, bvh, inputNormals, held, options.refine);
+    out.refineIterations = refined.iterations;
+    out.inputCage.V = refined.cage;
+    out.V = refined.V;
+    if (options.projectToSurface)
+      out.V = projectToSurface(out.V, generic.F, skin, bvh, inputNormals, held, options.project);
+    out.deformed = out.V;
+    out.rescaleFactor = Eigen::Vector3d::Ones();
+    out.refineSeconds = since(t0);
+  }
   return out;
 }
 

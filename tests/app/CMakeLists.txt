@@ -3,3 +3,7 @@ target_link_libraries(test_cli PRIVATE th_common th_test_support th_warnings)
 target_compile_definitions(test_cli PRIVATE TH_TALKINGHEAD_EXE="$<TARGET_FILE:talkinghead>")
 add_dependencies(test_cli talkinghead)
 gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
+
+add_executable(test_fit_refined test_fit_refined.cpp)
+target_link_libraries(test_fit_refined PRIVATE th_app th_test_support th_warnings)
+gtest_discover_tests(test_fit_refined DISCOVERY_TIMEOUT 60)

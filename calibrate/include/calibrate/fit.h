@@ -12,6 +12,7 @@
 
 #include "calibrate/binding_cache.h"
 #include "calibrate/cage.h"
+#include "calibrate/cage_refine.h"
 #include "calibrate/harmonic.h"
 #include "calibrate/landmarks.h"
 #include "common/mesh.h"
@@ -24,7 +25,21 @@ enum class Rescale {
   None,
 };
 
+enum class FitMethod {
+  Paper,  // the paper: input cage by ray-cast distance reduction, p' = H·C', bounding-box rescale
+  Refined,  // the paper's cage, then optimised so the face hugs the input (cage_refine.h)
+};
+
 struct FitOptions {
+  // Paper stays the default until Refined wins on every count (it folds triangles, see
+  // cage_refine.h); `fit --method refined` opts in.
+  FitMethod method = FitMethod::Paper;
+  RefineOptions refine;
+  // Refined: H truncated to this many weights per vertex (renormalised) for the optimisation
+  // and for the refined face itself; the truncation's row mass is reported.
+  int refineWeightsPerVertex = 32;
+  bool projectToSurface = true;  // refined: the last, small surface projection (cage_refine.h)
+  ProjectOptions project;
   CageOptions cage;
   HarmonicOptions harmonic;
   Rescale rescale = Rescale::PerAxis;
@@ -53,6 +68,12 @@ struct FitResult {
   Cage inputCage;
   Eigen::Vector3d rescaleFactor = Eigen::Vector3d::Ones();
   double cageSeconds = 0, deformSeconds = 0;
+  // Refined only: the paper's result for comparison, the optimiser's record and the largest
+  // weight mass a truncated row of H lost (before renormalisation).
+  th::MatX3d paperV;
+  std::vector<RefineIteration> refineIterations;
+  double truncatedMass = 0;
+  double refineSeconds = 0;
 };
 
 FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
