@@ -16,6 +16,20 @@
 namespace app {
 namespace fs = std::filesystem;
 namespace {
+
+// Triangles whose normal turned against the generic's own (area-weighted vertex normals).
+int invertedTriangles(const th::Mesh& generic, const th::MatX3d& V) {
+  const th::MatX3d reference = th::vertexNormals(generic.V, generic.F);
+  int inverted = 0;
+  for (Eigen::Index f = 0; f < generic.F.rows(); ++f) {
+    const Eigen::Vector3d a = V.row(generic.F(f, 0)), b = V.row(generic.F(f, 1)),
+                          c = V.row(generic.F(f, 2));
+    Eigen::Vector3d ref = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) ref += reference.row(generic.F(f, k)).transpose();
+    inverted += (b - a).cross(c - a).dot(ref) < 0;
+  }
+  return inverted;
+}
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
@@ -236,19 +250,9 @@ nlohmann::json fitFace(const FitRequest& req) {
       paper.V = fit.paperV;
       report["quality_paper"] = measureJson(calibrate::hausdorffDistance(paper, input), h,
                                             "input head height, top of head to 2.1");
+      report["quality_paper"]["inverted_triangles"] = invertedTriangles(generic.mesh, paper.V);
     }
-    // Inverted triangles: fitted normals that turned against the generic's own.
-    const th::MatX3d before = th::vertexNormals(generic.mesh.V, generic.mesh.F);
-    int inverted = 0;
-    for (Eigen::Index f = 0; f < fitted.F.rows(); ++f) {
-      const Eigen::Vector3d a = fitted.V.row(fitted.F(f, 0)), b = fitted.V.row(fitted.F(f, 1)),
-                            c = fitted.V.row(fitted.F(f, 2));
-      const Eigen::Vector3d n = (b - a).cross(c - a);
-      Eigen::Vector3d ref = Eigen::Vector3d::Zero();
-      for (int k = 0; k < 3; ++k) ref += before.row(fitted.F(f, k)).transpose();
-      inverted += n.dot(ref) < 0;
-    }
-    report["quality"]["inverted_triangles"] = inverted;
+    report["quality"]["inverted_triangles"] = invertedTriangles(generic.mesh, fitted.V);
     double worstLandmark = 0;
     for (const calibrate::Landmark& l : inputLandmarks.points) {
       const calibrate::Landmark* g = generic.landmarks.find(l.name);

@@ -34,3 +34,63 @@ TEST(FitRefined, BeatsThePaperOnASharedHead) {
 }
 
 }  // namespace
+
+#include "common/obj_io.h"
+#include "face_folder.h"
+#include "synthetic_head.h"
+
+namespace {
+
+// A known answer: the default face warped by a smooth map and re-triangulated. The refined fit
+// must recover the warped surface (each fitted vertex near its own warped position), keep the
+// feature points on their landmarks and fold no more triangles than the paper's fit.
+TEST(FitRefined, RecoversAKnownWarpOfTheDefaultFace) {
+  const std::filesystem::path face = app::defaultFacePath();
+  if (face.empty() || !std::filesystem::exists(face / "face.json"))
+    GTEST_SKIP() << "default face not generated (TH_WITH_CONTENT=OFF)";
+  const app::Face generic = app::loadFace(face);
+  const auto dir = th::test::freshTempDir("fit_known_warp");
+  const th::MatX3d warped = app::warpHead(generic.mesh.V, 1.0);
+  th::Mesh surface = generic.mesh;
+  surface.V = warped;
+  const th::Mesh input = app::retriangulate(surface);
+  th::writeObj(dir / "head.obj", input);
+  // Landmarks as positions on the warped surface (the re-triangulated head has other vertices).
+  calibrate::Landmarks marks = generic.landmarks;
+  for (calibrate::Landmark& l : marks.points) {
+    l.position = warped.row(l.vertex).transpose();
+    l.vertex = -1;
+  }
+  calibrate::writeLandmarks(dir / "head.landmarks.json", marks, "head.obj");
+  app::FitRequest r;
+  r.generic = face;
+  r.input = dir / "head.obj";
+  r.landmarks = dir / "head.landmarks.json";
+  r.out = dir / "fitted";
+  r.options.method = calibrate::FitMethod::Refined;
+  r.compare = true;
+  const nlohmann::json rep = app::fitFace(r);
+  const th::Mesh fitted = th::readObj(r.out / "mesh.obj");
+  ASSERT_EQ(fitted.vertexCount(), generic.mesh.vertexCount());
+  const double height = calibrate::headHeight(warped, marks);
+  // Skin vertices (the largest component) against their known warped positions.
+  const std::vector<int> label = th::connectedComponents(fitted.vertexCount(), fitted.F);
+  double sum = 0, worst = 0;
+  int count = 0;
+  for (int i = 0; i < fitted.vertexCount(); ++i) {
+    if (label[static_cast<size_t>(i)] != 0) continue;
+    const double d = (fitted.V.row(i) - warped.row(i)).norm();
+    sum += d;
+    worst = std::max(worst, d);
+    ++count;
+  }
+  EXPECT_LT(100 * sum / count / height, 0.5) << "mean error, % of head height";
+  EXPECT_LT(rep["quality"]["a_to_b"]["percent_of_height"]["mean"].get<double>(), 0.1);
+  EXPECT_LT(rep["quality"]["a_to_b"]["percent_of_height"]["max"].get<double>(), 1.0);
+  EXPECT_LT(rep["quality"]["landmark_max_percent_of_height"].get<double>(), 0.5);
+  EXPECT_LE(rep["quality"]["inverted_triangles"].get<int>(),
+            rep["quality_paper"]["inverted_triangles"].get<int>());
+  RecordProperty("max_vertex_error_percent", std::to_string(100 * worst / height));
+}
+
+}  // namespace
