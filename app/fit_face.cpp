@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "common/json_file.h"
 #include "common/obj_io.h"
+#include "common/stopwatch.h"
 #include "face_folder.h"
 #include "faps/face_rig.h"
 #include "measure_json.h"
@@ -30,10 +31,7 @@ int invertedTriangles(const th::Mesh& generic, const th::MatX3d& V) {
   }
   return inverted;
 }
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
+using th::Clock;
 
 nlohmann::json cageJson(const calibrate::Cage& c) {
   nlohmann::json j = {{"vertices", c.V.rows()},
@@ -77,12 +75,12 @@ nlohmann::json fitFace(const FitRequest& req) {
 
   auto t = Clock::now();
   const Face generic = loadFace(req.generic);
-  timings["load_generic"] = since(t);
+  timings["load_generic"] = th::secondsSince(t);
 
   t = Clock::now();
   const th::Mesh input = th::readObj(req.input);
   const calibrate::Landmarks inputLandmarks = calibrate::readLandmarks(req.landmarks, input);
-  timings["load_input"] = since(t);
+  timings["load_input"] = th::secondsSince(t);
 
   t = Clock::now();
   calibrate::CageTopology topology;
@@ -97,7 +95,7 @@ nlohmann::json fitFace(const FitRequest& req) {
                            std::string("cannot derive the cage topology: ") + e.what());
     }
   }
-  timings["topology"] = since(t);
+  timings["topology"] = th::secondsSince(t);
 
   t = Clock::now();
   fs::path cacheFile;
@@ -123,7 +121,7 @@ nlohmann::json fitFace(const FitRequest& req) {
     throw th::InputError(generic.manifest.mesh.string(), 0,
                          std::string("cannot bind the generic: ") + e.what());
   }
-  timings["bind"] = since(t);
+  timings["bind"] = th::secondsSince(t);
 
   t = Clock::now();
   calibrate::FitResult fit =
@@ -170,7 +168,7 @@ nlohmann::json fitFace(const FitRequest& req) {
   for (const std::string& n : fapuReport.notes) fapuNotes.push_back(n);
   faps::Fdp fdp = generic.fdp;
   fdp.headerFapu = faps::FdpHeaderFapu{fapu.ES0, fapu.IRISD0, fapu.ENS0, fapu.MNS0, fapu.MW0};
-  timings["fapu"] = since(t);
+  timings["fapu"] = th::secondsSince(t);
 
   t = Clock::now();
   fs::create_directories(req.out);
@@ -194,12 +192,12 @@ nlohmann::json fitFace(const FitRequest& req) {
     m.texture = tex;
   }
   writeFaceManifest(req.out, m);
-  timings["write"] = since(t);
+  timings["write"] = th::secondsSince(t);
 
   // Read back what was written: the folder must load as a face.
   t = Clock::now();
   const Face check = loadFace(req.out);
-  timings["verify"] = since(t);
+  timings["verify"] = th::secondsSince(t);
 
   report["generic"] = generic.manifest.manifestPath.string();
   report["input"] = req.input.string();
@@ -238,7 +236,7 @@ nlohmann::json fitFace(const FitRequest& req) {
   report["rescale_factor"] = {fit.rescaleFactor.x(), fit.rescaleFactor.y(), fit.rescaleFactor.z()};
   report["fapu"] = {{"IRISD0", fapu.IRISD0}, {"ES0", fapu.ES0}, {"ENS0", fapu.ENS0},
                     {"MNS0", fapu.MNS0},     {"MW0", fapu.MW0}, {"notes", fapuNotes}};
-  timings["fit_total"] = since(total);
+  timings["fit_total"] = th::secondsSince(total);
   if (req.measure) {
     t = Clock::now();
     const double h = calibrate::headHeight(input.V, inputLandmarks);
@@ -261,7 +259,7 @@ nlohmann::json fitFace(const FitRequest& req) {
             std::max(worstLandmark, (fitted.V.row(g->vertex).transpose() - l.position).norm());
     }
     report["quality"]["landmark_max_percent_of_height"] = 100 * worstLandmark / h;
-    timings["measure"] = since(t);
+    timings["measure"] = th::secondsSince(t);
   }
   th::writeJsonFile(req.out / "report.json", report);
   return report;

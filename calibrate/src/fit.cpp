@@ -3,13 +3,11 @@
 #include <chrono>
 
 #include "common/error.h"
+#include "common/stopwatch.h"
 
 namespace calibrate {
 namespace {
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
+using th::Clock;
 }  // namespace
 
 double headHeight(const th::MatX3d& V, const Landmarks& landmarks) {
@@ -43,10 +41,10 @@ GenericBinding bindGeneric(const th::Mesh& generic, const Landmarks& landmarks,
   auto t0 = Clock::now();
   b.cage =
       buildCage(generic, landmarks, topology, CageTarget::EncloseModel, options.cage, "generic");
-  r.cageSeconds = since(t0);
+  r.cageSeconds = th::secondsSince(t0);
   t0 = Clock::now();
   b.H = harmonicCoordinates(b.cage.V, b.cage.F, generic.V, options.harmonic, &r.harmonic, progress);
-  r.harmonicSeconds = since(t0);
+  r.harmonicSeconds = th::secondsSince(t0);
   if (!cacheFile.empty()) writeBindingCache(cacheFile, key, b);
   return b;
 }
@@ -62,7 +60,7 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
     co.surfaceOffset = binding.cage.offset * headHeight(input.V, inputLandmarks) /
                        headHeight(generic.V, genericLandmarks);
   out.inputCage = buildCage(input, inputLandmarks, topology, CageTarget::OnSurface, co, inputName);
-  out.cageSeconds = since(t0);
+  out.cageSeconds = th::secondsSince(t0);
   if (out.inputCage.V.rows() != binding.H.cols())
     throw th::InputError(inputName, 0,
                          "the input cage has " + std::to_string(out.inputCage.V.rows()) +
@@ -83,7 +81,7 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
           ((out.deformed.row(i).transpose() - from.center()).cwiseProduct(s) + to.center())
               .transpose();
   }
-  out.deformSeconds = since(t0);
+  out.deformSeconds = th::secondsSince(t0);
   if (options.method == FitMethod::Refined) {
     t0 = Clock::now();
     out.paperV = out.V;
@@ -111,7 +109,7 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
       out.V = projectToSurface(out.V, generic.F, skin, bvh, inputNormals, held, options.project);
     out.deformed = out.V;
     out.rescaleFactor = Eigen::Vector3d::Ones();
-    out.refineSeconds = since(t0);
+    out.refineSeconds = th::secondsSince(t0);
   }
   return out;
 }

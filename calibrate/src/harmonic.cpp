@@ -11,13 +11,11 @@
 #include "calibrate/mean_value.h"
 #include "calibrate/parallel.h"
 #include "calibrate/triangle_bvh.h"
+#include "common/stopwatch.h"
 
 namespace calibrate {
 namespace {
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
+using th::Clock;
 }  // namespace
 
 Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> harmonicCoordinates(
@@ -166,7 +164,7 @@ Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> harmonicC
     });
     for (const auto& [r, o, w] : outsideUse) H.row(r) += w * M.row(o);
   }
-  stats.assembleSeconds = since(t0);
+  stats.assembleSeconds = th::secondsSince(t0);
 
   const auto t1 = Clock::now();
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> solver;
@@ -174,7 +172,7 @@ Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> harmonicC
   if (solver.info() != Eigen::Success)
     throw std::runtime_error("Cholesky factorisation of the grid Laplacian failed");
   stats.factorNonzeros = static_cast<long long>(solver.cholmod().lnz);
-  stats.factorSeconds = since(t1);
+  stats.factorSeconds = th::secondsSince(t1);
 
   const auto t2 = Clock::now();
   const int bs = std::max(1, options.blockSize);
@@ -202,7 +200,7 @@ Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> harmonicC
       if (progress) progress(b + 1, blocks);
     }
   }
-  stats.solveSeconds = since(t2);
+  stats.solveSeconds = th::secondsSince(t2);
   if (statsOut) *statsOut = stats;
   return H;
 }

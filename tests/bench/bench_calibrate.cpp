@@ -14,14 +14,12 @@
 #include "calibrate/fit.h"
 #include "common/json_file.h"
 #include "common/obj_io.h"
+#include "common/stopwatch.h"
 #include "fit_face.h"
 
 namespace {
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
+using th::Clock;
 double peakMiB() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -61,7 +59,7 @@ int precompute(int resolution, int block) {
   const auto t0 = Clock::now();
   const calibrate::GenericBinding b =
       calibrate::bindGeneric(g.mesh, g.landmarks, g.topology, o, {}, &r);
-  const double total = since(t0);
+  const double total = th::secondsSince(t0);
   const auto& h = r.harmonic;
   std::printf(
       "precompute R=%d block=%d: cage %.3f s, harmonic %.3f s (assemble %.3f, factor %.3f, solve "
@@ -140,7 +138,7 @@ int fit(int resolution, const std::string& head) {
   for (int i = 0; i < 5; ++i) {
     const auto t0 = Clock::now();
     last = app::fitFace(r);
-    best = std::min(best, since(t0));
+    best = std::min(best, th::secondsSince(t0));
   }
   std::printf("fit %s R=%d with warm cache: best of 5 %.3f s (stages:", head.c_str(), resolution,
               best);
