@@ -10,22 +10,10 @@
 
 namespace {
 
-struct CliResult {
-  int status;
-  std::string output;  // stdout and stderr
-};
+using CliResult = th::test::CommandResult;
 
 CliResult runCli(const std::string& args) {
-  const std::string cmd = std::string(TH_TALKINGHEAD_EXE) + " " + args + " 2>&1";
-  CliResult r{0, {}};
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return {-1, "popen failed"};
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return th::test::runCommand(std::string(TH_TALKINGHEAD_EXE) + " " + args);
 }
 
 TEST(Cli, HelpListsSubcommands) {

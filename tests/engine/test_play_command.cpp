@@ -14,22 +14,8 @@
 
 namespace {
 
-struct CommandResult {
-  int status = -1;
-  std::string output;
-};
-
-CommandResult runCommand(const std::string& command) {
-  CommandResult r;
-  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int s = ::pclose(p);
-  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-  return r;
-}
+using th::test::CommandResult;
+using th::test::runCommand;
 
 TEST(PlayCommand, WindowPlaysResizesAndClosesUnderXvfb) {
   TH_REQUIRE_SHARED(sm, "standardizeme");

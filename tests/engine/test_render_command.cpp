@@ -18,22 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int status = -1;
-  std::string output;
-};
-
-CommandResult run(const std::string& command) {
-  CommandResult r;
-  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int s = ::pclose(p);
-  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
-  return r;
-}
+using th::test::CommandResult;
+using th::test::runCommand;
 
 std::string exe() { return TH_TALKINGHEAD_EXE; }
 
@@ -65,7 +51,7 @@ int countPngs(const fs::path& dir) {
 }
 
 double probeDuration(const fs::path& file, const char* stream) {
-  const CommandResult r = run(std::string("ffprobe -v error -select_streams ") + stream +
+  const CommandResult r = runCommand(std::string("ffprobe -v error -select_streams ") + stream +
                     " -show_entries stream=duration -of default=nw=1:nk=1 '" + file.string() + "'");
   return r.status == 0 && !r.output.empty() ? std::atof(r.output.c_str()) : -1.0;
 }
@@ -73,11 +59,11 @@ double probeDuration(const fs::path& file, const char* stream) {
 TEST(RenderCommand, FramesAndMp4WithAudioMatchTheStream) {
   TH_REQUIRE_SHARED(sm, "standardizeme");
   TH_REQUIRE_SHARED(fap, "faps/vreng_joy.fap");  // 20 frames at 10 fps
-  if (run("command -v ffprobe").status != 0) GTEST_SKIP() << "ffprobe (ffmpeg) not installed";
+  if (runCommand("command -v ffprobe").status != 0) GTEST_SKIP() << "ffprobe (ffmpeg) not installed";
   const fs::path face = th::test::writeSeedFaceFolder("render_cmd_face", sm);
   const fs::path dir = th::test::freshTempDir("render_cmd_out");
   writeSilentWav(dir / "a.wav", 2.0);
-  const CommandResult r = run(exe() + " render --model '" + face.string() + "' --fap '" + fap.string() +
+  const CommandResult r = runCommand(exe() + " render --model '" + face.string() + "' --fap '" + fap.string() +
                     "' --size 96x80 --camera orbit --out '" + (dir / "frames").string() + "' --wav '" +
                     (dir / "a.wav").string() + "' --mp4 '" + (dir / "joy.mp4").string() + "'");
   ASSERT_EQ(r.status, 0) << r.output;
@@ -95,7 +81,7 @@ TEST(RenderCommand, FrameRangeRendersOnlyThoseFrames) {
   TH_REQUIRE_SHARED(fap, "faps/xface_joy.fap");
   const fs::path face = th::test::writeSeedFaceFolder("render_cmd_range_face", sm);
   const fs::path dir = th::test::freshTempDir("render_cmd_range");
-  const CommandResult r = run(exe() + " render --model '" + face.string() + "' --fap '" + fap.string() +
+  const CommandResult r = runCommand(exe() + " render --model '" + face.string() + "' --fap '" + fap.string() +
                     "' --size 64x64 --frames 10:14 --out '" + dir.string() + "'");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(countPngs(dir), 5);
@@ -111,19 +97,19 @@ TEST(RenderCommand, BadInputExitsCleanlyWithoutOutput) {
   const std::string base = " render --model '" + face.string() + "' --fap '" + fap.string() + "' --size 64x64 --out '" +
                            (dir / "frames").string() + "'";
   writeSilentWav(dir / "short.wav", 0.5);
-  CommandResult r = run(exe() + base + " --wav '" + (dir / "short.wav").string() + "'");
+  CommandResult r = runCommand(exe() + base + " --wav '" + (dir / "short.wav").string() + "'");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("audio lasts 0.500 s"), std::string::npos) << r.output;
 
-  r = run("PATH=/nonexistent " + exe() + base + " --mp4 '" + (dir / "x.mp4").string() + "'");
+  r = runCommand("PATH=/nonexistent " + exe() + base + " --mp4 '" + (dir / "x.mp4").string() + "'");
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("ffmpeg"), std::string::npos) << r.output;
 
-  r = run("VK_DRIVER_FILES=/nonexistent/icd.json VK_ICD_FILENAMES=/nonexistent/icd.json timeout 60 " + exe() + base);
+  r = runCommand("VK_DRIVER_FILES=/nonexistent/icd.json VK_ICD_FILENAMES=/nonexistent/icd.json timeout 60 " + exe() + base);
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("Vulkan"), std::string::npos) << r.output;
 
-  r = run(exe() + " render --model '" + face.string() + "' --fap '" + fap.string() + "' --size 10x10000 --out '" +
+  r = runCommand(exe() + " render --model '" + face.string() + "' --fap '" + fap.string() + "' --size 10x10000 --out '" +
           (dir / "frames").string() + "'");
   EXPECT_EQ(r.status, 2) << r.output;
 

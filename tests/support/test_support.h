@@ -2,6 +2,10 @@
 // Helpers shared by the test suites: where the shared reference data lives, temp folders.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -30,6 +34,24 @@ inline std::filesystem::path freshTempDir(const std::string& name) {
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;
+}
+
+struct CommandResult {
+  int status = -1;     // exit status, -1 when the command did not exit normally
+  std::string output;  // stdout and stderr together
+};
+
+// Runs a shell command, capturing its output (for tests of the talkinghead executable).
+inline CommandResult runCommand(const std::string& command) {
+  CommandResult r;
+  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int s = ::pclose(p);
+  r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  return r;
 }
 
 }  // namespace th::test
