@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <map>
 #include <numeric>
 
 namespace th {
@@ -27,6 +28,18 @@ MatX3d vertexNormals(const MatX3d& V, const MatX3i& F) {
     if (len > 0) N.row(i) /= len;
   }
   return N;
+}
+
+int countUnmatchedEdges(const MatX3i& F) {
+  std::map<std::pair<int, int>, int> directed;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) directed[{F(f, c), F(f, (c + 1) % 3)}]++;
+  int bad = 0;
+  for (const auto& [e, n] : directed) {
+    auto it = directed.find({e.second, e.first});
+    if (n != 1 || it == directed.end() || it->second != 1) ++bad;
+  }
+  return bad;
 }
 
 std::vector<int> connectedComponents(int vertexCount, const MatX3i& F, int* count) {

@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
                                                                  Eigen::Vector3d(1.7, -4.4, 7.7), 0.06, 0.22)};
     parts[content::kSpineMarker] = {"spine_marker", spineMarker(s.spineTop)};
     for (const Part& p : parts) {
-      const int bad = content::countNonManifoldEdges(p.mesh.F);
+      const int bad = th::countUnmatchedEdges(p.mesh.F);
       if (bad) throw std::runtime_error("generated part " + p.name + " has " + std::to_string(bad) + " bad edges");
     }
     std::vector<int> partOfVertex;

@@ -151,18 +151,6 @@ th::Mesh surfaceNets(const Field& f, const Vec3& lo, const Vec3& hi, double h) {
   return m;
 }
 
-int countNonManifoldEdges(const th::MatX3i& F) {
-  std::map<std::pair<int, int>, int> directed;
-  for (Eigen::Index f = 0; f < F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) directed[{F(f, c), F(f, (c + 1) % 3)}]++;
-  int bad = 0;
-  for (const auto& [e, n] : directed) {
-    auto it = directed.find({e.second, e.first});
-    if (n != 1 || it == directed.end() || it->second != 1) ++bad;
-  }
-  return bad;
-}
-
 namespace {
 
 struct WorkMesh {

@@ -25,8 +25,4 @@ bool projectToSurface(const Field& f, Vec3& p, int iterations = 4, double maxMov
 void adaptiveDecimate(th::Mesh& mesh, const Field& f, const Field& targetLength, double collapseBelow = 0.75);
 void relaxTangential(th::Mesh& mesh, const Field& f, int iterations);
 
-// Sanity of a closed surface: every edge shared by exactly two faces with opposite orientation.
-// Returns the number of bad edges.
-int countNonManifoldEdges(const th::MatX3i& F);
-
 }  // namespace content

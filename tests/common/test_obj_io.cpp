@@ -71,6 +71,17 @@ TEST(ObjIo, BadInputNamesFileAndLine) {
             std::string::npos);
 }
 
+TEST(Mesh, UnmatchedEdgesFindOpenFlippedAndNonManifoldEdges) {
+  th::MatX3i tetra(4, 3);
+  tetra << 0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2;
+  EXPECT_EQ(th::countUnmatchedEdges(tetra), 0);
+  th::MatX3i open = tetra.topRows(3);
+  EXPECT_EQ(th::countUnmatchedEdges(open), 3);  // the removed face's three edges
+  th::MatX3i flipped = tetra;
+  flipped.row(3) << 0, 2, 3;
+  EXPECT_EQ(th::countUnmatchedEdges(flipped), 3);  // its three edges now run twice one way
+}
+
 TEST(ObjIo, ReadsTheSharedHeads) {
   TH_REQUIRE_SHARED(path, "heads/makehuman_base.obj");
   th::Mesh m = th::readObj(path);

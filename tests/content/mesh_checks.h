@@ -8,9 +8,6 @@
 
 namespace th::test {
 
-// Directed edges that are not matched by exactly one opposite edge (0 for a closed, consistently
-// oriented manifold).
-int unmatchedEdges(const MatX3i& F);
 // Pairs of triangles that intersect and share no vertex (the pairs, sorted, in `pairs`).
 int intersectingTrianglePairs(const MatX3d& V, const MatX3i& F, std::vector<std::pair<int, int>>* pairs = nullptr);
 // Edge-graph (Dijkstra) distances from `source`.

@@ -63,7 +63,7 @@ TEST(DefaultFace, SizeAndPartsMatchTheManifest) {
 
 TEST(DefaultFace, EveryPartIsClosedAndOutwardOriented) {
   const th::Mesh& m = face().mesh;
-  EXPECT_EQ(th::test::unmatchedEdges(m.F), 0);
+  EXPECT_EQ(th::countUnmatchedEdges(m.F), 0);
   for (int c = 0; c < components().count; ++c)
     EXPECT_GT(th::test::signedVolume(m.V, m.F, components().label, c), 0.0) << "component " << c;
 }

@@ -44,6 +44,10 @@ Aabb boundingBox(const MatX3d& V);
 // Per-vertex area-weighted normals (#V×3, unit length; zero for isolated vertices).
 MatX3d vertexNormals(const MatX3d& V, const MatX3i& F);
 
+// Directed edges that are not matched by exactly one opposite edge: 0 for a closed, consistently
+// oriented, edge-manifold triangle mesh (boundary, non-manifold and flipped edges all count).
+int countUnmatchedEdges(const MatX3i& F);
+
 // Connected components over shared vertices: label per vertex (0..count-1), ordered so
 // component 0 is the largest.
 std::vector<int> connectedComponents(int vertexCount, const MatX3i& F, int* count = nullptr);
