@@ -14,8 +14,8 @@ namespace {
 using Triplet = Eigen::Triplet<double>;
 using SpMat = Eigen::SparseMatrix<double>;
 
-// Uniform graph Laplacian of the cage's edges (#C×#C): row i = deg(i)·e_i − Σ_neighbours e_j.
-SpMat cageLaplacian(const th::MatX3i& F, int n) {
+// Uniform graph Laplacian of a triangle mesh's edges (#C×#C): row i = deg(i)·e_i − Σ_neighbours e_j.
+SpMat graphLaplacian(const th::MatX3i& F, int n) {
   std::set<std::pair<int, int>> edges;
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int k = 0; k < 3; ++k) {
@@ -91,7 +91,7 @@ RefineResult refineCage(const th::MatX3d& P0, const SparseWeights& H, const th::
 
   int dataCount = 0;
   for (bool b : dataMask) dataCount += b;
-  const SpMat L = cageLaplacian(cageF, nc);
+  const SpMat L = graphLaplacian(cageF, nc);
   const SpMat LtL = SpMat(L.transpose()) * L;
   // Scale-free weights: the smoothness term is α times the data term's scale (#data), measured
   // in the same squared units.
@@ -121,6 +121,7 @@ RefineResult refineCage(const th::MatX3d& P0, const SparseWeights& H, const th::
   Eigen::SimplicialLDLT<SpMat> solver;
   bool analysed = false;
   const SpMat Hc(H);  // column-major copy for Hᵀ·W·H
+  const Eigen::MatrixXd HcC0 = Hc * Eigen::MatrixXd(cage0);  // constant across iterations
   th::MatX3d P(nv, 3);
   for (int iter = 0; iter < options.iterations; ++iter) {
     P = P0 + H * (result.cage - cage0);
@@ -159,7 +160,7 @@ RefineResult refineCage(const th::MatX3d& P0, const SparseWeights& H, const th::
     // Keep the pattern stable across iterations (rejected vertices get weight 0, not removal).
     A += 1e-12 * SpMat(Eigen::VectorXd::Ones(nc).asDiagonal());
     // Targets for H̃·C': t − P₀ + H̃·C₀.
-    const Eigen::MatrixXd shifted = Eigen::MatrixXd(targets - P0) + Eigen::MatrixXd(Hc * cage0);
+    const Eigen::MatrixXd shifted = Eigen::MatrixXd(targets - P0) + HcC0;
     const Eigen::MatrixXd rhs = Hc.transpose() * (w.asDiagonal() * shifted) +
                                 alpha * (LtL * Eigen::MatrixXd(cage0)) + mu * HLtl;
     if (!analysed) {
@@ -187,7 +188,7 @@ th::MatX3d projectToSurface(const th::MatX3d& V, const th::MatX3i& F,
   const int n = static_cast<int>(V.rows());
   const double diagonal = th::boundingBox(input.vertices()).extent().norm();
   const double maxDistance = options.maxDistance > 0 ? options.maxDistance : 0.03 * diagonal;
-  const SpMat L = cageLaplacian(F, n);  // the same uniform graph Laplacian, on the face
+  const SpMat L = graphLaplacian(F, n);  // the same uniform graph Laplacian, on the face
   const SpMat LtL = SpMat(L.transpose()) * L;
   Eigen::SimplicialLDLT<SpMat> solver;
   bool analysed = false;
