@@ -68,24 +68,14 @@ fs::path defaultCacheDir() {
   return {};
 }
 
-nlohmann::json fitFace(const FitRequest& req) {
-  nlohmann::json report;
-  nlohmann::json& timings = report["timings_s"];
-  const auto total = Clock::now();
-
-  auto t = Clock::now();
-  const Face generic = loadFace(req.generic);
-  timings["load_generic"] = th::secondsSince(t);
-
-  t = Clock::now();
-  const th::Mesh input = th::readObj(req.input);
-  const calibrate::Landmarks inputLandmarks = calibrate::readLandmarks(req.landmarks, input);
-  timings["load_input"] = th::secondsSince(t);
-
-  t = Clock::now();
-  calibrate::CageTopology topology;
-  if (req.cageTopology) {
-    topology = calibrate::readCageTopology(*req.cageTopology);
+BoundGeneric bindGenericFace(const Face& generic, const std::optional<fs::path>& cageTopology,
+                             const fs::path& cacheDir, const calibrate::FitOptions& options,
+                             bool showProgress) {
+  const auto t = Clock::now();
+  BoundGeneric out;
+  calibrate::CageTopology& topology = out.topology;
+  if (cageTopology) {
+    topology = calibrate::readCageTopology(*cageTopology);
   } else {
     try {
       topology = calibrate::deriveCageTopology(
@@ -95,57 +85,51 @@ nlohmann::json fitFace(const FitRequest& req) {
                            std::string("cannot derive the cage topology: ") + e.what());
     }
   }
-  timings["topology"] = th::secondsSince(t);
+  out.topologySeconds = th::secondsSince(t);
 
-  t = Clock::now();
-  fs::path cacheFile;
-  if (!req.cacheDir.empty()) {
+  fs::path& cacheFile = out.cacheFile;
+  if (!cacheDir.empty()) {
     const std::uint64_t key = calibrate::bindingKey(generic.mesh, generic.landmarks, topology,
-                                                    req.options.cage, req.options.harmonic);
-    cacheFile = req.cacheDir / ("binding-" + hex(key) + ".bin");
+                                                    options.cage, options.harmonic);
+    cacheFile = cacheDir / ("binding-" + hex(key) + ".bin");
   }
   calibrate::ProgressFn progress;
-  if (req.progress)
+  if (showProgress)
     progress = [](int done, int all) {
       const int width = 30, filled = width * done / std::max(all, 1);
       std::cerr << "\rharmonic coordinates [" << std::string(static_cast<size_t>(filled), '#')
                 << std::string(static_cast<size_t>(width - filled), ' ') << "] " << done << "/"
                 << all << (done == all ? "\n" : "") << std::flush;
     };
-  calibrate::BindReport bind;
-  calibrate::GenericBinding binding;
   try {
-    binding = calibrate::bindGeneric(generic.mesh, generic.landmarks, topology, req.options,
-                                     cacheFile, &bind, progress);
+    out.binding = calibrate::bindGeneric(generic.mesh, generic.landmarks, topology, options,
+                                         cacheFile, &out.report, progress);
   } catch (const std::invalid_argument& e) {
     throw th::InputError(generic.manifest.mesh.string(), 0,
                          std::string("cannot bind the generic: ") + e.what());
   }
-  timings["bind"] = th::secondsSince(t);
 
-  t = Clock::now();
-  calibrate::FitResult fit =
-      calibrate::fitGeneric(binding, generic.mesh, generic.landmarks, input, inputLandmarks,
-                            topology, req.options, req.input.string());
-  timings["input_cage"] = fit.cageSeconds;
-  timings["deform_and_rescale"] = fit.deformSeconds;
-  if (req.options.method == calibrate::FitMethod::Refined) timings["refine"] = fit.refineSeconds;
+  return out;
+}
 
+FittedFaceFolder writeFittedFaceFolder(const fs::path& out, const Face& generic,
+                                       const th::MatX3d& fittedV,
+                                       const calibrate::Cage& genericCage,
+                                       const calibrate::Cage& inputCage, const fs::path& input) {
   // The fitted face: the generic's topology and UVs, new positions.
   th::Mesh fitted = generic.mesh;
-  fitted.V = fit.V;
+  fitted.V = fittedV;
   fitted.materialLibrary
       .clear();  // the .mtl stays with the generic; the manifest names the texture
   fitted.materialName.clear();
 
-  t = Clock::now();
   calibrate::Landmarks landmarks = generic.landmarks;
   faps::FeaturePoints points;
   for (calibrate::Landmark& l : landmarks.points) {
     if (l.vertex >= 0)
       l.position = fitted.V.row(l.vertex).transpose();
     else
-      l.position = fit.V.row(0).transpose();  // unreachable for loadFace'd generics with vertices
+      l.position = fittedV.row(0).transpose();  // unreachable for loadFace'd generics with vertices
     points[l.name] = l.position;
   }
   for (const auto& [name, p] : faps::featurePointsFromFdp(generic.fdp, fitted.V)) points[name] = p;
@@ -162,42 +146,80 @@ nlohmann::json fitFace(const FitRequest& req) {
   try {
     fapu = faps::measureFapu(points, &fapuReport);
   } catch (const std::invalid_argument& e) {
-    throw th::InputError(req.input.string(), 0,
+    throw th::InputError(input.string(), 0,
                          std::string("cannot measure FAPU on the fitted face: ") + e.what());
   }
   for (const std::string& n : fapuReport.notes) fapuNotes.push_back(n);
   faps::Fdp fdp = generic.fdp;
   fdp.headerFapu = faps::FdpHeaderFapu{fapu.ES0, fapu.IRISD0, fapu.ENS0, fapu.MNS0, fapu.MW0};
-  timings["fapu"] = th::secondsSince(t);
 
-  t = Clock::now();
-  fs::create_directories(req.out);
-  const std::string stem = req.input.stem().string();
+  fs::create_directories(out);
+  const std::string stem = input.stem().string();
   th::writeObj(
-      req.out / "mesh.obj", fitted, nullptr,
-      "talkinghead fit: " + generic.manifest.name + " fitted to " + req.input.filename().string());
-  faps::writeFdp(req.out / "face.fdp", fdp);
-  calibrate::writeLandmarks(req.out / "landmarks.json", landmarks, "mesh.obj");
-  writeCage(req.out / "generic_cage.obj", binding.cage, "talkinghead fit: the generic's cage");
-  writeCage(req.out / "input_cage.obj", fit.inputCage,
+      out / "mesh.obj", fitted, nullptr,
+      "talkinghead fit: " + generic.manifest.name + " fitted to " + input.filename().string());
+  faps::writeFdp(out / "face.fdp", fdp);
+  calibrate::writeLandmarks(out / "landmarks.json", landmarks, "mesh.obj");
+  writeCage(out / "generic_cage.obj", genericCage, "talkinghead fit: the generic's cage");
+  writeCage(out / "input_cage.obj", inputCage,
             "talkinghead fit: the input's cage (same vertex order)");
   FaceManifest m;
   m.name = stem;
-  m.mesh = req.out / "mesh.obj";
-  m.fdp = req.out / "face.fdp";
-  m.landmarks = req.out / "landmarks.json";
+  m.mesh = out / "mesh.obj";
+  m.fdp = out / "face.fdp";
+  m.landmarks = out / "landmarks.json";
   if (generic.manifest.texture) {
-    const fs::path tex = req.out / ("texture" + generic.manifest.texture->extension().string());
+    const fs::path tex = out / ("texture" + generic.manifest.texture->extension().string());
     fs::copy_file(*generic.manifest.texture, tex, fs::copy_options::overwrite_existing);
     m.texture = tex;
   }
-  writeFaceManifest(req.out, m);
-  timings["write"] = th::secondsSince(t);
+  writeFaceManifest(out, m);
 
   // Read back what was written: the folder must load as a face.
+  return {loadFace(out), fapu, fapuNotes};
+}
+
+nlohmann::json fitFace(const FitRequest& req) {
+  nlohmann::json report;
+  nlohmann::json& timings = report["timings_s"];
+  const auto total = Clock::now();
+
+  auto t = Clock::now();
+  const Face generic = loadFace(req.generic);
+  timings["load_generic"] = th::secondsSince(t);
+
   t = Clock::now();
-  const Face check = loadFace(req.out);
-  timings["verify"] = th::secondsSince(t);
+  const th::Mesh input = th::readObj(req.input);
+  const calibrate::Landmarks inputLandmarks = calibrate::readLandmarks(req.landmarks, input);
+  timings["load_input"] = th::secondsSince(t);
+
+  t = Clock::now();
+  const BoundGeneric bound =
+      bindGenericFace(generic, req.cageTopology, req.cacheDir, req.options, req.progress);
+  const calibrate::CageTopology& topology = bound.topology;
+  const calibrate::GenericBinding& binding = bound.binding;
+  const calibrate::BindReport& bind = bound.report;
+  const fs::path& cacheFile = bound.cacheFile;
+  timings["topology"] = bound.topologySeconds;
+  timings["bind"] = th::secondsSince(t) - bound.topologySeconds;
+
+  t = Clock::now();
+  calibrate::FitResult fit =
+      calibrate::fitGeneric(binding, generic.mesh, generic.landmarks, input, inputLandmarks,
+                            topology, req.options, req.input.string());
+  timings["input_cage"] = fit.cageSeconds;
+  timings["deform_and_rescale"] = fit.deformSeconds;
+  if (req.options.method == calibrate::FitMethod::Refined) timings["refine"] = fit.refineSeconds;
+
+  t = Clock::now();
+  const FittedFaceFolder written =
+      writeFittedFaceFolder(req.out, generic, fit.V, binding.cage, fit.inputCage, req.input);
+  timings["write"] = th::secondsSince(t);
+  const faps::Fapu& fapu = written.fapu;
+  const nlohmann::json& fapuNotes = written.fapuNotes;
+  const Face& check = written.face;
+  th::Mesh fitted = generic.mesh;  // exact positions (the written OBJ is rounded)
+  fitted.V = fit.V;
 
   report["generic"] = generic.manifest.manifestPath.string();
   report["input"] = req.input.string();

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "calibrate/fit.h"
+#include "face_folder.h"
 
 namespace app {
 
@@ -27,6 +28,36 @@ struct FitRequest {
   bool compare = false;   // refined: also measure the paper's result (report "quality_paper")
   bool progress = false;  // progress bar on stderr during the harmonic solve
 };
+
+// The generic's cage topology (read from `cageTopology` or derived) and its binding (cage +
+// harmonic coordinates, from the cache in cacheDir when valid). th::InputError on bad input.
+struct BoundGeneric {
+  calibrate::CageTopology topology;
+  calibrate::GenericBinding binding;
+  calibrate::BindReport report;
+  std::filesystem::path cacheFile;  // empty: no cache
+  double topologySeconds = 0;
+};
+BoundGeneric bindGenericFace(const Face& generic,
+                             const std::optional<std::filesystem::path>& cageTopology,
+                             const std::filesystem::path& cacheDir,
+                             const calibrate::FitOptions& options, bool showProgress);
+
+// The one writer of a fitted face folder (everything but report.json): mesh.obj with
+// `fittedV` (#generic V × 3) on the generic's topology and UVs, face.fdp with the FAPU measured
+// on it, landmarks.json, generic_cage.obj, input_cage.obj, the texture and face.json; `input`
+// names the head (folder name, headers). Used by `fit` and `edit`, so both write the same
+// bytes for the same positions. Returns the folder read back (it must load as a face).
+struct FittedFaceFolder {
+  Face face;
+  faps::Fapu fapu;
+  nlohmann::json fapuNotes;
+};
+FittedFaceFolder writeFittedFaceFolder(const std::filesystem::path& out, const Face& generic,
+                                       const th::MatX3d& fittedV,
+                                       const calibrate::Cage& genericCage,
+                                       const calibrate::Cage& inputCage,
+                                       const std::filesystem::path& input);
 
 // Returns the report (also written to out/report.json). Throws th::InputError on bad input.
 nlohmann::json fitFace(const FitRequest& request);
