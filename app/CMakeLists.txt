@@ -1,6 +1,7 @@
 # The `talkinghead` executable: the only target that links engine, calibrate and faps.
 # Library part: face folders and shared CLI helpers (also used by tests).
 add_library(th_app STATIC
+  edit_session.cpp
   face_folder.cpp
   fit_face.cpp
   frame_range.cpp
@@ -20,7 +21,7 @@ endif()
 file(GLOB TH_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 if(NOT TARGET th_engine)
   # render/play need the Vulkan engine.
-  list(FILTER TH_COMMAND_SOURCES EXCLUDE REGEX "cmd_(render|play|bench)\\.cpp$")
+  list(FILTER TH_COMMAND_SOURCES EXCLUDE REGEX "cmd_(render|play|bench|edit)\\.cpp$")
 endif()
 add_executable(talkinghead main.cpp ${TH_COMMAND_SOURCES})
 target_link_libraries(talkinghead PRIVATE th_app th_warnings)
@@ -29,7 +30,7 @@ if(TARGET th_default_face)
 endif()
 if(TARGET th_engine)
   # The bridge from faces/rigs to the engine's deformable mesh (also used by engine tests).
-  add_library(th_app_engine STATIC engine_face.cpp wav_info.cpp video_export.cpp)
+  add_library(th_app_engine STATIC engine_face.cpp edit_scene.cpp edit_actions.cpp wav_info.cpp video_export.cpp)
   target_link_libraries(th_app_engine PUBLIC th_app th_engine PRIVATE th_warnings)
   target_link_libraries(talkinghead PRIVATE th_app_engine th_engine)
 endif()

@@ -181,6 +181,7 @@ void runPlay(const PlayArgs& a) {
           break;
         case engine::Key::Escape:
         case engine::Key::Q: quit = true; break;
+        default: break;  // keys used by other commands
       }
     }
     if (in.closeRequested) quit = true;

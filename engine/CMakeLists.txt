@@ -31,6 +31,7 @@ add_library(th_engine STATIC
   src/gpu_resources.cpp
   src/renderer.cpp
   src/camera.cpp
+  src/pick.cpp
   src/image.cpp
   src/viewer.cpp
 )

@@ -30,7 +30,27 @@ struct Viewer::Impl {
   int recreations = 0;
   ViewerInput pending;
   bool dragging = false;
-  double lastX = 0, lastY = 0;
+  double lastX = 0, lastY = 0, cursorX = 0, cursorY = 0;
+
+  // The window callbacks and Viewer::inject both land here.
+  void onKey(Key k, bool shift) { pending.keys.push_back({k, shift}); }
+  void onButton(MouseButton b, bool pressed, bool shift) {
+    pending.buttons.push_back({b, pressed, cursorX, cursorY, shift});
+    if (b == MouseButton::Left) {
+      dragging = pressed;
+      lastX = cursorX;
+      lastY = cursorY;
+    }
+  }
+  void onCursor(double x, double y) {
+    cursorX = x;
+    cursorY = y;
+    if (!dragging) return;
+    pending.dragX += x - lastX;
+    pending.dragY += y - lastY;
+    lastX = x;
+    lastY = y;
+  }
 
   vk::Context& ctx() { return *renderer->impl().ctx; }
   void createSwapchain();
@@ -63,6 +83,17 @@ Key mapKey(int key, bool& known) {
     case GLFW_KEY_KP_SUBTRACT: return Key::Minus;
     case GLFW_KEY_ESCAPE: return Key::Escape;
     case GLFW_KEY_Q: return Key::Q;
+    case GLFW_KEY_Z: return Key::Z;
+    case GLFW_KEY_Y: return Key::Y;
+    case GLFW_KEY_S: return Key::S;
+    case GLFW_KEY_M: return Key::M;
+    case GLFW_KEY_H: return Key::H;
+    case GLFW_KEY_D: return Key::D;
+    case GLFW_KEY_N: return Key::N;
+    case GLFW_KEY_P: return Key::P;
+    case GLFW_KEY_TAB: return Key::Tab;
+    case GLFW_KEY_DELETE: return Key::Delete;
+    case GLFW_KEY_BACKSPACE: return Key::Backspace;
     default: known = false; return Key::Escape;
   }
 }
@@ -99,22 +130,19 @@ Viewer::Viewer(const ViewerOptions& options) : m_impl(std::make_unique<Impl>()) 
       if (action != GLFW_PRESS && action != GLFW_REPEAT) return;
       bool known = false;
       const Key k = mapKey(key, known);
-      if (known) static_cast<Impl*>(glfwGetWindowUserPointer(w))->pending.keys.push_back({k, (mods & GLFW_MOD_SHIFT) != 0});
+      if (known) static_cast<Impl*>(glfwGetWindowUserPointer(w))->onKey(k, (mods & GLFW_MOD_SHIFT) != 0);
     });
-    glfwSetMouseButtonCallback(s.window, [](GLFWwindow* w, int button, int action, int) {
+    glfwSetMouseButtonCallback(s.window, [](GLFWwindow* w, int button, int action, int mods) {
       auto* self = static_cast<Impl*>(glfwGetWindowUserPointer(w));
-      if (button == GLFW_MOUSE_BUTTON_LEFT) {
-        self->dragging = action == GLFW_PRESS;
-        glfwGetCursorPos(w, &self->lastX, &self->lastY);
-      }
+      glfwGetCursorPos(w, &self->cursorX, &self->cursorY);
+      const MouseButton b = button == GLFW_MOUSE_BUTTON_RIGHT    ? MouseButton::Right
+                            : button == GLFW_MOUSE_BUTTON_MIDDLE ? MouseButton::Middle
+                                                                 : MouseButton::Left;
+      if (button <= GLFW_MOUSE_BUTTON_MIDDLE)
+        self->onButton(b, action == GLFW_PRESS, (mods & GLFW_MOD_SHIFT) != 0);
     });
     glfwSetCursorPosCallback(s.window, [](GLFWwindow* w, double x, double y) {
-      auto* self = static_cast<Impl*>(glfwGetWindowUserPointer(w));
-      if (!self->dragging) return;
-      self->pending.dragX += x - self->lastX;
-      self->pending.dragY += y - self->lastY;
-      self->lastX = x;
-      self->lastY = y;
+      static_cast<Impl*>(glfwGetWindowUserPointer(w))->onCursor(x, y);
     });
     glfwSetScrollCallback(s.window, [](GLFWwindow* w, double, double dy) {
       static_cast<Impl*>(glfwGetWindowUserPointer(w))->pending.scroll += dy;
@@ -233,12 +261,27 @@ int Viewer::swapchainRecreations() const { return m_impl->recreations; }
 void Viewer::resizeWindow(int w, int h) { glfwSetWindowSize(m_impl->window, std::max(1, w), std::max(1, h)); }
 void Viewer::setTitle(const std::string& title) { glfwSetWindowTitle(m_impl->window, title.c_str()); }
 
+void Viewer::inject(const SyntheticInput& e) {
+  Impl& s = *m_impl;
+  switch (e.kind) {
+    case SyntheticInput::Kind::Key: s.onKey(e.key, e.shift); break;
+    case SyntheticInput::Kind::Cursor: s.onCursor(e.x, e.y); break;
+    case SyntheticInput::Kind::Button:
+      s.onCursor(e.x, e.y);
+      s.onButton(e.button, e.pressed, e.shift);
+      break;
+    case SyntheticInput::Kind::Scroll: s.pending.scroll += e.y; break;
+  }
+}
+
 ViewerInput Viewer::poll(double timeoutSeconds) {
   Impl& s = *m_impl;
   if (timeoutSeconds > 0) glfwWaitEventsTimeout(timeoutSeconds);
   else glfwPollEvents();
   ViewerInput out = std::move(s.pending);
   s.pending = {};
+  out.cursorX = s.cursorX;
+  out.cursorY = s.cursorY;
   out.closeRequested = glfwWindowShouldClose(s.window) != 0;
   return out;
 }

@@ -20,10 +20,24 @@ struct ViewerOptions {
   int samples = 4;
 };
 
-enum class Key { Space, Left, Right, Home, End, L, O, F, C, R, Plus, Minus, Escape, Q };
+enum class Key {
+  Space, Left, Right, Home, End, L, O, F, C, R, Plus, Minus, Escape, Q,
+  // Used by `edit`.
+  Z, Y, S, M, H, D, N, P, Tab, Delete, Backspace
+};
 
 struct KeyPress {
   Key key;
+  bool shift = false;
+};
+
+enum class MouseButton { Left, Right, Middle };
+
+// A button press or release at a cursor position (window pixels, origin top-left).
+struct MouseEvent {
+  MouseButton button = MouseButton::Left;
+  bool pressed = true;
+  double x = 0, y = 0;
   bool shift = false;
 };
 
@@ -32,6 +46,18 @@ struct ViewerInput {
   double dragX = 0, dragY = 0;  // left-button drag in pixels since the last poll
   double scroll = 0;            // wheel steps since the last poll
   bool closeRequested = false;
+  std::vector<MouseEvent> buttons;  // presses/releases since the last poll, in order
+  double cursorX = 0, cursorY = 0;  // cursor position at the poll
+};
+
+// Synthetic input for tests (no window-system event injection needed): each call goes through
+// the same handlers as the window system's callbacks.
+struct SyntheticInput {
+  enum class Kind { Key, Button, Cursor, Scroll } kind = Kind::Cursor;
+  Key key = Key::Escape;
+  MouseButton button = MouseButton::Left;
+  bool pressed = true, shift = false;
+  double x = 0, y = 0;  // cursor position (Button, Cursor) or wheel steps in y (Scroll)
 };
 
 class Viewer {
@@ -54,6 +80,8 @@ class Viewer {
   // Asks the window system for a new window size (the swapchain follows on the next present).
   void resizeWindow(int width, int height);
   int swapchainRecreations() const;
+  // Feeds synthetic events through the window callbacks' handlers (see SyntheticInput).
+  void inject(const SyntheticInput& event);
 
   struct Impl;
 

@@ -1,0 +1,62 @@
+#pragma once
+// What `talkinghead edit` draws, as ONE engine::DeformableMesh whose calibration map carries
+// every part, so a drag is one setCagePositions() and the next frame shows it:
+//
+//   part            vertices              row of the map (columns of the "cage" vector)
+//   fitted generic  #G                    H (the binding), columns [0, C): EditSession::gpuCage()
+//   head            #V_head               e(2C + i), columns [2C, 2C + #V_head): head positions
+//   cage wireframe  8 per cage edge       e(C + a), columns [C, 2C): the edited input cage, plus a
+//                                         basis offset (coefficient 0 = line half-width) that
+//                                         opens each edge into two crossed, two-sided ribbons
+//   cage points     C                     e(C + j) (point overlay)
+//   landmark points 56                    e(2C + #V_head + k): the marks (point overlay)
+//
+// A hidden part has its columns collapsed to one point (zero-area triangles draw nothing).
+// Colours come from a small palette texture addressed by corner UVs: a distance ramp for the
+// fitted face (its distance to the head, 0 … 2 % of the head height), and flat colours for the
+// head, the cage and the generic guide. Before the fit, the fitted part shows the generic
+// itself (scaled to the head, beside it) as a guide with the current point marked.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "edit_session.h"
+#include "engine/camera.h"
+#include "engine/deformable_mesh.h"
+
+namespace app {
+
+struct SceneView {
+  bool head = true, fitted = true, cage = true;
+  bool distanceColours = true;
+  std::string currentPoint;  // marked on the guide before the fit
+};
+
+class EditScene {
+ public:
+  explicit EditScene(const EditSession& session);
+
+  // The mesh with the current colours (re-upload after an action to refresh the distance
+  // colours; drags alone only need cagePositions()).
+  engine::DeformableMesh mesh(const EditSession& session, const SceneView& view) const;
+  std::vector<float> cagePositions(const EditSession& session, const SceneView& view,
+                                   const DragPreview& preview = {}) const;
+  engine::FrameInput frame(const SceneView& view) const;
+  std::vector<uint32_t> markedVertices(const EditSession& session, const SceneView& view) const;
+  // What the camera frames: the head, and the guide beside it before the fit.
+  engine::Box box(const EditSession& session) const;
+  int columnCount() const;
+  // Vertex index of cage point j in the combined mesh (for tests).
+  uint32_t cagePointVertex(int j) const;
+  uint32_t fittedVertex(int i) const { return static_cast<uint32_t>(i); }
+
+ private:
+  int m_genericVertices = 0, m_headVertices = 0, m_cageVertices = 0;
+  std::vector<std::array<int, 2>> m_edges;
+  double m_lineHalfWidth = 0;
+  double m_headHeight = 1;
+  Eigen::Vector3d m_guideShift = Eigen::Vector3d::Zero();
+  th::Aabb m_headBox;
+};
+
+}  // namespace app
