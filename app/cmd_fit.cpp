@@ -21,6 +21,8 @@ void registerFitCommand(CLI::App& cli) {
   static bool noProjection = false;
   static double smoothness = calibrate::RefineOptions{}.smoothness;
   static int resolution = calibrate::HarmonicOptions{}.resolution;
+  static std::string harmonic =
+      calibrate::harmonicMethodName(calibrate::HarmonicOptions{}.method);
   cmd->add_option("--generic", generic,
                   "generic face folder (or its face.json); default: the built-in generic face");
   cmd->add_option("--input", input, "input head (OBJ)")->required();
@@ -31,7 +33,11 @@ void registerFitCommand(CLI::App& cli) {
       "base cage topology JSON (the seed's cage_topology.json); default: derived from the generic");
   cmd->add_option("--cache-dir", cacheDir, "binding cache folder (default: ~/.cache/talkinghead)");
   cmd->add_flag("--no-cache", noCache, "always recompute the generic's harmonic coordinates");
-  cmd->add_option("--resolution", resolution, "harmonic grid cells along the cage's longest side")
+  cmd->add_option("--harmonic", harmonic,
+                  "harmonic coordinates: boundary (default: boundary elements) or grid")
+      ->check(CLI::IsMember({"boundary", "grid"}));
+  cmd->add_option("--resolution", resolution,
+                  "grid: harmonic grid cells along the cage's longest side")
       ->check(CLI::Range(8, 256));
   cmd->add_option("--rescale", rescale, "final bounding-box rescale: axis (paper), uniform or none")
       ->check(CLI::IsMember({"axis", "uniform", "none"}));
@@ -59,6 +65,8 @@ void registerFitCommand(CLI::App& cli) {
     r.cacheDir = noCache ? std::filesystem::path()
                          : (cacheDir.empty() ? defaultCacheDir() : std::filesystem::path(cacheDir));
     r.options.harmonic.resolution = resolution;
+    r.options.harmonic.method =
+        harmonic == "grid" ? calibrate::HarmonicMethod::Grid : calibrate::HarmonicMethod::Boundary;
     r.options.matchOffset = !paperOffset;
     r.options.rescale = rescale == "axis"      ? calibrate::Rescale::PerAxis
                         : rescale == "uniform" ? calibrate::Rescale::Uniform

@@ -227,8 +227,15 @@ nlohmann::json fitFace(const FitRequest& req) {
   report["topology"] = topology.origin;
   report["cache"] = {
       {"file", cacheFile.string()}, {"used", bind.fromCache}, {"note", bind.cacheNote}};
-  if (!bind.fromCache)
-    report["harmonic"] = {{"grid", {bind.harmonic.nx, bind.harmonic.ny, bind.harmonic.nz}},
+  if (!bind.fromCache && bind.harmonic.method == calibrate::HarmonicMethod::Boundary)
+    report["harmonic"] = {{"method", "boundary"},
+                          {"flux_faces", bind.harmonic.fluxUnknowns},
+                          {"min_winding", bind.harmonic.minWinding},
+                          {"cage_s", bind.cageSeconds},
+                          {"solve_s", bind.harmonicSeconds}};
+  else if (!bind.fromCache)
+    report["harmonic"] = {{"method", "grid"},
+                          {"grid", {bind.harmonic.nx, bind.harmonic.ny, bind.harmonic.nz}},
                           {"cell_size", bind.harmonic.cellSize},
                           {"unknowns", bind.harmonic.unknowns},
                           {"cut_links", bind.harmonic.cutLinks},
@@ -237,7 +244,8 @@ nlohmann::json fitFace(const FitRequest& req) {
                           {"factor_nonzeros", bind.harmonic.factorNonzeros},
                           {"cage_s", bind.cageSeconds},
                           {"solve_s", bind.harmonicSeconds}};
-  report["options"] = {{"resolution", req.options.harmonic.resolution},
+  report["options"] = {{"harmonic", calibrate::harmonicMethodName(req.options.harmonic.method)},
+                       {"resolution", req.options.harmonic.resolution},
                        {"match_offset", req.options.matchOffset},
                        {"rescale", req.options.rescale == calibrate::Rescale::PerAxis   ? "per-axis"
                                    : req.options.rescale == calibrate::Rescale::Uniform ? "uniform"

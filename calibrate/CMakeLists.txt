@@ -4,15 +4,19 @@ find_package(Threads REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
+# LAPACK/BLAS (OpenBLAS) for the dense boundary-element solve (boundary_harmonic.h).
+find_package(LAPACK REQUIRED)
 
 add_library(th_calibrate STATIC
   src/binding_cache.cpp
+  src/boundary_harmonic.cpp
   src/cage.cpp
   src/fit.cpp
   src/harmonic.cpp
   src/hole_caps.cpp
   src/cage_refine.cpp
   src/landmarks.cpp
+  src/layer_potentials.cpp
   src/mean_value.cpp
   src/measure.cpp
   src/point_triangle.cpp
@@ -22,4 +26,4 @@ add_library(th_calibrate STATIC
 target_include_directories(th_calibrate PUBLIC include)
 target_include_directories(th_calibrate PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(th_calibrate PUBLIC th_common Eigen3::Eigen
-  PRIVATE th_warnings Threads::Threads ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
+  PRIVATE th_warnings Threads::Threads ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY} LAPACK::LAPACK)

@@ -82,7 +82,8 @@ std::uint64_t bindingKey(const th::Mesh& generic, const Landmarks& landmarks,
                                c.minOffsetFraction,
                                double(c.foldRepairIterations)};
   h = hashBytes(cageParams, sizeof cageParams, h);
-  const int hp[] = {hopt.resolution, hopt.padding};
+  const int hp[] = {static_cast<int>(hopt.method), hopt.resolution, hopt.padding,
+                    hopt.fluxSubdivisions};
   return hashBytes(hp, sizeof hp, h);
 }
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "calibrate/boundary_harmonic.h"
 #include "calibrate/mean_value.h"
 #include "calibrate/parallel.h"
 #include "calibrate/triangle_bvh.h"
@@ -16,9 +17,8 @@
 namespace calibrate {
 namespace {
 using th::Clock;
-}  // namespace
 
-Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> harmonicCoordinates(
+Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> gridHarmonicCoordinates(
     const th::MatX3d& cageV, const th::MatX3i& cageF, const th::MatX3d& points,
     const HarmonicOptions& options, HarmonicStats* statsOut, const ProgressFn& progress) {
   HarmonicStats stats;
@@ -203,6 +203,20 @@ Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> harmonicC
   stats.solveSeconds = th::secondsSince(t2);
   if (statsOut) *statsOut = stats;
   return H;
+}
+
+}  // namespace
+
+const char* harmonicMethodName(HarmonicMethod method) {
+  return method == HarmonicMethod::Grid ? "grid" : "boundary";
+}
+
+Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> harmonicCoordinates(
+    const th::MatX3d& cageV, const th::MatX3i& cageF, const th::MatX3d& points,
+    const HarmonicOptions& options, HarmonicStats* stats, const ProgressFn& progress) {
+  if (options.method == HarmonicMethod::Boundary)
+    return boundaryHarmonicCoordinates(cageV, cageF, points, options, stats, progress);
+  return gridHarmonicCoordinates(cageV, cageF, points, options, stats, progress);
 }
 
 }  // namespace calibrate

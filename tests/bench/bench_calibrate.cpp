@@ -1,8 +1,10 @@
 // bench_calibrate: figures for the calibration (not a test; run on a quiet machine).
-//   bench_calibrate precompute [R] [block]  harmonic coordinates of the seed's generic: time,
-//                                           peak RSS, linear-precision error / bbox diagonal
-//   bench_calibrate refine R1 R2            weight change between grid resolutions R1 and R2
-//   bench_calibrate fit [R] [HEAD]          fit with a warm cache: landmarks → written face folder
+//   bench_calibrate precompute METHOD [R] [block]  harmonic coordinates of the seed's generic:
+//                                        time, peak RSS, linear-precision error / bbox diagonal
+//   bench_calibrate refine METHOD R1 R2  weight change between two refinements (grid: cells
+//                                        along the longest side; boundary: flux subdivisions)
+//   bench_calibrate fit METHOD [R] [HEAD]  fit with a warm cache: landmarks → written face folder
+// METHOD is grid or boundary; R is the grid resolution or the boundary's flux subdivisions.
 // Each mode runs in its own process so the peak RSS is that mode's.
 #include <sys/resource.h>
 
@@ -12,6 +14,7 @@
 #include <string>
 
 #include "calibrate/fit.h"
+#include "calibrate/triangle_bvh.h"
 #include "common/json_file.h"
 #include "common/obj_io.h"
 #include "common/stopwatch.h"
@@ -24,6 +27,13 @@ double peakMiB() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return static_cast<double>(u.ru_maxrss) / 1024.0;
+}
+// User + system CPU seconds of this process (with the wall time: the machine is shared).
+double cpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 const fs::path kShared = TH_SHARED_DIR;
 const fs::path kSm = kShared / "data" / "standardizeme";
@@ -50,27 +60,49 @@ double affineError(const calibrate::GenericBinding& b, const th::Mesh& m) {
   return (moved - expected).rowwise().norm().maxCoeff() / th::boundingBox(m.V).extent().norm();
 }
 
-int precompute(int resolution, int block) {
+calibrate::HarmonicMethod parseMethod(const std::string& name) {
+  if (name == "grid") return calibrate::HarmonicMethod::Grid;
+  if (name == "boundary") return calibrate::HarmonicMethod::Boundary;
+  throw std::invalid_argument("method must be grid or boundary, not " + name);
+}
+
+// The refinement parameter R: grid resolution or boundary flux subdivisions.
+calibrate::HarmonicOptions harmonicOptions(calibrate::HarmonicMethod method, int r, int block) {
+  calibrate::HarmonicOptions h;
+  h.method = method;
+  if (method == calibrate::HarmonicMethod::Grid)
+    h.resolution = r;
+  else
+    h.fluxSubdivisions = r;
+  if (block > 0) h.blockSize = block;
+  return h;
+}
+
+int precompute(calibrate::HarmonicMethod method, int resolution, int block) {
   const Generic g = loadGeneric();
   calibrate::FitOptions o;
-  o.harmonic.resolution = resolution;
-  o.harmonic.blockSize = block;
+  o.harmonic = harmonicOptions(method, resolution, block);
   calibrate::BindReport r;
   const auto t0 = Clock::now();
+  const double cpu0 = cpuSeconds();
   const calibrate::GenericBinding b =
       calibrate::bindGeneric(g.mesh, g.landmarks, g.topology, o, {}, &r);
-  const double total = th::secondsSince(t0);
+  const double total = th::secondsSince(t0), cpu = cpuSeconds() - cpu0;
   const auto& h = r.harmonic;
   std::printf(
-      "precompute R=%d block=%d: cage %.3f s, harmonic %.3f s (assemble %.3f, factor %.3f, solve "
-      "%.3f), total %.3f s\n",
-      resolution, block, r.cageSeconds, r.harmonicSeconds, h.assembleSeconds, h.factorSeconds,
-      h.solveSeconds, total);
-  std::printf(
-      "  grid %dx%dx%d h=%.4f, unknowns %d, cut links %d (fallbacks %d), MVC corners %d, nnz(L) "
-      "%lld\n",
-      h.nx, h.ny, h.nz, h.cellSize, h.unknowns, h.cutLinks, h.cutFallbacks, h.mvcCorners,
-      h.factorNonzeros);
+      "precompute %s R=%d block=%d: cage %.3f s, harmonic %.3f s (assemble %.3f, factor %.3f, "
+      "solve %.3f), total %.3f s wall, %.3f s CPU\n",
+      calibrate::harmonicMethodName(method), resolution, o.harmonic.blockSize, r.cageSeconds,
+      r.harmonicSeconds, h.assembleSeconds, h.factorSeconds, h.solveSeconds, total, cpu);
+  if (method == calibrate::HarmonicMethod::Grid)
+    std::printf(
+        "  grid %dx%dx%d h=%.4f, unknowns %d, cut links %d (fallbacks %d), MVC corners %d, "
+        "nnz(L) %lld\n",
+        h.nx, h.ny, h.nz, h.cellSize, h.unknowns, h.cutLinks, h.cutFallbacks, h.mvcCorners,
+        h.factorNonzeros);
+  else
+    std::printf("  flux faces %d, collocation points %d, min winding number %.12f\n",
+                h.fluxUnknowns, h.collocationPoints, h.minWinding);
   std::printf(
       "  H %lldx%lld, min %.3g, partition-of-unity error %.3g, linear-precision error %.3g of the "
       "bbox diagonal\n",
@@ -83,16 +115,40 @@ int precompute(int resolution, int block) {
   return 0;
 }
 
-int refine(int r1, int r2) {
+int refine(calibrate::HarmonicMethod method, int r1, int r2) {
   const Generic g = loadGeneric();
   calibrate::FitOptions o;
-  o.harmonic.resolution = r1;
+  o.harmonic = harmonicOptions(method, r1, 0);
   const calibrate::GenericBinding a =
       calibrate::bindGeneric(g.mesh, g.landmarks, g.topology, o, {});
-  o.harmonic.resolution = r2;
+  o.harmonic = harmonicOptions(method, r2, 0);
   const calibrate::GenericBinding b =
       calibrate::bindGeneric(g.mesh, g.landmarks, g.topology, o, {});
   const calibrate::RowMatrix d = a.H - b.H;
+  // The change by distance to the cage, in units of the cage's mean edge length.
+  {
+    const calibrate::TriangleBvh bvh(a.cage.V, a.cage.F);
+    double edge = 0;
+    for (Eigen::Index f = 0; f < a.cage.F.rows(); ++f)
+      for (int k = 0; k < 3; ++k)
+        edge += (a.cage.V.row(a.cage.F(f, k)) - a.cage.V.row(a.cage.F(f, (k + 1) % 3))).norm();
+    edge /= 3.0 * static_cast<double>(a.cage.F.rows());
+    const double bounds[] = {0.03, 0.1, 0.3, 1, 3, 1e30};
+    double worst[6] = {}, count[6] = {};
+    for (Eigen::Index i = 0; i < g.mesh.V.rows(); ++i) {
+      const double dist =
+          (bvh.closest(g.mesh.V.row(i).transpose()).point - g.mesh.V.row(i).transpose()).norm() /
+          edge;
+      int bin = 0;
+      while (dist > bounds[bin]) ++bin;
+      worst[bin] = std::max(worst[bin], d.row(i).cwiseAbs().maxCoeff());
+      ++count[bin];
+    }
+    std::printf("  max |ΔH| by distance to the cage (mean cage edge %.3f):", edge);
+    for (int k = 0; k < 6; ++k)
+      std::printf(" ≤%g: %.3g (%g v)", bounds[k], worst[k], count[k]);
+    std::printf("\n  min weight %.3g → %.3g\n", a.H.minCoeff(), b.H.minCoeff());
+  }
   // Also the effect on a real fit: the generic deformed by both onto one head's cage.
   const fs::path heads = kShared / "data" / "heads";
   const th::Mesh in = th::readObj(heads / "ict_neutral.obj");
@@ -104,15 +160,15 @@ int refine(int r1, int r2) {
       calibrate::fitGeneric(b, g.mesh, g.landmarks, in, il, g.topology, o);
   const double height = calibrate::headHeight(in.V, il);
   std::printf(
-      "refine R=%d → R=%d: max |ΔH| %.3g, max row L1 %.3g, mean |ΔH| %.3g; fitted ict_neutral "
+      "refine %s R=%d → R=%d: max |ΔH| %.3g, max row L1 %.3g, mean |ΔH| %.3g; fitted ict_neutral "
       "moves by max %.3g, mean %.3g (%% of head height)\n",
-      r1, r2, d.cwiseAbs().maxCoeff(), d.cwiseAbs().rowwise().sum().maxCoeff(), d.cwiseAbs().mean(),
+      calibrate::harmonicMethodName(method), r1, r2, d.cwiseAbs().maxCoeff(), d.cwiseAbs().rowwise().sum().maxCoeff(), d.cwiseAbs().mean(),
       100 * (fa.V - fb.V).rowwise().norm().maxCoeff() / height,
       100 * (fa.V - fb.V).rowwise().norm().mean() / height);
   return 0;
 }
 
-int fit(int resolution, const std::string& head) {
+int fit(calibrate::HarmonicMethod method, int resolution, const std::string& head) {
   const fs::path tmp = fs::temp_directory_path() / "bench_calibrate";
   fs::create_directories(tmp);
   nlohmann::json face = {{"format", "talkinghead-face"},
@@ -129,7 +185,7 @@ int fit(int resolution, const std::string& head) {
   r.landmarks = kShared / "data" / "heads" / (head + ".landmarks.json");
   r.out = tmp / "out";
   r.cacheDir = tmp / "cache";
-  r.options.harmonic.resolution = resolution;
+  r.options.harmonic = harmonicOptions(method, resolution, 0);
   r.measure = false;
   app::fitFace(r);  // warms the cache
   const double before = peakMiB();
@@ -140,8 +196,8 @@ int fit(int resolution, const std::string& head) {
     last = app::fitFace(r);
     best = std::min(best, th::secondsSince(t0));
   }
-  std::printf("fit %s R=%d with warm cache: best of 5 %.3f s (stages:", head.c_str(), resolution,
-              best);
+  std::printf("fit %s %s R=%d with warm cache: best of 5 %.3f s (stages:",
+              calibrate::harmonicMethodName(method), head.c_str(), resolution, best);
   for (const auto& [k, v] : last["timings_s"].items())
     std::printf(" %s %.3f", k.c_str(), v.get<double>());
   std::printf("); peak RSS %.0f MiB (incl. the cold run: %.0f MiB)\n", peakMiB(), before);
@@ -152,19 +208,22 @@ int fit(int resolution, const std::string& head) {
 int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "precompute";
   try {
-    if (mode == "precompute")
-      return precompute(argc > 2 ? std::atoi(argv[2]) : calibrate::HarmonicOptions{}.resolution,
-                        argc > 3 ? std::atoi(argv[3]) : calibrate::HarmonicOptions{}.blockSize);
+    const calibrate::HarmonicMethod method = parseMethod(argc > 2 ? argv[2] : "boundary");
+    const bool grid = method == calibrate::HarmonicMethod::Grid;
+    const int r = argc > 3 ? std::atoi(argv[3])
+                           : (grid ? calibrate::HarmonicOptions{}.resolution
+                                   : calibrate::HarmonicOptions{}.fluxSubdivisions);
+    if (mode == "precompute") return precompute(method, r, argc > 4 ? std::atoi(argv[4]) : 0);
     if (mode == "refine")
-      return refine(argc > 2 ? std::atoi(argv[2]) : 32, argc > 3 ? std::atoi(argv[3]) : 64);
-    if (mode == "fit")
-      return fit(argc > 2 ? std::atoi(argv[2]) : calibrate::HarmonicOptions{}.resolution,
-                 argc > 3 ? argv[3] : "ict_neutral");
+      return refine(method, argc > 3 ? r : (grid ? 32 : 0),
+                    argc > 4 ? std::atoi(argv[4]) : (grid ? 64 : 1));
+    if (mode == "fit") return fit(method, r, argc > 4 ? argv[4] : "ict_neutral");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
   }
   std::fprintf(stderr,
-               "usage: bench_calibrate precompute [R] [block] | refine R1 R2 | fit [R] [HEAD]\n");
+               "usage: bench_calibrate precompute grid|boundary [R] [block] | refine grid|boundary "
+               "R1 R2 | fit grid|boundary [R] [HEAD]\n");
   return 2;
 }

@@ -19,7 +19,7 @@
 
 namespace calibrate {
 
-constexpr std::uint32_t kBindingCacheVersion = 2;
+constexpr std::uint32_t kBindingCacheVersion = 3;  // 3: harmonic method in the key
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 

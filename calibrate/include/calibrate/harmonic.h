@@ -1,6 +1,9 @@
 #pragma once
-// Harmonic coordinates (Joshi, Meyer, DeRose, Green & Sanocki 2007) of points w.r.t. a closed
-// cage, discretised on a regular grid over the cage's bounding box:
+// Harmonic coordinates (Joshi, Meyer, DeRose, Green & Sanocki 2007) of points w.r.t. a closed,
+// outward-wound cage. Two discretisations behind one call (HarmonicOptions::method):
+// Boundary (the default; boundary_harmonic.h): boundary elements with closed-form layer
+// potentials, exact for linear functions and far less sensitive to refinement;
+// Grid, a regular grid over the cage's bounding box:
 //   - grid nodes strictly inside the cage (winding parity along z columns) are unknowns;
 //   - each unknown satisfies the 7-point Laplace equation; where a grid link leaves the cage
 //     the neighbour is replaced by the exact crossing point on the cage at distance θh, carrying
@@ -20,13 +23,22 @@
 
 namespace calibrate {
 
+enum class HarmonicMethod { Grid, Boundary };
+
 struct HarmonicOptions {
-  int resolution = 32;  // grid cells along the longest side of the cage's box (bench: refinement)
-  int padding = 2;      // empty cells around the box
-  int blockSize = 512;  // right-hand sides per solve (larger: faster BLAS-3, more memory)
+  int resolution = 32;  // grid: cells along the longest side of the cage's box (refinement)
+  int padding = 2;      // grid: empty cells around the box
+  int blockSize = 512;  // grid: right-hand sides per solve; boundary: points per BLAS-3 product
+  // Boundary is measured faster and closer to its refinement than the grid (bench_calibrate).
+  HarmonicMethod method = HarmonicMethod::Boundary;
+  int fluxSubdivisions = 0;  // boundary: 4^levels flux faces per cage face (refinement)
 };
 
+const char* harmonicMethodName(HarmonicMethod method);  // "grid" | "boundary"
+
 struct HarmonicStats {
+  HarmonicMethod method = HarmonicMethod::Grid;
+  // grid
   int nx = 0, ny = 0, nz = 0;
   double cellSize = 0;
   int unknowns = 0;      // interior grid nodes
@@ -34,6 +46,11 @@ struct HarmonicStats {
   int cutFallbacks = 0;  // crossings recovered by closest point (grazing rays)
   int mvcCorners = 0;    // outside cell corners evaluated with mean value coordinates
   long long factorNonzeros = 0;
+  // boundary
+  int fluxUnknowns = 0;       // P0 flux faces
+  int collocationPoints = 0;  // one per flux face
+  double minWinding = 0;      // smallest winding number of the points (1 inside)
+  // grid: assembly, Cholesky, solves; boundary: collocation system, LU + solve, evaluation
   double assembleSeconds = 0, factorSeconds = 0, solveSeconds = 0;
 };
 
@@ -41,7 +58,8 @@ struct HarmonicStats {
 using ProgressFn = std::function<void(int done, int total)>;
 
 // H: #points × #cageV, row-major. points must lie inside the cage (callers check with a winding
-// number); a point outside the grid throws std::invalid_argument.
+// number); a point outside the grid (grid) or outside the cage (boundary) throws
+// std::invalid_argument.
 Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> harmonicCoordinates(
     const th::MatX3d& cageV, const th::MatX3i& cageF, const th::MatX3d& points,
     const HarmonicOptions& options = {}, HarmonicStats* stats = nullptr,
