@@ -77,7 +77,7 @@ Renderer::Impl::Impl(const RendererOptions& opts) : options(opts) {
   VkSamplerCreateInfo si{.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO,
                          .magFilter = VK_FILTER_LINEAR,
                          .minFilter = VK_FILTER_LINEAR,
-                         .mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR,
+                         .mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST,  // one bilinear lookup: lavapipe samples on the CPU
                          .addressModeU = VK_SAMPLER_ADDRESS_MODE_REPEAT,
                          .addressModeV = VK_SAMPLER_ADDRESS_MODE_REPEAT,
                          .addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT,
