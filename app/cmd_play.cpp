@@ -1,4 +1,4 @@
-// `talkinghead play --model FACE --fap STREAM [--wav AUDIO]`: real-time playback in a window.
+// `talkinghead play [--model FACE] --fap STREAM [--wav AUDIO]`: real-time playback in a window.
 // The stream position follows the wall clock (× speed): frames are dropped when rendering is
 // slower than the stream and held when it is faster, so picture and audio never drift apart.
 // Audio, when given, is played by `ffplay` (Debian package ffmpeg) started at the current
@@ -122,7 +122,7 @@ void runPlay(const PlayArgs& a) {
     if (ffplay.empty()) std::cerr << "play: ffplay not found (Debian: ffmpeg); playing without sound\n";
     else audio.emplace(ffplay, a.wav);
   }
-  const Face face = loadFace(a.model);
+  const Face face = loadFace(faceOrDefault(a.model, "--model"));
   const faps::FaceRig rig = buildRig(face, a.play.rig);
   const engine::DeformableMesh mesh = toDeformableMesh(face, rig);
   const engine::Box box = faceBox(rig);
@@ -246,7 +246,7 @@ void runPlay(const PlayArgs& a) {
 void registerPlayCommand(CLI::App& cli) {
   CLI::App* cmd = cli.add_subcommand("play", "Play a FAP stream on a face in a window, in real time");
   static PlayArgs a;
-  cmd->add_option("--model", a.model, "face folder (or its face.json)")->required();
+  cmd->add_option("--model", a.model, "face folder (or its face.json); default: the built-in face");
   cmd->add_option("--fap", a.fap, "the .fap stream")->required();
   cmd->add_option("--wav", a.wav, "audio played along (through ffplay)");
   cmd->add_option("--size", a.size, "initial window size WxH")->capture_default_str();

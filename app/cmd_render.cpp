@@ -1,4 +1,4 @@
-// `talkinghead render --model FACE --fap STREAM [--wav AUDIO] --size WxH --out DIR
+// `talkinghead render [--model FACE] --fap STREAM [--wav AUDIO] --size WxH --out DIR
 //                     [--mp4 FILE] [--camera front|three-quarter|profile|orbit] [--frames A:B]`
 // Headless and deterministic: the GPU (or lavapipe) deforms the face by each FAP frame and
 // renders it; one PNG per frame (frame_NNNNN.png, NNNNN = stream frame index), and optionally
@@ -69,7 +69,7 @@ void registerRenderCommand(CLI::App& cli) {
   static bool validation = false, allowAudioMismatch = false;
   static int samples = 4;
   static PlayOptions play;
-  cmd->add_option("--model", model, "face folder (or its face.json)")->required();
+  cmd->add_option("--model", model, "face folder (or its face.json); default: the built-in face");
   cmd->add_option("--fap", fap, "the .fap stream")->required();
   cmd->add_option("--wav", wav, "audio to mux into the MP4 (its length must match the stream)");
   cmd->add_option("--size", size, "image size WxH")->capture_default_str();
@@ -108,7 +108,8 @@ void registerRenderCommand(CLI::App& cli) {
       if (ffmpeg.empty())
         throw th::EnvironmentError("--mp4 needs the ffmpeg executable on PATH (Debian: apt-get install ffmpeg)");
     }
-    const Face face = loadFace(model);
+    const fs::path facePath = faceOrDefault(model, "--model");
+    const Face face = loadFace(facePath);
     const faps::FaceRig rig = buildRig(face, play.rig);
     const engine::DeformableMesh mesh = toDeformableMesh(face, rig);
     const engine::Box box = faceBox(rig);
@@ -119,8 +120,9 @@ void registerRenderCommand(CLI::App& cli) {
     ro.samples = samples;
     ro.validation = validation;
     engine::Renderer renderer(ro);
-    std::fprintf(stderr, "render: %s (%s), %d×%d, frames %d..%d of %d at %g fps\n", renderer.device().name.c_str(),
-                 renderer.device().type.c_str(), width, height, first, last, count, stream.fps);
+    std::fprintf(stderr, "render: %s on %s (%s), %d×%d, frames %d..%d of %d at %g fps\n", facePath.string().c_str(),
+                 renderer.device().name.c_str(), renderer.device().type.c_str(), width, height, first, last, count,
+                 stream.fps);
     renderer.setMesh(mesh);
 
     std::error_code ec;
@@ -132,10 +134,17 @@ void registerRenderCommand(CLI::App& cli) {
     for (int i = first; i <= last; ++i) {
       const auto values = faps::lowLevelValues(resolved[static_cast<size_t>(i)]);
       const engine::Camera cam = engine::presetCamera(preset, box, aspect, i, count);
-      const engine::RgbaImage& image = renderer.render(frameInput(rig, values), cam);
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%05d.png", i);
-      engine::writePng(fs::path(out) / name, image);
+      try {
+        const engine::RgbaImage& image = renderer.render(frameInput(rig, values), cam);
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%05d.png", i);
+        engine::writePng(fs::path(out) / name, image);  // atomic: a frame is whole or absent
+      } catch (const th::EnvironmentError& e) {
+        // A lost or hung device: what is on disk stays valid, and no MP4 is started.
+        throw th::EnvironmentError(std::string(e.what()) + "; stopped at frame " + std::to_string(i) + ", " +
+                                   std::to_string(i - first) + " complete frames are in " + out +
+                                   (mp4.empty() ? "" : ", no MP4 written"));
+      }
       bar.update(i - first + 1);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

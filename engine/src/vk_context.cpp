@@ -299,8 +299,23 @@ VkCommandBuffer Context::beginOneShot() {
   return cmd;
 }
 
+namespace {
+// Fault injection for tests of the device-lost path (a real loss cannot be provoked on demand):
+// TH_VK_INJECT_DEVICE_LOST=N makes every fence wait after the first N of a device report
+// VK_ERROR_DEVICE_LOST after the work has finished, as a driver reset would.
+long injectedDeviceLossAfter() {
+  static const long n = [] {
+    const char* v = std::getenv("TH_VK_INJECT_DEVICE_LOST");
+    return v && *v ? std::strtol(v, nullptr, 10) : -1L;
+  }();
+  return n;
+}
+}  // namespace
+
 void Context::waitFence(VkFence fence, const char* what) {
   VkResult r = vkWaitForFences(device, 1, &fence, VK_TRUE, kFenceTimeoutNs);
+  if (const long after = injectedDeviceLossAfter(); after >= 0 && r == VK_SUCCESS && m_fenceWaits++ >= after)
+    r = VK_ERROR_DEVICE_LOST;
   if (r == VK_TIMEOUT)
     throw th::EnvironmentError(std::string("the Vulkan device did not finish ") + what +
                                " within 20 s (device hung?)");

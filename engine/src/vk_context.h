@@ -62,6 +62,7 @@ class Context {
   void release();
   VkDebugUtilsMessengerEXT m_messenger = VK_NULL_HANDLE;
   std::atomic<int> m_messages{0};
+  long m_fenceWaits = 0;  // for TH_VK_INJECT_DEVICE_LOST (vk_context.cpp)
   static VKAPI_ATTR VkBool32 VKAPI_CALL debugCallback(VkDebugUtilsMessageSeverityFlagBitsEXT,
                                                       VkDebugUtilsMessageTypeFlagsEXT,
                                                       const VkDebugUtilsMessengerCallbackDataEXT*,

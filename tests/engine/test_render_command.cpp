@@ -1,6 +1,8 @@
-// `talkinghead render` end to end on the seed face (skipped without ../shared): frame count,
-// MP4 duration and audio, and the bad-input paths (WAV length, ffmpeg absent, no Vulkan ICD,
-// bad size) exit cleanly with a message and without output files.
+// `talkinghead render` end to end: on the built-in default face (no --model) with the project's
+// own demo stream, and on a shared head fitted by `fit` with a shared stream (skipped without
+// ../shared): frame count, MP4 duration and audio; the bad-input paths (WAV length, ffmpeg
+// absent, no Vulkan ICD, bad size, a device lost mid-stream) exit cleanly with a message, and
+// leave no partial frame and no MP4.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -11,7 +13,7 @@
 #include <fstream>
 #include <string>
 
-#include "seed_face.h"
+#include "engine/image.h"
 #include "test_support.h"
 
 namespace {
@@ -56,45 +58,60 @@ double probeDuration(const fs::path& file, const char* stream) {
   return r.status == 0 && !r.output.empty() ? std::atof(r.output.c_str()) : -1.0;
 }
 
-TEST(RenderCommand, FramesAndMp4WithAudioMatchTheStream) {
-  TH_REQUIRE_SHARED(sm, "standardizeme");
-  TH_REQUIRE_SHARED(fap, "faps/vreng_joy.fap");  // 20 frames at 10 fps
+// The project's own stream: 150 frames at 25 fps (content/faps/demo.fap).
+fs::path demoFap() { return th::test::sourceDir() / "content/faps/demo.fap"; }
+
+TEST(RenderCommand, FramesAndMp4WithAudioMatchTheStreamOnTheDefaultFace) {
   if (runCommand("command -v ffprobe").status != 0) GTEST_SKIP() << "ffprobe (ffmpeg) not installed";
-  const fs::path face = th::test::writeSeedFaceFolder("render_cmd_face", sm);
   const fs::path dir = th::test::freshTempDir("render_cmd_out");
-  writeSilentWav(dir / "a.wav", 2.0);
-  const CommandResult r = runCommand(exe() + " render --model '" + face.string() + "' --fap '" + fap.string() +
-                    "' --size 96x80 --camera orbit --out '" + (dir / "frames").string() + "' --wav '" +
-                    (dir / "a.wav").string() + "' --mp4 '" + (dir / "joy.mp4").string() + "'");
+  writeSilentWav(dir / "a.wav", 6.0);
+  const CommandResult r = runCommand(exe() + " render --fap '" + demoFap().string() +
+                                     "' --size 96x80 --camera orbit --out '" + (dir / "frames").string() +
+                                     "' --wav '" + (dir / "a.wav").string() + "' --mp4 '" +
+                                     (dir / "demo.mp4").string() + "'");
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_EQ(countPngs(dir / "frames"), 20);
-  EXPECT_NEAR(probeDuration(dir / "joy.mp4", "v:0"), 2.0, 0.05);
-  EXPECT_NEAR(probeDuration(dir / "joy.mp4", "a:0"), 2.0, 0.1);
+  EXPECT_NE(r.output.find("default-face"), std::string::npos) << "the built-in face is used: " << r.output;
+  EXPECT_EQ(countPngs(dir / "frames"), 150);
+  EXPECT_NEAR(probeDuration(dir / "demo.mp4", "v:0"), 6.0, 0.05);
+  EXPECT_NEAR(probeDuration(dir / "demo.mp4", "a:0"), 6.0, 0.1);
   // Only the finished MP4 is left (no temporary file).
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
-  EXPECT_EQ(files, 2);  // a.wav, joy.mp4
+  EXPECT_EQ(files, 2);  // a.wav, demo.mp4
 }
 
 TEST(RenderCommand, FrameRangeRendersOnlyThoseFrames) {
-  TH_REQUIRE_SHARED(sm, "standardizeme");
-  TH_REQUIRE_SHARED(fap, "faps/xface_joy.fap");
-  const fs::path face = th::test::writeSeedFaceFolder("render_cmd_range_face", sm);
   const fs::path dir = th::test::freshTempDir("render_cmd_range");
-  const CommandResult r = runCommand(exe() + " render --model '" + face.string() + "' --fap '" + fap.string() +
-                    "' --size 64x64 --frames 10:14 --out '" + dir.string() + "'");
+  const CommandResult r = runCommand(exe() + " render --fap '" + demoFap().string() +
+                                     "' --size 64x64 --frames 10:14 --out '" + dir.string() + "'");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(countPngs(dir), 5);
   EXPECT_TRUE(fs::exists(dir / "frame_00010.png"));
   EXPECT_TRUE(fs::exists(dir / "frame_00014.png"));
 }
 
+// The bar's second half: a shared head fitted by `fit` (default face as generic), then a shared
+// stream rendered on the fitted face.
+TEST(RenderCommand, FittedSharedHeadRendersASharedStream) {
+  TH_REQUIRE_SHARED(head, "heads/standardizeme_example.obj");
+  TH_REQUIRE_SHARED(landmarks, "heads/standardizeme_example.landmarks.json");
+  TH_REQUIRE_SHARED(fap, "faps/xface_joy.fap");  // 108 frames at 25 fps
+  if (runCommand("command -v ffprobe").status != 0) GTEST_SKIP() << "ffprobe (ffmpeg) not installed";
+  const fs::path dir = th::test::freshTempDir("render_cmd_fitted");
+  CommandResult r = runCommand(exe() + " fit --input '" + head.string() + "' --landmarks '" + landmarks.string() +
+                               "' --out '" + (dir / "face").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = runCommand(exe() + " render --model '" + (dir / "face").string() + "' --fap '" + fap.string() +
+                 "' --size 64x64 --camera three-quarter --out '" + (dir / "frames").string() + "' --mp4 '" +
+                 (dir / "joy.mp4").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(countPngs(dir / "frames"), 108);
+  EXPECT_NEAR(probeDuration(dir / "joy.mp4", "v:0"), 108 / 25.0, 0.05);
+}
+
 TEST(RenderCommand, BadInputExitsCleanlyWithoutOutput) {
-  TH_REQUIRE_SHARED(sm, "standardizeme");
-  TH_REQUIRE_SHARED(fap, "faps/vreng_joy.fap");
-  const fs::path face = th::test::writeSeedFaceFolder("render_cmd_bad_face", sm);
   const fs::path dir = th::test::freshTempDir("render_cmd_bad");
-  const std::string base = " render --model '" + face.string() + "' --fap '" + fap.string() + "' --size 64x64 --out '" +
+  const std::string base = " render --fap '" + demoFap().string() + "' --size 64x64 --out '" +
                            (dir / "frames").string() + "'";
   writeSilentWav(dir / "short.wav", 0.5);
   CommandResult r = runCommand(exe() + base + " --wav '" + (dir / "short.wav").string() + "'");
@@ -105,16 +122,48 @@ TEST(RenderCommand, BadInputExitsCleanlyWithoutOutput) {
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("ffmpeg"), std::string::npos) << r.output;
 
-  r = runCommand("VK_DRIVER_FILES=/nonexistent/icd.json VK_ICD_FILENAMES=/nonexistent/icd.json timeout 60 " + exe() + base);
+  r = runCommand("VK_DRIVER_FILES=/nonexistent/icd.json VK_ICD_FILENAMES=/nonexistent/icd.json timeout 60 " + exe() +
+                 base);
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("Vulkan"), std::string::npos) << r.output;
 
-  r = runCommand(exe() + " render --model '" + face.string() + "' --fap '" + fap.string() + "' --size 10x10000 --out '" +
-          (dir / "frames").string() + "'");
+  r = runCommand(exe() + " render --fap '" + demoFap().string() + "' --size 10x10000 --out '" +
+                 (dir / "frames").string() + "'");
   EXPECT_EQ(r.status, 2) << r.output;
+
+  r = runCommand(exe() + " render --model '" + (dir / "no_such_face").string() + "' --fap '" + demoFap().string() +
+                 "' --out '" + (dir / "frames").string() + "'");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("no_such_face"), std::string::npos) << r.output;
 
   EXPECT_EQ(countPngs(dir / "frames"), 0);
   EXPECT_FALSE(fs::exists(dir / "x.mp4"));
+}
+
+// A device lost mid-stream (injected: a real loss cannot be provoked on demand) ends the render
+// with a clear message and exit code 3; the frames before it are whole PNGs, none after it
+// exists, and no MP4 is written.
+TEST(RenderCommand, DeviceLostMidStreamStopsCleanly) {
+  if (runCommand("command -v ffmpeg").status != 0) GTEST_SKIP() << "ffmpeg not installed";
+  const fs::path dir = th::test::freshTempDir("render_cmd_lost");
+  const CommandResult r = runCommand("TH_VK_INJECT_DEVICE_LOST=40 timeout 120 " + exe() + " render --fap '" +
+                                     demoFap().string() + "' --size 64x64 --out '" + (dir / "frames").string() +
+                                     "' --mp4 '" + (dir / "demo.mp4").string() + "'");
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("device lost"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no MP4 written"), std::string::npos) << r.output;
+  const int written = countPngs(dir / "frames");
+  EXPECT_GT(written, 0);
+  EXPECT_LT(written, 150);
+  for (int i = 0; i < written; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", i);
+    const engine::RgbaImage image = engine::readPng(dir / "frames" / name);  // whole, decodable
+    EXPECT_EQ(image.width, 64);
+  }
+  EXPECT_FALSE(fs::exists(dir / "demo.mp4"));
+  for (const auto& e : fs::directory_iterator(dir / "frames"))
+    EXPECT_EQ(e.path().extension(), ".png") << "left-over file " << e.path();
 }
 
 }  // namespace
