@@ -1,6 +1,7 @@
 // `talkinghead play` window smoke test under Xvfb (the test starts xvfb-run itself): open,
 // play frames, resize (swapchain recreation), close cleanly with zero validation messages.
-// Without a display, play fails with a clear message. Needs ../shared for the face.
+// Without a display, play fails with a clear message. The built-in face and the project's demo
+// stream: no ../shared needed.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -10,7 +11,6 @@
 #include <string>
 
 #include "engine_test_support.h"
-#include "seed_face.h"
 
 namespace {
 
@@ -18,16 +18,13 @@ using th::test::CommandResult;
 using th::test::runCommand;
 
 TEST(PlayCommand, WindowPlaysResizesAndClosesUnderXvfb) {
-  TH_REQUIRE_SHARED(sm, "standardizeme");
-  TH_REQUIRE_SHARED(fap, "faps/xface_joy.fap");
+  const auto fap = th::test::sourceDir() / "content/faps/demo.fap";
   if (runCommand("command -v xvfb-run").status != 0) {
     if (th::test::vulkanRequired()) FAIL() << "xvfb-run is not installed (Debian: xvfb)";
     GTEST_SKIP() << "xvfb-run not installed";
   }
-  const auto face = th::test::writeSeedFaceFolder("play_cmd_face", sm);
   const CommandResult r = runCommand("timeout 120 xvfb-run -a -s '-screen 0 1024x768x24' " +
-                                     std::string(TH_TALKINGHEAD_EXE) + " play --model '" + face.string() +
-                                     "' --fap '" + fap.string() +
+                                     std::string(TH_TALKINGHEAD_EXE) + " play --fap '" + fap.string() +
                                      "' --size 320x240 --exit-after-frames 30 --test-resize 400x300 --overlay --validation");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("presented 30 frames"), std::string::npos) << r.output;
@@ -36,11 +33,9 @@ TEST(PlayCommand, WindowPlaysResizesAndClosesUnderXvfb) {
 }
 
 TEST(PlayCommand, WithoutDisplayFailsClearly) {
-  TH_REQUIRE_SHARED(sm, "standardizeme");
-  TH_REQUIRE_SHARED(fap, "faps/vreng_joy.fap");
-  const auto face = th::test::writeSeedFaceFolder("play_cmd_nodisplay", sm);
+  const auto fap = th::test::sourceDir() / "content/faps/demo.fap";
   const CommandResult r = runCommand("env -u DISPLAY -u WAYLAND_DISPLAY timeout 60 " + std::string(TH_TALKINGHEAD_EXE) +
-                                     " play --model '" + face.string() + "' --fap '" + fap.string() + "'");
+                                     " play --fap '" + fap.string() + "'");
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("no display"), std::string::npos) << r.output;
 }
