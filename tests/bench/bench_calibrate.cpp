@@ -4,6 +4,9 @@
 //   bench_calibrate refine METHOD R1 R2  weight change between two refinements (grid: cells
 //                                        along the longest side; boundary: flux subdivisions)
 //   bench_calibrate fit METHOD [R] [HEAD]  fit with a warm cache: landmarks → written face folder
+//   bench_calibrate accuracy             grid 32, grid 64 and boundary 0 against boundary 1 (the
+//                                        finest affordable solution, second order), at the
+//                                        model's vertices
 // METHOD is grid or boundary; R is the grid resolution or the boundary's flux subdivisions.
 // Each mode runs in its own process so the peak RSS is that mode's.
 #include <sys/resource.h>
@@ -168,6 +171,31 @@ int refine(calibrate::HarmonicMethod method, int r1, int r2) {
   return 0;
 }
 
+int accuracy() {
+  const Generic g = loadGeneric();
+  auto bind = [&](calibrate::HarmonicMethod m, int r) {
+    calibrate::FitOptions o;
+    o.harmonic = harmonicOptions(m, r, 0);
+    const auto t0 = Clock::now();
+    calibrate::GenericBinding b = calibrate::bindGeneric(g.mesh, g.landmarks, g.topology, o, {});
+    std::printf("  %s R=%d bound in %.1f s\n", calibrate::harmonicMethodName(m), r,
+                th::secondsSince(t0));
+    return b;
+  };
+  const calibrate::RowMatrix ref = bind(calibrate::HarmonicMethod::Boundary, 1).H;
+  const std::pair<calibrate::HarmonicMethod, int> candidates[] = {
+      {calibrate::HarmonicMethod::Boundary, 0},
+      {calibrate::HarmonicMethod::Grid, 32},
+      {calibrate::HarmonicMethod::Grid, 64}};
+  for (const auto& [m, r] : candidates) {
+    const calibrate::RowMatrix d = bind(m, r).H - ref;
+    std::printf("accuracy %s R=%d vs boundary R=1: max |ΔH| %.3g, max row L1 %.3g, mean |ΔH| %.3g\n",
+                calibrate::harmonicMethodName(m), r, d.cwiseAbs().maxCoeff(),
+                d.cwiseAbs().rowwise().sum().maxCoeff(), d.cwiseAbs().mean());
+  }
+  return 0;
+}
+
 int fit(calibrate::HarmonicMethod method, int resolution, const std::string& head) {
   const fs::path tmp = fs::temp_directory_path() / "bench_calibrate";
   fs::create_directories(tmp);
@@ -208,6 +236,7 @@ int fit(calibrate::HarmonicMethod method, int resolution, const std::string& hea
 int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "precompute";
   try {
+    if (mode == "accuracy") return accuracy();
     const calibrate::HarmonicMethod method = parseMethod(argc > 2 ? argv[2] : "boundary");
     const bool grid = method == calibrate::HarmonicMethod::Grid;
     const int r = argc > 3 ? std::atoi(argv[3])
@@ -224,6 +253,6 @@ int main(int argc, char** argv) {
   }
   std::fprintf(stderr,
                "usage: bench_calibrate precompute grid|boundary [R] [block] | refine grid|boundary "
-               "R1 R2 | fit grid|boundary [R] [HEAD]\n");
+               "R1 R2 | fit grid|boundary [R] [HEAD] | accuracy\n");
   return 2;
 }

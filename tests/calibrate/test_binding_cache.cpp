@@ -104,6 +104,15 @@ TEST(BindingCache, KeyDependsOnEveryInput) {
   HarmonicOptions h;
   h.resolution += 1;
   EXPECT_NE(k, bindingKey(m, l, t, {}, h));
+  // The method and the boundary method's flux refinement are part of the key: a cache written
+  // by one method is never read as the other's.
+  HarmonicOptions grid, boundary, refined;
+  grid.method = calibrate::HarmonicMethod::Grid;
+  boundary.method = calibrate::HarmonicMethod::Boundary;
+  refined.method = calibrate::HarmonicMethod::Boundary;
+  refined.fluxSubdivisions = 1;
+  EXPECT_NE(bindingKey(m, l, t, {}, grid), bindingKey(m, l, t, {}, boundary));
+  EXPECT_NE(bindingKey(m, l, t, {}, boundary), bindingKey(m, l, t, {}, refined));
   CageOptions c;
   c.earWeight = 0.6;
   EXPECT_NE(k, bindingKey(m, l, t, c, {}));
