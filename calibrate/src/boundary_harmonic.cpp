@@ -49,7 +49,12 @@ class CageLayers {
         const int a = F(g, e), b = F(g, (e + 1) % 3);
         auto [it, inserted] = id.try_emplace({std::min(a, b), std::max(a, b)},
                                              static_cast<int>(m_edges.size()));
-        if (inserted) m_edges.push_back({a, b});
+        if (inserted) {
+          m_edges.push_back({a, b});
+          const Eigen::Vector3d d = V.row(b) - V.row(a);
+          m_length.push_back(d.norm());
+          m_direction.push_back(d / m_length.back());
+        }
         m_faceEdge[static_cast<size_t>(g)][e] = it->second;
       }
   }
@@ -75,9 +80,8 @@ class CageLayers {
     for (size_t e = 0; e < m_edges.size(); ++e) {
       const auto [ia, ib] = m_edges[e];
       const Eigen::Vector3d& a = s.a[static_cast<size_t>(ia)];
-      const Eigen::Vector3d d = s.a[static_cast<size_t>(ib)] - a;
-      const double len = d.norm();
-      const Eigen::Vector3d t = d / len;
+      const double len = m_length[e];
+      const Eigen::Vector3d& t = m_direction[e];
       const double sMinus = a.dot(t), sPlus = sMinus + len;
       const double r02 = (a - sMinus * t).squaredNorm();
       const double Ra = s.R[static_cast<size_t>(ia)], Rb = s.R[static_cast<size_t>(ib)];
@@ -127,6 +131,8 @@ class CageLayers {
   const th::MatX3i& m_F;
   const std::vector<TriangleGeometry>& m_T;
   std::vector<std::pair<int, int>> m_edges;
+  std::vector<double> m_length;
+  std::vector<Eigen::Vector3d> m_direction;
   std::vector<std::array<int, 3>> m_faceEdge;
 };
 }  // namespace
