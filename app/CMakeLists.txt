@@ -30,7 +30,7 @@ if(TARGET th_default_face)
 endif()
 if(TARGET th_engine)
   # The bridge from faces/rigs to the engine's deformable mesh (also used by engine tests).
-  add_library(th_app_engine STATIC engine_face.cpp edit_scene.cpp edit_actions.cpp wav_info.cpp video_export.cpp)
+  add_library(th_app_engine STATIC engine_face.cpp frame_writer.cpp edit_scene.cpp edit_actions.cpp wav_info.cpp video_export.cpp)
   target_link_libraries(th_app_engine PUBLIC th_app th_engine PRIVATE th_warnings)
   target_link_libraries(talkinghead PRIVATE th_app_engine th_engine)
 endif()

@@ -21,6 +21,7 @@
 #include "faps/fap_stream.h"
 #include "faps/high_level.h"
 #include "frame_range.h"
+#include "frame_writer.h"
 #include "play_options.h"
 #include "video_export.h"
 #include "wav_info.h"
@@ -130,6 +131,7 @@ void registerRenderCommand(CLI::App& cli) {
     if (!fs::is_directory(out)) throw th::EnvironmentError("cannot create the output folder " + out);
     const float aspect = static_cast<float>(width) / static_cast<float>(height);
     ProgressBar bar(last - first + 1);
+    FrameWriter writer;  // atomic PNG writes on a worker thread; its destructor drains the queue
     const auto start = std::chrono::steady_clock::now();
     for (int i = first; i <= last; ++i) {
       const auto values = faps::lowLevelValues(resolved[static_cast<size_t>(i)]);
@@ -138,7 +140,7 @@ void registerRenderCommand(CLI::App& cli) {
         const engine::RgbaImage& image = renderer.render(frameInput(rig, values), cam);
         char name[32];
         std::snprintf(name, sizeof name, "frame_%05d.png", i);
-        engine::writePng(fs::path(out) / name, image);  // atomic: a frame is whole or absent
+        writer.push(fs::path(out) / name, image);  // encoded while the next frame renders
       } catch (const th::EnvironmentError& e) {
         // A lost or hung device: what is on disk stays valid, and no MP4 is started.
         throw th::EnvironmentError(std::string(e.what()) + "; stopped at frame " + std::to_string(i) + ", " +
@@ -147,6 +149,7 @@ void registerRenderCommand(CLI::App& cli) {
       }
       bar.update(i - first + 1);
     }
+    writer.finish();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (validation && renderer.validationMessageCount() > 0)
       std::fprintf(stderr, "render: %d Vulkan validation messages\n", renderer.validationMessageCount());
