@@ -10,8 +10,8 @@
 // zooms. Keys: N/P (Tab) next/previous point · M mirror mode · Delete/Backspace clear the
 // current point · Z undo · Y redo · S save · H head · F fitted · C cage · D distance colours ·
 // R reset view · Esc/Q quit.
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <map>
 
@@ -56,12 +56,17 @@ std::string describe(const std::string& name) {
   return "eye contour point (Standardize Me add-on)";
 }
 
-// Uploads what the scene shows now (mesh colours, overlay points, cage columns).
+// The mesh is uploaded only when its colours changed (it is large: the whole binding); the
+// overlay points and the cage columns every time.
 void upload(engine::Renderer& r, const EditScene& scene, const EditSession& session,
-            const EditView& view) {
-  r.setMesh(scene.mesh(session, view.scene));
+            const EditView& view, long& uploadedKey, const DragPreview& preview = {}) {
+  const long key = scene.colourKey(session, view.scene);
+  if (key != uploadedKey) {
+    r.setMesh(scene.mesh(session, view.scene));
+    uploadedKey = key;
+  }
   r.setMarkedVertices(scene.markedVertices(session, view.scene));
-  r.setCagePositions(scene.cagePositions(session, view.scene));
+  r.setCagePositions(scene.cagePositions(session, view.scene, preview));
 }
 
 int runScript(EditSession& session, const EditArgs& a, const std::vector<nlohmann::json>& actions) {
@@ -71,10 +76,11 @@ int runScript(EditSession& session, const EditArgs& a, const std::vector<nlohman
   view.width = width;
   view.height = height;
   std::unique_ptr<engine::Renderer> renderer;
+  long uploadedKey = -100;
   auto renderStep = [&](int step) {
     if (!renderer) return;
     view.scene.currentPoint = session.nextUnplaced();
-    upload(*renderer, scene, session, view);
+    upload(*renderer, scene, session, view, uploadedKey);
     char name[32];
     std::snprintf(name, sizeof name, "step_%03d.png", step);
     engine::writePng(fs::path(a.render) / name,
@@ -171,6 +177,7 @@ int runWindow(EditSession& session, const EditArgs& a) {
   double pressX = 0, pressY = 0;
   bool pressed = false, orbiting = false;
   bool dirtyMesh = true;
+  long uploadedKey = -100;
   size_t nextSynthetic = 0;
   const auto names = calibrate::requiredLandmarkNames();
   auto indexOf = [&](const std::string& n) {
@@ -310,13 +317,10 @@ int runWindow(EditSession& session, const EditArgs& a) {
           std::clamp(view.zoom * std::pow(1.1f, static_cast<float>(in.scroll)), 0.2f, 20.0f);
 
     view.scene.currentPoint = current;
-    if (dirtyMesh) {
-      viewer.renderer().setMesh(scene.mesh(session, view.scene));
-      viewer.renderer().setMarkedVertices(scene.markedVertices(session, view.scene));
-      dirtyMesh = false;
-    }
-    // Every frame: the cage columns (a drag in progress shows in this very frame).
-    viewer.renderer().setCagePositions(scene.cagePositions(session, view.scene, preview));
+    // Every frame: the cage columns (a drag in progress shows in this very frame); the mesh
+    // only when its colours changed.
+    upload(viewer.renderer(), scene, session, view, uploadedKey, preview);
+    dirtyMesh = false;
     char title[512];
     std::snprintf(title, sizeof title, "talkinghead edit — %d/56 placed — %s: %s%s — %s",
                   session.placedCount(), current.c_str(), describe(current).c_str(),

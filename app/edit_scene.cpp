@@ -59,12 +59,15 @@ EditScene::EditScene(const EditSession& session) {
 }
 
 int EditScene::columnCount() const {
-  return 2 * m_cageVertices + m_headVertices + calibrate::kLandmarkCount;
+  return 2 * m_cageVertices + m_genericVertices + m_headVertices + calibrate::kLandmarkCount;
 }
 
-uint32_t EditScene::cagePointVertex(int j) const {
-  return static_cast<uint32_t>(m_genericVertices + m_headVertices +
-                               8 * static_cast<int>(m_edges.size()) + j);
+const th::MatX3d& EditScene::fitted(const EditSession& session) const {
+  if (m_fittedVersion != session.version() || m_fitted.rows() == 0) {
+    m_fitted = session.fitted();
+    m_fittedVersion = session.version();
+  }
+  return m_fitted;
 }
 
 engine::Box EditScene::box(const EditSession& session) const {
@@ -83,7 +86,7 @@ engine::DeformableMesh EditScene::mesh(const EditSession& session, const SceneVi
   const int G = m_genericVertices, Hn = m_headVertices, C = m_cageVertices;
   const int E = static_cast<int>(m_edges.size());
   const int L = calibrate::kLandmarkCount;
-  const int total = G + Hn + 8 * E + C + L;
+  const int total = G + 8 * E + Hn + L;
   m.rest.assign(3 * static_cast<size_t>(total), 0.0f);
   m.cageCount = columnCount();
   m.coefficientCount = 1;
@@ -95,18 +98,22 @@ engine::DeformableMesh EditScene::mesh(const EditSession& session, const SceneVi
     cal.columns.push_back(static_cast<uint32_t>(column));
     cal.values.push_back(1.0f);
   };
-  // Fitted generic: the binding's rows (zeros dropped: exact).
+  // Fitted generic: its committed position plus the largest weights of its row of H.
   const auto& H = session.binding().H;
+  std::vector<int> order(static_cast<size_t>(C));
+  const int k = std::min(kPreviewWeights, C);
   for (int i = 0; i < G; ++i) {
-    cal.offsets.push_back(static_cast<uint32_t>(cal.columns.size()));
-    for (int j = 0; j < C; ++j)
-      if (const double w = H(i, j); w != 0.0) {
-        cal.columns.push_back(static_cast<uint32_t>(j));
+    single(2 * C + i);
+    for (int j = 0; j < C; ++j) order[static_cast<size_t>(j)] = j;
+    std::partial_sort(order.begin(), order.begin() + k, order.end(),
+                      [&](int a, int b) { return std::abs(H(i, a)) > std::abs(H(i, b)); });
+    for (int t = 0; t < k; ++t)
+      if (const double w = H(i, order[static_cast<size_t>(t)]); w != 0.0) {
+        cal.columns.push_back(static_cast<uint32_t>(order[static_cast<size_t>(t)]));
         cal.values.push_back(static_cast<float>(w));
       }
   }
-  for (int i = 0; i < Hn; ++i) single(2 * C + i);
-  const th::MatX3d cageRef = session.binding().cage.V;
+  const th::MatX3d& cageRef = session.binding().cage.V;
   for (const auto& [a, b] : m_edges) {
     const Eigen::Vector3d d = (cageRef.row(b) - cageRef.row(a)).transpose();
     const Eigen::Vector3d p = anyPerpendicular(d.normalized()), q = d.normalized().cross(p);
@@ -120,14 +127,19 @@ engine::DeformableMesh EditScene::mesh(const EditSession& session, const SceneVi
               static_cast<float>(sign * m_lineHalfWidth * o(c));
       }
   }
-  for (int j = 0; j < C; ++j) single(C + j);
-  for (int k = 0; k < L; ++k) single(2 * C + Hn + k);
+  for (int i = 0; i < Hn; ++i) single(2 * C + G + i);
+  for (int l = 0; l < L; ++l) single(2 * C + G + Hn + l);
   cal.offsets.push_back(static_cast<uint32_t>(cal.columns.size()));
 
   // Triangles and corner UVs (v = 0.5: the palette's only row).
-  const Eigen::VectorXd dist =
-      view.distanceColours && session.hasFit() ? session.distanceToHead() : Eigen::VectorXd();
-  const double rampScale = 1.0 / (0.02 * session.headHeight());
+  Eigen::VectorXd dist;
+  if (view.distanceColours && session.hasFit()) {
+    const th::MatX3d& V = fitted(session);
+    dist.resize(V.rows());
+    for (Eigen::Index i = 0; i < V.rows(); ++i)
+      dist[i] = session.headBvh().closest(V.row(i).transpose()).distance;
+  }
+  const double rampScale = 1.0 / (0.05 * session.headHeight());
   auto uOfFitted = [&](int v) {
     if (!session.hasFit()) return kGuideU;
     if (dist.size() == 0) return kSkinU;
@@ -142,17 +154,18 @@ engine::DeformableMesh EditScene::mesh(const EditSession& session, const SceneVi
   for (Eigen::Index f = 0; f < GF.rows(); ++f)
     tri(GF(f, 0), GF(f, 1), GF(f, 2), uOfFitted(GF(f, 0)), uOfFitted(GF(f, 1)),
         uOfFitted(GF(f, 2)));
-  const th::MatX3i& HF = session.head().F;
-  for (Eigen::Index f = 0; f < HF.rows(); ++f)
-    tri(G + HF(f, 0), G + HF(f, 1), G + HF(f, 2), kHeadU, kHeadU, kHeadU);
   for (int e = 0; e < E; ++e)
     for (int r = 0; r < 2; ++r) {
-      const int v0 = G + Hn + 8 * e + 4 * r;
+      const int v0 = G + 8 * e + 4 * r;
       tri(v0, v0 + 1, v0 + 2, kCageU, kCageU, kCageU);
       tri(v0, v0 + 2, v0 + 3, kCageU, kCageU, kCageU);
       tri(v0, v0 + 2, v0 + 1, kCageU, kCageU, kCageU);  // the back side
       tri(v0, v0 + 3, v0 + 2, kCageU, kCageU, kCageU);
     }
+  const int headFirst = G + 8 * E;
+  const th::MatX3i& HF = session.head().F;
+  for (Eigen::Index f = 0; f < HF.rows(); ++f)
+    tri(headFirst + HF(f, 0), headFirst + HF(f, 1), headFirst + HF(f, 2), kHeadU, kHeadU, kHeadU);
   m.textureWidth = kPaletteWidth;
   m.textureHeight = 1;
   m.texture = palette();
@@ -161,40 +174,53 @@ engine::DeformableMesh EditScene::mesh(const EditSession& session, const SceneVi
 
 std::vector<float> EditScene::cagePositions(const EditSession& session, const SceneView& view,
                                             const DragPreview& preview) const {
-  const int C = m_cageVertices, Hn = m_headVertices;
+  const int C = m_cageVertices, G = m_genericVertices, Hn = m_headVertices;
   std::vector<float> out(3 * static_cast<size_t>(columnCount()), 0.0f);
   const Eigen::Vector3d hidden = m_headBox.center();
   auto put = [&](int column, const Eigen::Vector3d& p) {
     for (int c = 0; c < 3; ++c)
       out[3 * static_cast<size_t>(column) + static_cast<size_t>(c)] = static_cast<float>(p(c));
   };
-  // Fitted part: the GPU cage after the fit, else the generic's own cage scaled to the head and
-  // set beside it (the guide).
-  if (session.hasFit()) {
-    const th::MatX3d gpu = session.gpuCage(preview);
-    for (int j = 0; j < C; ++j)
-      put(j, view.fitted ? Eigen::Vector3d(gpu.row(j).transpose()) : hidden);
-  } else {
-    const th::MatX3d& gc = session.binding().cage.V;
-    const th::Aabb gbox = th::boundingBox(session.generic().mesh.V);
-    const double s = m_headHeight / std::max(gbox.extent().y(), 1e-12);
-    for (int j = 0; j < C; ++j) {
-      const Eigen::Vector3d p =
-          (gc.row(j).transpose() - gbox.center()) * s + m_headBox.center() + m_guideShift;
-      put(j, view.fitted ? p : hidden);
-    }
+  // The drag in progress, in fitted (rescaled) units.
+  if (session.hasFit() && view.fitted && preview.vertex >= 0 && preview.vertex < C) {
+    const Eigen::Vector3d s = session.rescaleFactor();
+    put(preview.vertex, preview.delta.cwiseProduct(s));
+    const int partner = preview.symmetric ? session.mirrorCageVertex(preview.vertex) : -1;
+    if (partner >= 0 && partner != preview.vertex)
+      put(partner, Eigen::Vector3d(-preview.delta.x(), preview.delta.y(), preview.delta.z())
+                       .cwiseProduct(s));
   }
   const th::MatX3d cage = session.cage(preview);
   for (int j = 0; j < C; ++j)
     put(C + j, view.cage && cage.rows() == C ? Eigen::Vector3d(cage.row(j).transpose()) : hidden);
+  // Fitted part: the committed fit, else the generic scaled to the head beside it (the guide).
+  if (!view.fitted) {
+    for (int i = 0; i < G; ++i) put(2 * C + i, hidden);
+  } else if (session.hasFit()) {
+    const th::MatX3d& V = fitted(session);
+    for (int i = 0; i < G; ++i) put(2 * C + i, V.row(i).transpose());
+  } else {
+    const th::MatX3d& GV = session.generic().mesh.V;
+    const th::Aabb gbox = th::boundingBox(GV);
+    const double s = m_headHeight / std::max(gbox.extent().y(), 1e-12);
+    for (int i = 0; i < G; ++i)
+      put(2 * C + i,
+          (GV.row(i).transpose() - gbox.center()) * s + m_headBox.center() + m_guideShift);
+  }
   const th::MatX3d& HV = session.head().V;
   for (int i = 0; i < Hn; ++i)
-    put(2 * C + i, view.head ? Eigen::Vector3d(HV.row(i).transpose()) : hidden);
+    put(2 * C + G + i, view.head ? Eigen::Vector3d(HV.row(i).transpose()) : hidden);
   const auto& marks = session.marks();
-  for (int k = 0; k < calibrate::kLandmarkCount; ++k)
-    put(2 * C + Hn + k,
-        marks[static_cast<size_t>(k)] ? marks[static_cast<size_t>(k)]->position : hidden);
+  for (int l = 0; l < calibrate::kLandmarkCount; ++l)
+    put(2 * C + G + Hn + l,
+        marks[static_cast<size_t>(l)] ? marks[static_cast<size_t>(l)]->position : hidden);
   return out;
+}
+
+long EditScene::colourKey(const EditSession& session, const SceneView& view) const {
+  if (!session.hasFit()) return -1;
+  if (!view.distanceColours) return -2;
+  return session.version();
 }
 
 engine::FrameInput EditScene::frame(const SceneView& view) const {
@@ -206,14 +232,12 @@ engine::FrameInput EditScene::frame(const SceneView& view) const {
 std::vector<uint32_t> EditScene::markedVertices(const EditSession& session,
                                                 const SceneView& view) const {
   std::vector<uint32_t> out;
-  const int base = static_cast<int>(cagePointVertex(0)) + m_cageVertices;
+  const int base = m_genericVertices + 8 * static_cast<int>(m_edges.size()) + m_headVertices;
   if (view.head) {
     const auto& marks = session.marks();
-    for (int k = 0; k < calibrate::kLandmarkCount; ++k)
-      if (marks[static_cast<size_t>(k)]) out.push_back(static_cast<uint32_t>(base + k));
+    for (int l = 0; l < calibrate::kLandmarkCount; ++l)
+      if (marks[static_cast<size_t>(l)]) out.push_back(static_cast<uint32_t>(base + l));
   }
-  if (view.cage && session.hasFit())
-    for (int j = 0; j < m_cageVertices; ++j) out.push_back(cagePointVertex(j));
   if (!session.hasFit() && view.fitted && !view.currentPoint.empty())
     if (const calibrate::Landmark* l = session.generic().landmarks.find(view.currentPoint);
         l && l->vertex >= 0)

@@ -3,17 +3,24 @@
 // every part, so a drag is one setCagePositions() and the next frame shows it:
 //
 //   part            vertices              row of the map (columns of the "cage" vector)
-//   fitted generic  #G                    H (the binding), columns [0, C): EditSession::gpuCage()
-//   head            #V_head               e(2C + i), columns [2C, 2C + #V_head): head positions
-//   cage wireframe  8 per cage edge       e(C + a), columns [C, 2C): the edited input cage, plus a
-//                                         basis offset (coefficient 0 = line half-width) that
-//                                         opens each edge into two crossed, two-sided ribbons
-//   cage points     C                     e(C + j) (point overlay)
-//   landmark points 56                    e(2C + #V_head + k): the marks (point overlay)
+//   fitted generic  #G                    e(2C + i) + H_k(i, ·) on columns [0, C)
+//   cage wireframe  8 per cage edge       e(C + a) plus a basis offset (coefficient 0 = line
+//                                         half-width) opening each edge into two crossed,
+//                                         two-sided ribbons
+//   head            #V_head               e(2C + #G + i)
+//   landmark points 56                    e(2C + #G + #V_head + k) (point overlay)
+//
+// Columns: [0, C) the drag in progress (S·delta on the dragged vertex and its mirror, else 0),
+// [C, 2C) the edited input cage, [2C, 2C + #G) the committed fitted positions
+// (EditSession::fitted(), exact), then the head and the marks. So a committed state is drawn
+// exactly, and a drag in progress adds H_k·(S·delta) on the GPU in the very next frame, where
+// H_k keeps each row's kPreviewWeights largest weights (it misses only the dragged vertex's
+// smallest weights; the release commits the exact H·D). A full dense H·C' per frame is
+// 13 M multiply-adds for the default face, too slow for lavapipe at 60 fps.
 //
 // A hidden part has its columns collapsed to one point (zero-area triangles draw nothing).
 // Colours come from a small palette texture addressed by corner UVs: a distance ramp for the
-// fitted face (its distance to the head, 0 … 2 % of the head height), and flat colours for the
+// fitted face (its distance to the head, 0 … 5 % of the head height), and flat colours for the
 // head, the cage and the generic guide. Before the fit, the fitted part shows the generic
 // itself (scaled to the head, beside it) as a guide with the current point marked.
 #include <cstdint>
@@ -42,13 +49,14 @@ class EditScene {
   std::vector<float> cagePositions(const EditSession& session, const SceneView& view,
                                    const DragPreview& preview = {}) const;
   engine::FrameInput frame(const SceneView& view) const;
+  // Changes exactly when mesh() would return other colours (the rest is the same mesh).
+  long colourKey(const EditSession& session, const SceneView& view) const;
   std::vector<uint32_t> markedVertices(const EditSession& session, const SceneView& view) const;
   // What the camera frames: the head, and the guide beside it before the fit.
   engine::Box box(const EditSession& session) const;
   int columnCount() const;
-  // Vertex index of cage point j in the combined mesh (for tests).
-  uint32_t cagePointVertex(int j) const;
   uint32_t fittedVertex(int i) const { return static_cast<uint32_t>(i); }
+  static constexpr int kPreviewWeights = 48;
 
  private:
   int m_genericVertices = 0, m_headVertices = 0, m_cageVertices = 0;
@@ -57,6 +65,10 @@ class EditScene {
   double m_headHeight = 1;
   Eigen::Vector3d m_guideShift = Eigen::Vector3d::Zero();
   th::Aabb m_headBox;
+  // fitted() for the session version it was computed for (H·D is a large product).
+  mutable int m_fittedVersion = -1;
+  mutable th::MatX3d m_fitted;
+  const th::MatX3d& fitted(const EditSession& session) const;
 };
 
 }  // namespace app

@@ -49,6 +49,7 @@ struct EditSession::Impl {
   State state;
   std::vector<State> undo, redo;
   std::string lastError;
+  int version = 0;
 };
 
 EditSession::EditSession(const EditConfig& config) : m_impl(std::make_unique<Impl>()) {
@@ -113,6 +114,9 @@ const calibrate::TriangleBvh& EditSession::headBvh() const {
 }
 const std::vector<std::optional<Mark>>& EditSession::marks() const {
   return m_impl->state.marks;
+}
+int EditSession::version() const {
+  return m_impl->version;
 }
 int EditSession::undoDepth() const {
   return static_cast<int>(m_impl->undo.size());
@@ -204,6 +208,10 @@ th::MatX3d EditSession::gpuCage(const DragPreview& preview) const {
   return C;
 }
 
+Eigen::Vector3d EditSession::rescaleFactor() const {
+  return m_impl->state.fit ? m_impl->state.fit->rescaleFactor : Eigen::Vector3d::Ones();
+}
+
 Eigen::VectorXd EditSession::distanceToHead() const {
   const th::MatX3d V = fitted();
   Eigen::VectorXd d = Eigen::VectorXd::Zero(V.rows());
@@ -256,6 +264,7 @@ ActionResult EditSession::commit(State next, const std::string& message) {
   s.undo.push_back(std::move(s.state));
   s.redo.clear();
   s.state = std::move(next);
+  ++s.version;
   autosave();
   return {true, message};
 }
@@ -389,6 +398,7 @@ ActionResult EditSession::undo() {
   s.redo.push_back(std::move(s.state));
   s.state = std::move(s.undo.back());
   s.undo.pop_back();
+  ++s.version;
   autosave();
   return {true, "undone"};
 }
@@ -399,6 +409,7 @@ ActionResult EditSession::redo() {
   s.undo.push_back(std::move(s.state));
   s.state = std::move(s.redo.back());
   s.redo.pop_back();
+  ++s.version;
   autosave();
   return {true, "redone"};
 }

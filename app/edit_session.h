@@ -110,9 +110,13 @@ class EditSession {
   th::MatX3d fitted() const;
   // The cage to upload to the GPU's H·C'' so that it yields fitted() (see the header comment).
   th::MatX3d gpuCage(const DragPreview& preview = {}) const;
+  // S: the paper's bounding-box rescale of the fit (ones before the fit or without a rescale).
+  Eigen::Vector3d rescaleFactor() const;
   // Distance of each fitted vertex to the head surface (#generic V); zeros before hasFit().
   Eigen::VectorXd distanceToHead() const;
   double headHeight() const;  // top of the head to 2.1 when placed, else the bbox height
+  // Increases with every change of marks or drags (undo and redo included).
+  int version() const;
   int undoDepth() const;
   int redoDepth() const;
   const std::string& lastError() const;

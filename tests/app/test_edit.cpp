@@ -1,0 +1,318 @@
+// `talkinghead edit` in scripted mode and its EditSession: a replay of a shared head's landmarks
+// reproduces `fit --method paper` byte for byte; two cage drags and an undo leave fit's face
+// plus the effect of the remaining drag (local to that cage vertex); bad input gives clear
+// errors and keeps the autosave. The built-in face serves as a head where ../shared is not
+// needed.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "common/obj_io.h"
+#include "edit_session.h"
+#include "face_folder.h"
+#include "fit_face.h"
+#include "test_support.h"
+
+namespace {
+namespace fs = std::filesystem;
+using th::test::runCommand;
+
+const std::string kExe = TH_TALKINGHEAD_EXE;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// One binding cache for the whole suite (the harmonic solve is the slow part).
+fs::path cacheDir() {
+  return th::test::binaryDir() / "test_tmp" / "edit_cache";
+}
+
+// The landmarks file as "place" actions (vertex when given, as readLandmarks reads them).
+nlohmann::json placeActions(const fs::path& landmarks) {
+  nlohmann::json doc;
+  std::ifstream(landmarks) >> doc;
+  nlohmann::json actions = nlohmann::json::array();
+  for (const auto& l : doc["landmarks"]) {
+    nlohmann::json a = {{"action", "place"}, {"name", l["name"]}};
+    if (l.contains("vertex"))
+      a["vertex"] = l["vertex"];
+    else
+      a["position"] = l["position"];
+    actions.push_back(a);
+  }
+  return actions;
+}
+
+void writeScript(const fs::path& path, const nlohmann::json& actions) {
+  std::ofstream(path) << nlohmann::json{{"actions", actions}}.dump(1);
+}
+
+std::string editCommand(const fs::path& head, const fs::path& out, const fs::path& script,
+                        const std::string& extra = "") {
+  return "timeout 300 " + kExe + " edit --input '" + head.string() + "' --out '" + out.string() +
+         "' --script '" + script.string() + "' --headless --quiet --cache-dir '" +
+         cacheDir().string() + "' " + extra;
+}
+
+const char* kFolderFiles[] = {"mesh.obj",         "face.fdp",       "landmarks.json",
+                              "generic_cage.obj", "input_cage.obj", "face.json"};
+
+TEST(EditScript, ReplayOfSharedLandmarksEqualsFitByteForByte) {
+  TH_REQUIRE_SHARED(head, "heads/ict_neutral.obj");
+  TH_REQUIRE_SHARED(landmarks, "heads/ict_neutral.landmarks.json");
+  const fs::path tmp = th::test::freshTempDir("edit_replay");
+  const auto fit =
+      runCommand("timeout 300 " + kExe + " fit --method paper --quiet --no-measure --input '" + head.string() +
+                 "' --landmarks '" + landmarks.string() + "' --out '" + (tmp / "fit").string() +
+                 "' --cache-dir '" + cacheDir().string() + "'");
+  ASSERT_EQ(fit.status, 0) << fit.output;
+  nlohmann::json actions = placeActions(landmarks);
+  actions.push_back({{"action", "save"}});
+  writeScript(tmp / "replay.json", actions);
+  const auto r = runCommand(editCommand(head, tmp / "edit", tmp / "replay.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* f : kFolderFiles) {
+    ASSERT_TRUE(fs::exists(tmp / "edit" / f)) << f;
+    EXPECT_TRUE(slurp(tmp / "fit" / f) == slurp(tmp / "edit" / f)) << f << " differs from fit's";
+  }
+  // The marks saved are the file's (same vertices, same positions).
+  const th::Mesh mesh = th::readObj(head);
+  const calibrate::Landmarks a = calibrate::readLandmarks(landmarks, mesh);
+  const calibrate::Landmarks b =
+      calibrate::readLandmarks(tmp / "edit" / "input_landmarks.json", mesh);
+  for (size_t i = 0; i < a.points.size(); ++i) {
+    EXPECT_EQ(a.points[i].vertex, b.points[i].vertex) << a.points[i].name;
+    EXPECT_EQ(a.points[i].position, b.points[i].position) << a.points[i].name;
+  }
+  EXPECT_TRUE(fs::exists(tmp / "edit" / "landmarks.autosave.json"));
+}
+
+TEST(EditScript, TwoDragsAndAnUndoLeaveFitPlusTheRemainingDrag) {
+  TH_REQUIRE_SHARED(head, "heads/ict_neutral.obj");
+  TH_REQUIRE_SHARED(landmarks, "heads/ict_neutral.landmarks.json");
+  const fs::path tmp = th::test::freshTempDir("edit_drags");
+  // The session in-process (for H, the cage and the rescale) — the command is checked against it.
+  app::EditConfig config;
+  config.input = head;
+  config.landmarks = landmarks;
+  config.generic = app::defaultFacePath();
+  config.out = tmp / "session";
+  config.cacheDir = cacheDir();
+  app::EditSession session(config);
+  ASSERT_TRUE(session.hasFit());
+  const th::MatX3d fitV = session.fitted();
+  const th::MatX3d cage = session.cage();
+  const Eigen::Vector3d centroid = session.inputCage()->centroid;
+  const auto& H = session.binding().H;
+  // The cage vertex with the strongest pull on the face, dragged outwards by 5 % of the height;
+  // a second one on the other side, whose drag is undone.
+  Eigen::Index kept = 0, undone = 0;
+  H.colwise().maxCoeff().maxCoeff(&kept);
+  Eigen::VectorXd pull = H.colwise().maxCoeff().transpose();
+  for (Eigen::Index j = 0; j < pull.size(); ++j)
+    if ((cage.row(j) - cage.row(kept)).norm() < 0.5 * session.headHeight()) pull[j] = -1;
+  pull.maxCoeff(&undone);
+  const double h = session.headHeight();
+  const Eigen::Vector3d d1 = 0.05 * h * (cage.row(undone).transpose() - centroid).normalized();
+  const Eigen::Vector3d d2 = 0.05 * h * (cage.row(kept).transpose() - centroid).normalized();
+  nlohmann::json actions = placeActions(landmarks);
+  actions.push_back({{"action", "drag"}, {"vertex", kept}, {"delta", {d2.x(), d2.y(), d2.z()}}});
+  actions.push_back({{"action", "drag"}, {"vertex", undone}, {"delta", {d1.x(), d1.y(), d1.z()}}});
+  actions.push_back({{"action", "undo"}});
+  actions.push_back({{"action", "save"}});
+  writeScript(tmp / "drags.json", actions);
+  const auto r = runCommand(editCommand(head, tmp / "edit", tmp / "drags.json"));
+  ASSERT_EQ(r.status, 0) << r.output;
+
+  // Landmarks identical to the file's.
+  const th::Mesh mesh = th::readObj(head);
+  const calibrate::Landmarks a = calibrate::readLandmarks(landmarks, mesh);
+  const calibrate::Landmarks b =
+      calibrate::readLandmarks(tmp / "edit" / "input_landmarks.json", mesh);
+  for (size_t i = 0; i < a.points.size(); ++i) EXPECT_EQ(a.points[i].vertex, b.points[i].vertex);
+  // The edited cage: only `kept` moved, by d2.
+  const th::Mesh edited = th::readObj(tmp / "edit" / "edited_cage.obj");
+  ASSERT_EQ(edited.V.rows(), cage.rows());
+  th::MatX3d expectCage = cage;
+  expectCage.row(kept) += d2.transpose();
+  EXPECT_LT((edited.V - expectCage).cwiseAbs().maxCoeff(), 1e-6 * h);
+  // The fitted face: fit's plus S·H·δ (OBJ text keeps ~1e-9 relative).
+  const th::Mesh saved = th::readObj(tmp / "edit" / "mesh.obj");
+  th::MatX3d delta = th::MatX3d::Zero(cage.rows(), 3);
+  delta.row(kept) = d2.transpose();
+  const th::MatX3d expected = fitV + (H * delta) * session.rescaleFactor().asDiagonal();
+  EXPECT_LT((saved.V - expected).cwiseAbs().maxCoeff(), 1e-6 * h);
+  // The drag moves the face near that cage vertex, and hardly anywhere far from it.
+  const Eigen::VectorXd moved = (saved.V - fitV).rowwise().norm();
+  EXPECT_GT(moved.maxCoeff(), 0.02 * d2.norm()) << "the drag must visibly move the face";
+  Eigen::Index most = 0;
+  moved.maxCoeff(&most);
+  EXPECT_LT((fitV.row(most) - cage.row(kept)).norm(), 0.3 * h);
+  double far = 0;
+  for (Eigen::Index i = 0; i < fitV.rows(); ++i)
+    if ((fitV.row(i) - cage.row(kept)).norm() > 0.6 * h) far = std::max(far, moved[i]);
+  EXPECT_LT(far, 0.1 * moved.maxCoeff()) << "the drag moved the face far from the cage vertex";
+}
+
+// The built-in face as the head (its own 56 landmarks): no ../shared needed.
+struct DefaultHead {
+  fs::path head, landmarks;
+  DefaultHead() {
+    const app::FaceManifest m = app::readFaceManifest(app::defaultFacePath());
+    head = m.mesh;
+    landmarks = m.landmarks;
+  }
+};
+
+TEST(EditScript, UnknownPointNameFailsClearlyAndKeepsTheAutosave) {
+  const DefaultHead d;
+  const fs::path tmp = th::test::freshTempDir("edit_unknown");
+  nlohmann::json actions = placeActions(d.landmarks);
+  actions = nlohmann::json::array(
+      {actions[0], actions[1], {{"action", "place"}, {"name", "99.9"}, {"vertex", 3}}});
+  writeScript(tmp / "bad.json", actions);
+  const auto r = runCommand(editCommand(d.head, tmp / "out", tmp / "bad.json"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(
+      r.output.find("actions[2] (place): '99.9' is not one of the 56 required feature points"),
+      std::string::npos)
+      << r.output;
+  nlohmann::json autosave;
+  std::ifstream(tmp / "out" / "landmarks.autosave.json") >> autosave;
+  ASSERT_EQ(autosave["landmarks"].size(), 2u) << "the two points placed before the error are kept";
+  EXPECT_EQ(autosave["landmarks"][0]["name"], actions[0]["name"]);
+}
+
+TEST(EditScript, ClickThatMissesTheHeadFailsClearly) {
+  const DefaultHead d;
+  const fs::path tmp = th::test::freshTempDir("edit_miss");
+  writeScript(tmp / "miss.json", {{{"action", "place"}, {"name", "2.1"}, {"pixel", {2, 2}}}});
+  const auto r = runCommand(editCommand(d.head, tmp / "out", tmp / "miss.json", "--size 320x240"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("the click missed the head"), std::string::npos) << r.output;
+}
+
+TEST(EditScript, MirroredLandmarksThatFoldTheCageAreRejected) {
+  const DefaultHead d;
+  const fs::path tmp = th::test::freshTempDir("edit_fold");
+  // Every point on its mirror partner's vertex: the base cage turns inside out.
+  nlohmann::json doc;
+  std::ifstream(d.landmarks) >> doc;
+  nlohmann::json actions = nlohmann::json::array();
+  for (const auto& l : doc["landmarks"]) {
+    const nlohmann::json* best = nullptr;
+    double bestD = 1e300;
+    for (const auto& m : doc["landmarks"]) {
+      const double dx = m["position"][0].get<double>() + l["position"][0].get<double>();
+      const double dy = m["position"][1].get<double>() - l["position"][1].get<double>();
+      const double dz = m["position"][2].get<double>() - l["position"][2].get<double>();
+      if (dx * dx + dy * dy + dz * dz < bestD) bestD = dx * dx + dy * dy + dz * dz, best = &m;
+    }
+    actions.push_back({{"action", "place"}, {"name", l["name"]}, {"vertex", (*best)["vertex"]}});
+  }
+  actions.push_back({{"action", "save"}});
+  writeScript(tmp / "fold.json", actions);
+  const auto r = runCommand(editCommand(d.head, tmp / "out", tmp / "fold.json"));
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("cannot build the input cage"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("inside out"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(tmp / "out" / "mesh.obj"));
+  nlohmann::json autosave;
+  std::ifstream(tmp / "out" / "landmarks.autosave.json") >> autosave;
+  EXPECT_EQ(autosave["landmarks"].size(), 55u) << "the 55 accepted marks are kept";
+}
+
+TEST(EditScript, UnreadableFilesGiveClearErrors) {
+  const DefaultHead d;
+  const fs::path tmp = th::test::freshTempDir("edit_unreadable");
+  std::ofstream(tmp / "broken.json") << "{\"actions\": [ {\"action\": ";
+  auto r = runCommand(editCommand(d.head, tmp / "out", tmp / "broken.json"));
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("broken.json"), std::string::npos) << r.output;
+  writeScript(tmp / "ok.json", nlohmann::json::array());
+  r = runCommand(editCommand(tmp / "missing.obj", tmp / "out", tmp / "ok.json"));
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("missing.obj"), std::string::npos) << r.output;
+  std::ofstream(tmp / "partial.json") << R"({"landmarks": [{"name": "2.1", "vertex": -4}]})";
+  r = runCommand(editCommand(d.head, tmp / "out", tmp / "ok.json",
+                             "--landmarks '" + (tmp / "partial.json").string() + "'"));
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("landmarks[0].vertex"), std::string::npos) << r.output;
+}
+
+TEST(EditSession, ResumesPartialMarksUndoRedoAndRejectsBadDrags) {
+  const DefaultHead d;
+  const fs::path tmp = th::test::freshTempDir("edit_session");
+  // A partial file: all but 3.5.
+  nlohmann::json doc;
+  std::ifstream(d.landmarks) >> doc;
+  nlohmann::json partial = doc;
+  partial["landmarks"] = nlohmann::json::array();
+  int missingVertex = -1;
+  for (const auto& l : doc["landmarks"]) {
+    if (l["name"] == "3.5")
+      missingVertex = l["vertex"].get<int>();
+    else
+      partial["landmarks"].push_back(l);
+  }
+  std::ofstream(tmp / "partial.json") << partial.dump();
+  app::EditConfig config;
+  config.input = d.head;
+  config.landmarks = tmp / "partial.json";
+  config.generic = app::defaultFacePath();
+  config.out = tmp / "out";
+  config.cacheDir = cacheDir();
+  app::EditSession s(config);
+  EXPECT_EQ(s.placedCount(), 55);
+  EXPECT_EQ(s.nextUnplaced(), "3.5");
+  EXPECT_FALSE(s.hasFit());
+  EXPECT_FALSE(s.save().ok);
+  EXPECT_FALSE(s.dragCage(0, Eigen::Vector3d(0, 0, 1), false).ok);
+  // Two points on one vertex are refused.
+  const app::ActionResult dup = s.place("3.5", {s.marks()[0]->vertex, {}});
+  EXPECT_FALSE(dup.ok);
+  EXPECT_NE(dup.message.find("share vertex"), std::string::npos) << dup.message;
+  ASSERT_TRUE(s.place("", {missingVertex, {}}).ok);
+  ASSERT_TRUE(s.hasFit());
+  const th::MatX3d fitted0 = s.fitted();
+  // A drag that pulls a cage vertex through the head folds the cage: refused, nothing changes.
+  const th::MatX3d C = s.cage();
+  const Eigen::Vector3d c = s.inputCage()->centroid;
+  const Eigen::Vector3d inward = 1.8 * (c - C.row(0).transpose());
+  const app::ActionResult bad = s.dragCage(0, inward, false);
+  EXPECT_FALSE(bad.ok);
+  EXPECT_EQ((s.fitted() - fitted0).cwiseAbs().maxCoeff(), 0.0);
+  // A small outward drag with its mirror partner, then undo and redo.
+  const int j = 0, partner = s.mirrorCageVertex(0);
+  ASSERT_GE(partner, 0);
+  const Eigen::Vector3d out = 0.02 * s.headHeight() * (C.row(j).transpose() - c).normalized();
+  ASSERT_TRUE(s.dragCage(j, out, true).ok);
+  const th::MatX3d C1 = s.cage();
+  EXPECT_LT((C1.row(j) - C.row(j) - out.transpose()).norm(), 1e-12);
+  if (partner != j) {
+    EXPECT_LT(
+        (C1.row(partner) - C.row(partner) - Eigen::RowVector3d(-out.x(), out.y(), out.z())).norm(),
+        1e-12);
+  }
+  ASSERT_TRUE(s.undo().ok);
+  EXPECT_EQ((s.fitted() - fitted0).cwiseAbs().maxCoeff(), 0.0);
+  ASSERT_TRUE(s.redo().ok);
+  EXPECT_EQ((s.cage() - C1).cwiseAbs().maxCoeff(), 0.0);
+  // The GPU's cage reproduces fitted() through H (harmonic coordinates sum to one).
+  const th::MatX3d viaGpuCage = s.binding().H * s.gpuCage();
+  EXPECT_LT((viaGpuCage - s.fitted()).cwiseAbs().maxCoeff(), 1e-4 * s.headHeight());
+  // Clearing a point drops the fit; the autosave follows every change.
+  ASSERT_TRUE(s.clear("2.1").ok);
+  EXPECT_FALSE(s.hasFit());
+  nlohmann::json autosave;
+  std::ifstream(tmp / "out" / "landmarks.autosave.json") >> autosave;
+  EXPECT_EQ(autosave["landmarks"].size(), 55u);
+}
+
+}  // namespace
