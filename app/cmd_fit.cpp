@@ -17,7 +17,7 @@ void registerFitCommand(CLI::App& cli) {
   static std::string generic, input, landmarks, out, topology, cacheDir, rescale = "axis";
   static bool noCache = false, paperOffset = false, noMeasure = false, quiet = false,
               compare = false;
-  static std::string method = "paper";
+  static std::string method = "refined";
   static bool noProjection = false;
   static double smoothness = calibrate::RefineOptions{}.smoothness;
   static int resolution = calibrate::HarmonicOptions{}.resolution;
@@ -34,7 +34,7 @@ void registerFitCommand(CLI::App& cli) {
   cmd->add_option("--cache-dir", cacheDir, "binding cache folder (default: ~/.cache/talkinghead)");
   cmd->add_flag("--no-cache", noCache, "always recompute the generic's harmonic coordinates");
   cmd->add_option("--harmonic", harmonic,
-                  "harmonic coordinates: boundary (default: boundary elements) or grid")
+                  "harmonic coordinates: grid (default) or boundary (boundary elements)")
       ->check(CLI::IsMember({"boundary", "grid"}));
   cmd->add_option("--resolution", resolution,
                   "grid: harmonic grid cells along the cage's longest side")
@@ -46,8 +46,8 @@ void registerFitCommand(CLI::App& cli) {
       "input cage exactly on the input surface (the paper) instead of offset like the generic's");
   cmd->add_option(
          "--method", method,
-         "paper (default: exactly the paper) or refined (the paper's cage optimised to hug "
-         "the head, then a small surface projection)")
+         "refined (default: the paper's cage optimised to hug the head, a small surface "
+         "projection, parts moved rigidly, folds repaired) or paper (exactly the paper)")
       ->check(CLI::IsMember({"refined", "paper"}));
   cmd->add_option("--smoothness", smoothness, "refined: cage smoothness weight α (scale-free)")
       ->check(CLI::Range(0.0, 1e3));

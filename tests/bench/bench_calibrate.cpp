@@ -237,7 +237,8 @@ int main(int argc, char** argv) {
   const std::string mode = argc > 1 ? argv[1] : "precompute";
   try {
     if (mode == "accuracy") return accuracy();
-    const calibrate::HarmonicMethod method = parseMethod(argc > 2 ? argv[2] : "boundary");
+    const calibrate::HarmonicMethod method = parseMethod(
+        argc > 2 ? argv[2] : calibrate::harmonicMethodName(calibrate::HarmonicOptions{}.method));
     const bool grid = method == calibrate::HarmonicMethod::Grid;
     const int r = argc > 3 ? std::atoi(argv[3])
                            : (grid ? calibrate::HarmonicOptions{}.resolution

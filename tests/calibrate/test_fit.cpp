@@ -132,7 +132,6 @@ TEST(Fit, GenericHarmonicCoordinatesAreLinearlyPrecise) {
   const calibrate::CageTopology t =
       calibrate::deriveCageTopology(calibrate::baseCagePoints(l, g.V));
   calibrate::FitOptions o;
-  o.harmonic.method = calibrate::HarmonicMethod::Grid;  // the boundary method: test_harmonic.cpp
   o.harmonic.resolution = 20;
   const calibrate::GenericBinding b = calibrate::bindGeneric(g, l, t, o, {});
   EXPECT_LT((b.H.rowwise().sum().array() - 1).abs().maxCoeff(), 1e-10);

@@ -265,7 +265,9 @@ TEST(BoundaryHarmonicCoordinates, AgreeWithTheFineGrid) {
   grid.method = calibrate::HarmonicMethod::Grid;
   grid.resolution = 48;
   const auto Hg = harmonicCoordinates(cage.V, cage.F, pts, grid);
-  const auto Hb = harmonicCoordinates(cage.V, cage.F, pts, HarmonicOptions{});
+  HarmonicOptions boundary;
+  boundary.method = calibrate::HarmonicMethod::Boundary;
+  const auto Hb = harmonicCoordinates(cage.V, cage.F, pts, boundary);
   const double maxDiff = (Hg - Hb).cwiseAbs().maxCoeff();
   const double maxWeight = Hb.cwiseAbs().maxCoeff();
   EXPECT_GT(maxWeight, 0.05);
@@ -280,6 +282,7 @@ TEST(BoundaryHarmonicCoordinates, ConvergeAtSecondOrderAsTheFluxIsRefined) {
   Eigen::Matrix<double, -1, -1, Eigen::RowMajor> H[3];
   for (int level = 0; level < 3; ++level) {
     HarmonicOptions o;
+    o.method = calibrate::HarmonicMethod::Boundary;
     o.fluxSubdivisions = level;
     calibrate::HarmonicStats stats;
     H[level] = harmonicCoordinates(cage.V, cage.F, pts, o, &stats);
@@ -300,7 +303,7 @@ TEST(BoundaryHarmonicCoordinates, SeedGenericIsLinearlyPrecise) {
   const calibrate::CageTopology t =
       calibrate::deriveCageTopology(calibrate::baseCagePoints(l, g.V));
   calibrate::FitOptions o;
-  ASSERT_EQ(o.harmonic.method, calibrate::HarmonicMethod::Boundary);  // the default
+  o.harmonic.method = calibrate::HarmonicMethod::Boundary;
   calibrate::BindReport report;
   const calibrate::GenericBinding b = calibrate::bindGeneric(g, l, t, o, {}, &report);
   EXPECT_NEAR(report.harmonic.minWinding, 1.0, 1e-6);  // every vertex inside its cage

@@ -1,5 +1,5 @@
 #pragma once
-// Harmonic coordinates by a boundary-element method (the default; harmonic.h has the grid).
+// Harmonic coordinates by a boundary-element method (harmonic.h: the grid, and the switch).
 // Green's representation inside the cage Γ (outward normals, G = 1/(4π r)):
 //   u(η) = Σ_i u_i Φ_i(η) + Σ_f σ_f Ψ_f(η),
 // Φ_i the double layer of the P1 hat function of cage vertex i, Ψ_f the single layer of face f

@@ -1,9 +1,8 @@
 #pragma once
 // Harmonic coordinates (Joshi, Meyer, DeRose, Green & Sanocki 2007) of points w.r.t. a closed,
 // outward-wound cage. Two discretisations behind one call (HarmonicOptions::method):
-// Boundary (the default; boundary_harmonic.h): boundary elements with closed-form layer
-// potentials, exact for linear functions and far less sensitive to refinement;
-// Grid, a regular grid over the cage's bounding box:
+// Boundary (boundary_harmonic.h): boundary elements with closed-form layer potentials, exact for
+// linear functions; Grid (the default), a regular grid over the cage's bounding box:
 //   - grid nodes strictly inside the cage (winding parity along z columns) are unknowns;
 //   - each unknown satisfies the 7-point Laplace equation; where a grid link leaves the cage
 //     the neighbour is replaced by the exact crossing point on the cage at distance θh, carrying
@@ -29,8 +28,10 @@ struct HarmonicOptions {
   int resolution = 32;  // grid: cells along the longest side of the cage's box (refinement)
   int padding = 2;      // grid: empty cells around the box
   int blockSize = 512;  // grid: right-hand sides per solve; boundary: points per BLAS-3 product
-  // Boundary is measured faster and closer to its refinement than the grid (bench_calibrate).
-  HarmonicMethod method = HarmonicMethod::Boundary;
+  // Grid stays the default: on the seed's generic it changes less under refinement (max entry),
+  // stays non-negative and its fits are never worse; boundary is faster, smaller and exactly
+  // linear (calibrate/README.md has the measurements).
+  HarmonicMethod method = HarmonicMethod::Grid;
   int fluxSubdivisions = 0;  // boundary: 4^levels flux faces per cage face (refinement)
 };
 
