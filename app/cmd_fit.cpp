@@ -17,7 +17,7 @@ void registerFitCommand(CLI::App& cli) {
   static std::string generic, input, landmarks, out, topology, cacheDir, rescale = "axis";
   static bool noCache = false, paperOffset = false, noMeasure = false, quiet = false,
               compare = false;
-  static std::string method = "refined";
+  static std::string method = "paper";
   static bool noProjection = false;
   static double smoothness = calibrate::RefineOptions{}.smoothness;
   static int resolution = calibrate::HarmonicOptions{}.resolution;
@@ -46,8 +46,8 @@ void registerFitCommand(CLI::App& cli) {
       "input cage exactly on the input surface (the paper) instead of offset like the generic's");
   cmd->add_option(
          "--method", method,
-         "refined (default: the paper's cage optimised to hug the head, a small surface "
-         "projection, parts moved rigidly, folds repaired) or paper (exactly the paper)")
+         "paper (default: exactly the paper) or refined (the paper's cage optimised to hug "
+         "the head, then a small surface projection)")
       ->check(CLI::IsMember({"refined", "paper"}));
   cmd->add_option("--smoothness", smoothness, "refined: cage smoothness weight α (scale-free)")
       ->check(CLI::Range(0.0, 1e3));
