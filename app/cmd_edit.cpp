@@ -113,7 +113,7 @@ int runScript(EditSession& session, const EditArgs& a, const std::vector<nlohman
     }
     renderStep(static_cast<int>(i) + 1);
   }
-  if (renderer && a.validation && renderer->validationMessageCount() > 0)
+  if (renderer && a.validation)
     std::cerr << "edit: " << renderer->validationMessageCount() << " Vulkan validation messages\n";
   std::cout << "edit: " << actions.size() - static_cast<size_t>(failures) << "/" << actions.size()
             << " actions applied, " << session.placedCount() << "/56 points placed\n";
@@ -328,7 +328,7 @@ int runWindow(EditSession& session, const EditArgs& a) {
     viewer.setTitle(title);
     viewer.present(scene.frame(view.scene), editCamera(scene, session, view));
   }
-  if (a.validation && viewer.renderer().validationMessageCount() > 0)
+  if (a.validation)
     std::cerr << "edit: " << viewer.renderer().validationMessageCount()
               << " Vulkan validation messages\n";
   std::cout << "edit: " << session.placedCount() << "/56 points placed; marks autosaved in "

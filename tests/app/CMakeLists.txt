@@ -20,3 +20,16 @@ if(TARGET th_engine)
   gtest_discover_tests(test_edit DISCOVERY_TIMEOUT 60
     PROPERTIES RESOURCE_LOCK gpu ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
 endif()
+if(TARGET th_engine)
+  # edit on the GPU: goldens (tests/engine/golden/edit_*.png), GPU == CPU, the window under Xvfb.
+  add_executable(test_edit_render test_edit_render.cpp)
+  target_include_directories(test_edit_render PRIVATE ${PROJECT_SOURCE_DIR}/tests/engine)
+  target_link_libraries(test_edit_render PRIVATE th_app_engine th_engine th_test_support th_warnings)
+  target_compile_definitions(test_edit_render PRIVATE TH_TALKINGHEAD_EXE="$<TARGET_FILE:talkinghead>")
+  add_dependencies(test_edit_render talkinghead)
+  if(TARGET th_default_face)
+    add_dependencies(test_edit_render th_default_face)
+  endif()
+  gtest_discover_tests(test_edit_render DISCOVERY_TIMEOUT 60
+    PROPERTIES RESOURCE_LOCK gpu ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
+endif()
