@@ -1,5 +1,5 @@
 // bench_edit: `talkinghead edit` while dragging a cage vertex (not a test; prints figures).
-//   bench_edit [--frames N] [--size WxH]
+//   bench_edit [--frames N] [--size WxH] [--msaa 1|4]
 // Each frame = the drag's new cage columns (EditScene::cagePositions with a DragPreview, the
 // CPU side of a mouse move) + setCagePositions + a full headless frame (deformation, normals,
 // MSAA render, resolve, readback). The window path blits instead of reading back.
@@ -31,12 +31,14 @@ double ms(Clock::time_point a, Clock::time_point b) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int frames = 120, width = 1280, height = 720;
+  int frames = 120, width = 1280, height = 720, samples = 4;
   for (int i = 1; i + 1 < argc; ++i) {
     if (!std::strcmp(argv[i], "--frames"))
       frames = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--size"))
       std::sscanf(argv[++i], "%dx%d", &width, &height);
+    else if (!std::strcmp(argv[i], "--msaa"))
+      samples = std::atoi(argv[++i]);
   }
   app::EditConfig c;
   const fs::path seed = fs::path(TH_SOURCE_DIR) / "content/standardizeme/face.json";
@@ -73,14 +75,15 @@ int main(int argc, char** argv) {
   engine::RendererOptions ro;
   ro.width = width;
   ro.height = height;
+  ro.samples = samples;
   engine::Renderer renderer(ro);
   auto t = Clock::now();
   renderer.setMesh(scene.mesh(session, view.scene));
   renderer.setCagePositions(scene.cagePositions(session, view.scene));
   const double uploadMs = ms(t, Clock::now());
-  std::printf("device %s (%s), %dx%d, MSAA 4; scene upload (on commit only) %.1f ms\n",
+  std::printf("device %s (%s), %dx%d, MSAA %d; scene upload (on commit only) %.1f ms\n",
               renderer.device().name.c_str(), renderer.device().type.c_str(), width, height,
-              uploadMs);
+              samples, uploadMs);
 
   Eigen::Index j = 0;
   session.binding().H.colwise().maxCoeff().maxCoeff(&j);
