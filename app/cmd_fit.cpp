@@ -17,7 +17,7 @@ void registerFitCommand(CLI::App& cli) {
   static std::string generic, input, landmarks, out, topology, cacheDir, rescale = "axis";
   static bool noCache = false, paperOffset = false, noMeasure = false, quiet = false,
               compare = false;
-  static std::string method = "paper";
+  static std::string method = "refined";
   static bool noProjection = false;
   static double smoothness = calibrate::RefineOptions{}.smoothness;
   static int resolution = calibrate::HarmonicOptions{}.resolution;
@@ -46,8 +46,8 @@ void registerFitCommand(CLI::App& cli) {
       "input cage exactly on the input surface (the paper) instead of offset like the generic's");
   cmd->add_option(
          "--method", method,
-         "paper (default: exactly the paper) or refined (the paper's cage optimised to hug "
-         "the head, then a small surface projection)")
+         "refined (default: the paper's cage optimised to hug the head, a small surface "
+         "projection, parts moved rigidly, folds repaired) or paper (exactly the paper)")
       ->check(CLI::IsMember({"refined", "paper"}));
   cmd->add_option("--smoothness", smoothness, "refined: cage smoothness weight α (scale-free)")
       ->check(CLI::Range(0.0, 1e3));
@@ -89,7 +89,10 @@ void registerFitCommand(CLI::App& cli) {
       std::cout << "  fitted→input mean " << q["a_to_b"]["percent_of_height"]["mean"].get<double>()
                 << "% max " << q["a_to_b"]["percent_of_height"]["max"].get<double>()
                 << "%, Hausdorff " << q["hausdorff_percent_of_height"].get<double>()
-                << "% of the head height (" << rep["method"].get<std::string>() << ")\n";
+                << "% of the head height, landmarks within "
+                << q["landmark_max_percent_of_height"].get<double>() << "%, "
+                << q["inverted_triangles"].get<int>() << " inverted triangles ("
+                << rep["method"].get<std::string>() << ")\n";
       if (rep.contains("quality_paper"))
         std::cout << "  paper method: fitted→input mean "
                   << rep["quality_paper"]["a_to_b"]["percent_of_height"]["mean"].get<double>()

@@ -1,5 +1,6 @@
 #include "fit_face.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -18,18 +19,10 @@ namespace app {
 namespace fs = std::filesystem;
 namespace {
 
-// Triangles whose normal turned against the generic's own (area-weighted vertex normals).
+// Triangles whose normal turned against the generic's own (calibrate::invertedTriangles).
 int invertedTriangles(const th::Mesh& generic, const th::MatX3d& V) {
-  const th::MatX3d reference = th::vertexNormals(generic.V, generic.F);
-  int inverted = 0;
-  for (Eigen::Index f = 0; f < generic.F.rows(); ++f) {
-    const Eigen::Vector3d a = V.row(generic.F(f, 0)), b = V.row(generic.F(f, 1)),
-                          c = V.row(generic.F(f, 2));
-    Eigen::Vector3d ref = Eigen::Vector3d::Zero();
-    for (int k = 0; k < 3; ++k) ref += reference.row(generic.F(f, k)).transpose();
-    inverted += (b - a).cross(c - a).dot(ref) < 0;
-  }
-  return inverted;
+  const std::vector<bool> inv = calibrate::invertedTriangles(generic.V, generic.F, V);
+  return static_cast<int>(std::count(inv.begin(), inv.end(), true));
 }
 using th::Clock;
 
@@ -261,7 +254,15 @@ nlohmann::json fitFace(const FitRequest& req) {
                      {"cage_motion", it.cageMotion}});
     report["refine"] = {{"iterations", its},
                         {"weights_per_vertex", req.options.refineWeightsPerVertex},
-                        {"truncated_mass_max", fit.truncatedMass}};
+                        {"truncated_mass_max", fit.truncatedMass},
+                        {"rigid_parts", fit.rigidParts}};
+    if (req.options.repairFolds)
+      report["refine"]["fold_repair"] = {{"new_inversions_before", fit.foldRepair.newInversions},
+                                         {"rounds", fit.foldRepair.rounds},
+                                         {"vertices_pulled", fit.foldRepair.verticesPulled},
+                                         {"new_inversions_after", fit.foldRepair.remaining},
+                                         {"untangle_rounds", fit.foldRepair.untangleRounds},
+                                         {"inverted_after", fit.foldRepair.inverted}};
   }
   report["rescale_factor"] = {fit.rescaleFactor.x(), fit.rescaleFactor.y(), fit.rescaleFactor.z()};
   report["fapu"] = {{"IRISD0", fapu.IRISD0}, {"ES0", fapu.ES0}, {"ENS0", fapu.ENS0},
@@ -281,14 +282,18 @@ nlohmann::json fitFace(const FitRequest& req) {
       report["quality_paper"]["inverted_triangles"] = invertedTriangles(generic.mesh, paper.V);
     }
     report["quality"]["inverted_triangles"] = invertedTriangles(generic.mesh, fitted.V);
-    double worstLandmark = 0;
-    for (const calibrate::Landmark& l : inputLandmarks.points) {
-      const calibrate::Landmark* g = generic.landmarks.find(l.name);
-      if (g && g->vertex >= 0)
-        worstLandmark =
-            std::max(worstLandmark, (fitted.V.row(g->vertex).transpose() - l.position).norm());
-    }
-    report["quality"]["landmark_max_percent_of_height"] = 100 * worstLandmark / h;
+    const auto worstLandmark = [&](const th::MatX3d& V) {
+      double worst = 0;
+      for (const calibrate::Landmark& l : inputLandmarks.points) {
+        const calibrate::Landmark* g = generic.landmarks.find(l.name);
+        if (g && g->vertex >= 0)
+          worst = std::max(worst, (V.row(g->vertex).transpose() - l.position).norm());
+      }
+      return 100 * worst / h;
+    };
+    report["quality"]["landmark_max_percent_of_height"] = worstLandmark(fitted.V);
+    if (report.contains("quality_paper"))
+      report["quality_paper"]["landmark_max_percent_of_height"] = worstLandmark(fit.paperV);
     timings["measure"] = th::secondsSince(t);
   }
   th::writeJsonFile(req.out / "report.json", report);

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
+#include <map>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -36,7 +37,143 @@ SpMat graphLaplacian(const th::MatX3i& F, int n) {
   return L;
 }
 
+std::vector<std::vector<int>> vertexNeighbours(const th::MatX3i& F, Eigen::Index n) {
+  std::vector<std::vector<int>> nb(static_cast<size_t>(n));
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = F(f, k), b = F(f, (k + 1) % 3);
+      nb[static_cast<size_t>(a)].push_back(b);
+      nb[static_cast<size_t>(b)].push_back(a);
+    }
+  for (auto& v : nb) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+  }
+  return nb;
+}
+
 }  // namespace
+
+std::vector<bool> invertedTriangles(const th::MatX3d& rest, const th::MatX3i& F,
+                                    const th::MatX3d& V) {
+  std::vector<bool> inverted(static_cast<size_t>(F.rows()));
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const auto normal = [&](const th::MatX3d& X) {
+      const Eigen::Vector3d a = X.row(F(f, 0)), b = X.row(F(f, 1)), c = X.row(F(f, 2));
+      return Eigen::Vector3d((b - a).cross(c - a));
+    };
+    inverted[static_cast<size_t>(f)] = normal(V).dot(normal(rest)) < 0;
+  }
+  return inverted;
+}
+
+FoldRepairResult repairFolds(const th::MatX3d& V, const th::MatX3d& reference,
+                             const th::MatX3d& rest, const th::MatX3i& F,
+                             const std::vector<bool>& movable, int maxRounds) {
+  assert(static_cast<Eigen::Index>(movable.size()) == V.rows());
+  assert(V.rows() == reference.rows() && V.rows() == rest.rows());
+  const Eigen::Index n = V.rows();
+  const std::vector<bool> allowed = invertedTriangles(rest, F, reference);
+  const std::vector<std::vector<int>> nb = vertexNeighbours(F, n);
+  const th::MatX3d D = V - reference;
+  Eigen::VectorXd s = Eigen::VectorXd::Ones(n);
+  FoldRepairResult r;
+  r.V = V;
+  std::vector<char> marked(static_cast<size_t>(n));
+  std::vector<char> zone(static_cast<size_t>(n), 0);  // where the fade may spread: 2 rings
+  for (int round = 0;; ++round) {
+    const std::vector<bool> inv = invertedTriangles(rest, F, r.V);
+    std::fill(marked.begin(), marked.end(), 0);
+    int bad = 0;
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      if (!inv[static_cast<size_t>(f)] || allowed[static_cast<size_t>(f)]) continue;
+      ++bad;
+      for (int k = 0; k < 3; ++k) {
+        const int v = F(f, k);
+        marked[static_cast<size_t>(v)] = 1;
+        for (int w : nb[static_cast<size_t>(v)]) marked[static_cast<size_t>(w)] = 1;
+      }
+    }
+    if (round == 0) r.newInversions = bad;
+    r.remaining = bad;
+    if (bad == 0 || round == maxRounds) break;
+    ++r.rounds;
+    const bool last = 2 * round >= maxRounds;
+    for (Eigen::Index v = 0; v < n; ++v) {
+      if (!marked[static_cast<size_t>(v)] || !movable[static_cast<size_t>(v)]) continue;
+      s(v) = last ? 0.0 : 0.5 * s(v);
+      for (int w : nb[static_cast<size_t>(v)]) {
+        zone[static_cast<size_t>(w)] = 1;
+        for (int u : nb[static_cast<size_t>(w)]) zone[static_cast<size_t>(u)] = 1;
+      }
+    }
+    // Lowering-only sweeps: the pull fades out over a few rings instead of ending at a seam.
+    for (int sweep = 0; sweep < 3; ++sweep) {
+      Eigen::VectorXd next = s;
+      for (Eigen::Index v = 0; v < n; ++v) {
+        const auto& ring = nb[static_cast<size_t>(v)];
+        if (ring.empty() || !zone[static_cast<size_t>(v)] || !movable[static_cast<size_t>(v)])
+          continue;
+        double mean = 0;
+        for (int w : ring) mean += s(w);
+        mean /= static_cast<double>(ring.size());
+        next(v) = std::min(s(v), 0.5 * (s(v) + mean));
+      }
+      s = next;
+    }
+    r.V = reference + s.asDiagonal() * D;
+  }
+  r.verticesPulled = static_cast<int>((s.array() < 1).count());
+  // Then untangle what the reference itself folds: the corners of inverted triangles move
+  // halfway to their neighbours' mean (umbrella relaxation), kept only while the count drops.
+  std::vector<bool> inv = invertedTriangles(rest, F, r.V);
+  long count = std::count(inv.begin(), inv.end(), true);
+  for (int round = 0; round < maxRounds && count > 0; ++round) {
+    th::MatX3d X = r.V;
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      if (!inv[static_cast<size_t>(f)]) continue;
+      for (int k = 0; k < 3; ++k) {
+        const int v = F(f, k);
+        if (!movable[static_cast<size_t>(v)]) continue;
+        Eigen::RowVector3d mean = Eigen::RowVector3d::Zero();
+        for (int w : nb[static_cast<size_t>(v)]) mean += r.V.row(w);
+        mean /= static_cast<double>(nb[static_cast<size_t>(v)].size());
+        X.row(v) = 0.5 * (r.V.row(v) + mean);
+      }
+    }
+    const std::vector<bool> next = invertedTriangles(rest, F, X);
+    const long nextCount = std::count(next.begin(), next.end(), true);
+    if (nextCount >= count) break;
+    r.V = X;
+    inv = next;
+    count = nextCount;
+    ++r.untangleRounds;
+  }
+  r.inverted = static_cast<int>(count);
+  return r;
+}
+
+int followCageRigidly(th::MatX3d& V, const th::MatX3d& rest, const std::vector<int>& label) {
+  assert(V.rows() == rest.rows() && static_cast<Eigen::Index>(label.size()) == V.rows());
+  std::map<int, std::vector<Eigen::Index>> parts;
+  for (Eigen::Index i = 0; i < V.rows(); ++i)
+    if (label[static_cast<size_t>(i)] != 0) parts[label[static_cast<size_t>(i)]].push_back(i);
+  int moved = 0;
+  for (const auto& [id, rows] : parts) {
+    if (rows.size() < 3) continue;  // a similarity needs three points; leave tiny parts as they are
+    Eigen::Matrix3Xd from(3, static_cast<Eigen::Index>(rows.size())), to(3, from.cols());
+    for (size_t k = 0; k < rows.size(); ++k) {
+      from.col(static_cast<Eigen::Index>(k)) = rest.row(rows[k]).transpose();
+      to.col(static_cast<Eigen::Index>(k)) = V.row(rows[k]).transpose();
+    }
+    const Eigen::Matrix4d T = Eigen::umeyama(from, to, true);
+    for (Eigen::Index r : rows)
+      V.row(r) = (T.topLeftCorner<3, 3>() * rest.row(r).transpose() + T.topRightCorner<3, 1>())
+                     .transpose();
+    ++moved;
+  }
+  return moved;
+}
 
 SparseWeights truncateWeights(
     const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>&
@@ -184,19 +321,25 @@ th::MatX3d projectToSurface(const th::MatX3d& V, const th::MatX3i& F,
                             const std::vector<bool>& dataMask, const TriangleBvh& input,
                             const th::MatX3d& inputNormals,
                             const std::vector<LandmarkConstraint>& landmarks,
-                            const ProjectOptions& options) {
+                            const ProjectOptions& options, const th::MatX3d* rest) {
   const int n = static_cast<int>(V.rows());
   const double diagonal = th::boundingBox(input.vertices()).extent().norm();
   const double maxDistance = options.maxDistance > 0 ? options.maxDistance : 0.03 * diagonal;
   const SpMat L = graphLaplacian(F, n);  // the same uniform graph Laplacian, on the face
   const SpMat LtL = SpMat(L.transpose()) * L;
+  const std::vector<std::vector<int>> nb = vertexNeighbours(F, n);
+  std::vector<char> isLandmark(static_cast<size_t>(n), 0);
+  for (const LandmarkConstraint& l : landmarks) isLandmark[static_cast<size_t>(l.vertex)] = 1;
   Eigen::SimplicialLDLT<SpMat> solver;
   bool analysed = false;
   th::MatX3d P = V;
+  // Vertices whose pull folded a triangle: no data term, held where the pass found them.
+  std::vector<char> frozen(static_cast<size_t>(n), 0);
   for (int pass = 0; pass < options.passes; ++pass) {
     const th::MatX3d normals = th::vertexNormals(P, F);
+    // Per vertex: weight and residual d = q − p (point-to-point).
     Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
-    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 3);
+    Eigen::MatrixXd residual = Eigen::MatrixXd::Zero(n, 3);
     for (int i = 0; i < n; ++i) {
       if (!dataMask[static_cast<size_t>(i)]) continue;
       const Eigen::Vector3d p = P.row(i).transpose();
@@ -207,23 +350,51 @@ th::MatX3d projectToSurface(const th::MatX3d& V, const th::MatX3i& F,
         nin += sp.barycentric[k] * inputNormals.row(input.faces()(sp.face, k)).transpose();
       if (nin.norm() == 0 || normals.row(i).dot(nin.normalized()) < options.minNormalDot) continue;
       w(i) = 1.0;
-      rhs.row(i) = (sp.point - p).transpose();
+      residual.row(i) = (sp.point - p).transpose();
     }
     for (const LandmarkConstraint& l : landmarks) {
       w(l.vertex) = options.landmarkWeight;
-      rhs.row(l.vertex) =
-          options.landmarkWeight * (l.target - P.row(l.vertex).transpose()).transpose();
+      residual.row(l.vertex) = (l.target - P.row(l.vertex).transpose()).transpose();
     }
-    SpMat A = SpMat(w.asDiagonal()) + options.stiffness * LtL +
-              1e-6 * SpMat(Eigen::VectorXd::Ones(n).asDiagonal());
-    if (!analysed) {
-      solver.analyzePattern(A);
-      analysed = true;
+    const std::vector<bool> before =
+        rest ? invertedTriangles(*rest, F, P) : std::vector<bool>(static_cast<size_t>(F.rows()));
+    Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, 3);
+    for (int attempt = 0; attempt <= options.foldRetries; ++attempt) {
+      Eigen::VectorXd wi = w;
+      Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 3);
+      for (int i = 0; i < n; ++i) {
+        if (frozen[static_cast<size_t>(i)] && !isLandmark[static_cast<size_t>(i)])
+          wi(i) = options.holdWeight;  // target: stay put
+        else
+          rhs.row(i) = wi(i) * residual.row(i);
+      }
+      SpMat A = SpMat(wi.asDiagonal()) + options.stiffness * LtL +
+                1e-6 * SpMat(Eigen::VectorXd::Ones(n).asDiagonal());
+      if (!analysed) {
+        solver.analyzePattern(A);
+        analysed = true;
+      }
+      solver.factorize(A);
+      if (solver.info() != Eigen::Success) return P;
+      D = solver.solve(rhs);
+      if (solver.info() != Eigen::Success) return P;
+      if (!rest) break;
+      // Fold guard: the corners (and 1-ring) of triangles this pass would newly invert lose
+      // their data pull and stay where they are; solve again.
+      const std::vector<bool> after = invertedTriangles(*rest, F, P + D);
+      int added = 0;
+      for (Eigen::Index f = 0; f < F.rows(); ++f) {
+        if (!after[static_cast<size_t>(f)] || before[static_cast<size_t>(f)]) continue;
+        for (int k = 0; k < 3; ++k) {
+          const int v = F(f, k);
+          for (int u : nb[static_cast<size_t>(v)]) added += !frozen[static_cast<size_t>(u)];
+          for (int u : nb[static_cast<size_t>(v)]) frozen[static_cast<size_t>(u)] = 1;
+          added += !frozen[static_cast<size_t>(v)];
+          frozen[static_cast<size_t>(v)] = 1;
+        }
+      }
+      if (added == 0) break;
     }
-    solver.factorize(A);
-    if (solver.info() != Eigen::Success) break;
-    const Eigen::MatrixXd D = solver.solve(rhs);
-    if (solver.info() != Eigen::Success) break;
     P += D;
   }
   return P;

@@ -105,8 +105,20 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
     out.refineIterations = refined.iterations;
     out.inputCage.V = refined.cage;
     out.V = refined.V;
+    out.rigidParts = followCageRigidly(out.V, generic.V, label);
+    // Landmarks on parts (the pupils on eyeballs) moved their part through the cage; the
+    // projection moves skin only.
+    std::vector<LandmarkConstraint> heldSkin;
+    for (const LandmarkConstraint& l : held)
+      if (skin[static_cast<size_t>(l.vertex)]) heldSkin.push_back(l);
     if (options.projectToSurface)
-      out.V = projectToSurface(out.V, generic.F, skin, bvh, inputNormals, held, options.project);
+      out.V = projectToSurface(out.V, generic.F, skin, bvh, inputNormals, heldSkin,
+                               options.project, &generic.V);
+    if (options.repairFolds) {
+      out.foldRepair = repairFolds(out.V, out.deformed, generic.V, generic.F, skin);
+      out.V = out.foldRepair.V;
+      out.foldRepair.V.resize(0, 3);
+    }
     out.deformed = out.V;
     out.rescaleFactor = Eigen::Vector3d::Ones();
     out.refineSeconds = th::secondsSince(t0);

@@ -37,7 +37,7 @@ struct LandmarkConstraint {
 struct RefineOptions {
   int iterations = 10;
   double smoothness = 1e-3;     // α, relative to the data term's total weight (scale-free)
-  double landmarkWeight = 1e3;  // μ per landmark, relative to one data vertex
+  double landmarkWeight = 10;  // μ per landmark, relative to one data vertex
   double maxDistance = 0;       // absolute; 0 → 5 % of the input's bounding-box diagonal
   double minNormalDot = 0.3;    // reject pairs whose normals differ by more than ~73°
   double pointToPoint = 0.1;    // β
@@ -69,9 +69,10 @@ RefineResult refineCage(const th::MatX3d& P0, const SparseWeights& H, const th::
 // The last, small surface projection (after refineCage): every data vertex is pulled onto its
 // closest input point, through a displacement field D regularised by the generic's own uniform
 // Laplacian, (W + λ·LᵀL + εI)·D = W·(Q − P), with the landmark vertices held on their landmarks.
-// Known weakness: on thin or hidden geometry (mouth interior, eye sockets) the pull folds a few
-// hundred small triangles; fit reports them (report.json quality.inverted_triangles). Vertex order
-// and triangles are unchanged; non-data parts (eyeballs…) stay where the cage put them. The FDP's
+// On thin or hidden geometry (mouth interior, eye sockets) the pull can fold small triangles:
+// with `rest`, a fold guard freezes the vertices of newly inverted triangles and re-solves, and
+// fit runs repairFolds afterwards. Vertex order and triangles are unchanged; non-data parts
+// (eyeballs…) are not moved (followCageRigidly placed them). The FDP's
 // zones keep their vertices; their raised-cosine weights are recomputed on the new rest mesh when
 // the face is loaded (faps::buildFaceRig), so FAP amplitudes follow the new shape.
 struct ProjectOptions {
@@ -79,13 +80,58 @@ struct ProjectOptions {
   double stiffness = 2.0;  // λ
   double maxDistance = 0;  // 0 → 3 % of the input's bounding-box diagonal
   double minNormalDot = 0.5;
-  double landmarkWeight = 1e3;
+  // Per landmark, relative to one data vertex. Moderate on purpose: where a head's marked point
+  // and the generic's surface correspondence disagree (mouth corners, ears: 3–5 % of the head
+  // height on the shared heads) an exact hold folds the skin around it; repairFolds would then
+  // pull the whole neighbourhood back to the paper's fit.
+  double landmarkWeight = 3;
+  // Fold guard (with `rest`): after a solve, the corners of triangles it newly inverts and
+  // their 1-ring drop their data pull and are held in place (holdWeight, D → 0); up to
+  // foldRetries re-solves per pass.
+  int foldRetries = 8;
+  double holdWeight = 10.0;
 };
+// rest (optional, #V×3): the generic as modelled, for the fold guard (invertedTriangles).
 th::MatX3d projectToSurface(const th::MatX3d& V, const th::MatX3i& F,
                             const std::vector<bool>& dataMask, const TriangleBvh& input,
                             const th::MatX3d& inputNormals,
                             const std::vector<LandmarkConstraint>& landmarks,
-                            const ProjectOptions& options = {});
+                            const ProjectOptions& options = {}, const th::MatX3d* rest = nullptr);
+
+// Fold guard. A triangle is *inverted* when its normal in V points against its own normal in
+// `rest` (the generic as modelled): the count `fit` reports. Flags per triangle of F.
+// (Comparing with the sum of the corners' vertex normals instead flags a few triangles of the
+// generics' own creases, teeth and tongue even at rest.)
+std::vector<bool> invertedTriangles(const th::MatX3d& rest, const th::MatX3i& F,
+                                    const th::MatX3d& V);
+
+// Pulls V back toward `reference` (a fit without the folds, e.g. the paper's H·C') wherever V
+// inverts a triangle that `reference` does not: X = R + s⊙(V − R) with a per-vertex s ∈ [0, 1],
+// halved on the corners of such triangles and their 1-ring each round, spread by a few
+// lowering-only smoothing sweeps (no seams), until no new inversion is left; after
+// `maxRounds`/2 rounds the offending vertices go straight to the reference. So X inverts at most
+// the triangles `reference` already inverts. Those left are then untangled by umbrella
+// relaxation of their corners, kept only while the count drops. Vertex order and F unchanged.
+struct FoldRepairResult {
+  th::MatX3d V;
+  int rounds = 0;            // repair rounds that changed something
+  int verticesPulled = 0;    // vertices with s < 1
+  int newInversions = 0;     // before the repair: inverted in V, not in reference
+  int remaining = 0;         // after: inverted in X, not in reference (0 unless maxRounds ran out)
+  int untangleRounds = 0;    // relaxation rounds kept
+  int inverted = 0;          // inverted triangles of the result
+};
+// movable: #V flags, the vertices the repair may move (the skin; parts stay rigid).
+FoldRepairResult repairFolds(const th::MatX3d& V, const th::MatX3d& reference,
+                             const th::MatX3d& rest, const th::MatX3i& F,
+                             const std::vector<bool>& movable, int maxRounds = 40);
+
+// Parts that are not skin (eyeballs, teeth, tongue: every vertex with label ≠ 0, one part per
+// label) keep their modelled shape: each part's rows of V are replaced by the similarity
+// transform (rotation, uniform scale, translation; Umeyama 1991) that best maps the part's
+// `rest` positions onto its current rows of V (the cage-deformed part), so it follows the cage
+// as a whole and stays in its socket. Returns the number of parts moved.
+int followCageRigidly(th::MatX3d& V, const th::MatX3d& rest, const std::vector<int>& label);
 
 // Keeps the k largest weights of each row of a dense H (#V×#C), drops weights below `floor`,
 // and renormalises each row to sum 1 (partition of unity). maxRowError (optional) receives the

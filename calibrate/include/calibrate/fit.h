@@ -31,8 +31,10 @@ enum class FitMethod {
 };
 
 struct FitOptions {
-  // Paper stays the default until Refined wins on every count (it folds triangles, see
-  // cage_refine.h); `fit --method refined` opts in.
+  // The library default stays the paper (callers that need the paper's exact result, e.g. the
+  // editor's cage preview, rely on it); `talkinghead fit` defaults to Refined, which on every
+  // shared head is closer to the input both ways, nearer the landmarks and folds no more
+  // triangles than Paper (tests/bench/bench_fit_heads).
   FitMethod method = FitMethod::Paper;
   RefineOptions refine;
   // Refined: H truncated to this many weights per vertex (renormalised) for the optimisation
@@ -40,6 +42,9 @@ struct FitOptions {
   int refineWeightsPerVertex = 32;
   bool projectToSurface = true;  // refined: the last, small surface projection (cage_refine.h)
   ProjectOptions project;
+  // refined: pull the face back toward the paper's H·C' wherever it folds a triangle the
+  // paper's fit does not (repairFolds), so refined never inverts more triangles than paper.
+  bool repairFolds = true;
   CageOptions cage;
   HarmonicOptions harmonic;
   Rescale rescale = Rescale::PerAxis;
@@ -73,6 +78,8 @@ struct FitResult {
   th::MatX3d paperV;
   std::vector<RefineIteration> refineIterations;
   double truncatedMass = 0;
+  FoldRepairResult foldRepair;  // its V left empty
+  int rigidParts = 0;           // parts that are not skin, moved by one similarity each
   double refineSeconds = 0;
 };
 
