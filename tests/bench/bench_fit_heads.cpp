@@ -1,0 +1,310 @@
+// bench_fit_heads: fit quality of `paper` and `refined` on every shared head (issue 7), plus heads
+// the project has not seen (the default face warped by other strengths, re-triangulated).
+// Not a test: prints a table, run by hand on a quiet machine.
+//
+//   bench_fit_heads [--generic FACE] [--heads a,b,...] [--no-check] [--no-unseen] [--out DIR]
+//                   [name=value ...]   (refined options, e.g. refine.smoothness=1e-2)
+//
+// Per head and method: fit→input and input→fit mean/max, two-sided Hausdorff (% of the head
+// height, top of head to 2.1, calibrate/measure.h), landmark error, triangles inverted w.r.t. the
+// generic's rest pose, and the method's fit time (warm binding cache, measurement excluded).
+// The independent check re-measures every fit with a second implementation that shares nothing
+// with calibrate/measure.h: its own sampling (vertices + area-uniform face points, another
+// seed), its own point–triangle distance (plane projection + segment distances, not Ericson's
+// Voronoi tests) and a brute-force loop over all triangles (bounding-sphere culling, no BVH).
+// It prints the independent figures and, on the same points, the largest difference between
+// the brute-force distance and calibrate::TriangleBvh::closest.
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "calibrate/fit.h"
+#include "calibrate/triangle_bvh.h"
+#include "common/json_file.h"
+#include "common/obj_io.h"
+#include "common/stopwatch.h"
+#include "face_folder.h"
+#include "fit_face.h"
+#include "synthetic_head.h"
+
+namespace {
+namespace fs = std::filesystem;
+const fs::path kShared = TH_SHARED_DIR;
+
+// ---- The independent distance ------------------------------------------------------------
+
+double segmentDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                              const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).squaredNorm();
+}
+
+// Projects p onto the triangle's plane; inside (by the signs of the three edge cross products)
+// → the plane distance, else the nearest of the three edges.
+double triangleDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                               const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  const double n2 = n.squaredNorm();
+  if (n2 > 0) {
+    const Eigen::Vector3d q = p - n * ((p - a).dot(n) / n2);
+    const double s0 = (b - a).cross(q - a).dot(n), s1 = (c - b).cross(q - b).dot(n),
+                 s2 = (a - c).cross(q - c).dot(n);
+    if (s0 >= 0 && s1 >= 0 && s2 >= 0) return (p - q).squaredNorm();
+  }
+  return std::min({segmentDistanceSquared(p, a, b), segmentDistanceSquared(p, b, c),
+                   segmentDistanceSquared(p, c, a)});
+}
+
+struct BruteForce {
+  const th::Mesh& m;
+  std::vector<Eigen::Vector3d> centre;
+  std::vector<double> radius;
+  explicit BruteForce(const th::Mesh& mesh) : m(mesh) {
+    for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+      const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+      const Eigen::Vector3d o = (a + b + c) / 3;
+      centre.push_back(o);
+      radius.push_back(std::sqrt(std::max({(a - o).squaredNorm(), (b - o).squaredNorm(),
+                                           (c - o).squaredNorm()})));
+    }
+  }
+  double distance(const Eigen::Vector3d& p) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t f = 0; f < centre.size(); ++f) {
+      const double lower = (p - centre[f]).norm() - radius[f];
+      if (lower > 0 && lower * lower >= best) continue;
+      const auto fi = static_cast<Eigen::Index>(f);
+      best = std::min(best, triangleDistanceSquared(p, m.V.row(m.F(fi, 0)), m.V.row(m.F(fi, 1)),
+                                                    m.V.row(m.F(fi, 2))));
+    }
+    return std::sqrt(best);
+  }
+};
+
+// Every referenced vertex plus `extra` area-uniform points (stratified by the running area).
+std::vector<Eigen::Vector3d> samples(const th::Mesh& m, long long extra, unsigned seed) {
+  std::vector<Eigen::Vector3d> out;
+  std::vector<char> used(static_cast<size_t>(m.V.rows()), 0);
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) used[static_cast<size_t>(m.F(f, k))] = 1;
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v)
+    if (used[static_cast<size_t>(v)]) out.push_back(m.V.row(v).transpose());
+  std::vector<double> area(static_cast<size_t>(m.F.rows()));
+  double total = 0;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+    total += 0.5 * (b - a).cross(c - a).norm();
+    area[static_cast<size_t>(f)] = total;
+  }
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (long long i = 0; i < extra && total > 0; ++i) {
+    const auto f = static_cast<Eigen::Index>(
+        std::upper_bound(area.begin(), area.end(), u(rng) * total) - area.begin());
+    const Eigen::Index fi = std::min<Eigen::Index>(f, m.F.rows() - 1);
+    const double r1 = std::sqrt(u(rng)), r2 = u(rng);
+    const Eigen::Vector3d a = m.V.row(m.F(fi, 0)), b = m.V.row(m.F(fi, 1)),
+                          c = m.V.row(m.F(fi, 2));
+    out.push_back((1 - r1) * a + r1 * (1 - r2) * b + r1 * r2 * c);
+  }
+  return out;
+}
+
+struct Independent {
+  double mean = 0, max = 0, bvhDisagreement = 0;
+};
+Independent independent(const th::Mesh& from, const th::Mesh& to) {
+  const std::vector<Eigen::Vector3d> pts = samples(from, 2 * from.V.rows(), 12345);
+  const BruteForce brute(to);
+  const calibrate::TriangleBvh bvh(to.V, to.F);
+  Independent r;
+  for (const Eigen::Vector3d& p : pts) {
+    const double d = brute.distance(p);
+    r.mean += d;
+    r.max = std::max(r.max, d);
+    r.bvhDisagreement = std::max(r.bvhDisagreement, std::abs(d - bvh.closest(p).distance));
+  }
+  r.mean /= static_cast<double>(pts.size());
+  return r;
+}
+
+// ---- Heads --------------------------------------------------------------------------------
+
+struct Head {
+  std::string name;
+  fs::path obj, landmarks;
+};
+
+// The default face warped by `strength` and re-triangulated, its landmarks carried along.
+Head unseenHead(const fs::path& dir, double strength) {
+  const app::Face face = app::loadFace(app::defaultFacePath());
+  th::Mesh surface = face.mesh;
+  surface.V = app::warpHead(face.mesh.V, strength);
+  const th::Mesh head = app::retriangulate(surface);
+  std::ostringstream name;
+  name << "default_warp_" << strength;
+  Head h{name.str(), dir / (name.str() + ".obj"), dir / (name.str() + ".landmarks.json")};
+  th::writeObj(h.obj, head);
+  calibrate::Landmarks marks = face.landmarks;
+  for (calibrate::Landmark& l : marks.points) {
+    l.position = surface.V.row(l.vertex).transpose();
+    l.vertex = -1;
+  }
+  calibrate::writeLandmarks(h.landmarks, marks, h.obj.filename().string());
+  return h;
+}
+
+void setOption(calibrate::FitOptions& o, const std::string& key, double v) {
+  std::map<std::string, double*> d = {
+      {"refine.iterations", nullptr},
+      {"refine.smoothness", &o.refine.smoothness},
+      {"refine.landmarkWeight", &o.refine.landmarkWeight},
+      {"refine.maxDistance", &o.refine.maxDistance},
+      {"refine.minNormalDot", &o.refine.minNormalDot},
+      {"refine.pointToPoint", &o.refine.pointToPoint},
+      {"project.stiffness", &o.project.stiffness},
+      {"project.maxDistance", &o.project.maxDistance},
+      {"project.minNormalDot", &o.project.minNormalDot},
+      {"project.landmarkWeight", &o.project.landmarkWeight},
+      {"project.holdWeight", &o.project.holdWeight},
+  };
+  if (key == "refine.iterations") {
+    o.refine.iterations = static_cast<int>(v);
+  } else if (key == "project.passes") {
+    o.project.passes = static_cast<int>(v);
+  } else if (key == "weights") {
+    o.refineWeightsPerVertex = static_cast<int>(v);
+  } else if (key == "project.foldRetries") {
+    o.project.foldRetries = static_cast<int>(v);
+  } else if (key == "repair") {
+    o.repairFolds = v != 0;
+  } else if (key == "projection") {
+    o.projectToSurface = v != 0;
+  } else if (auto it = d.find(key); it != d.end() && it->second) {
+    *it->second = v;
+  } else {
+    throw std::invalid_argument("unknown option " + key);
+  }
+}
+
+struct Row {
+  double f2iMean, f2iMax, i2fMean, i2fMax, hausdorff, landmark, seconds;
+  int inverted;
+};
+Row rowOf(const nlohmann::json& rep) {
+  const auto& q = rep["quality"];
+  const auto pct = [&](const char* side, const char* what) {
+    return q[side]["percent_of_height"][what].get<double>();
+  };
+  return {pct("a_to_b", "mean"),
+          pct("a_to_b", "max"),
+          pct("b_to_a", "mean"),
+          pct("b_to_a", "max"),
+          q["hausdorff_percent_of_height"].get<double>(),
+          q["landmark_max_percent_of_height"].get<double>(),
+          rep["timings_s"]["fit_total"].get<double>(),
+          q["inverted_triangles"].get<int>()};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    fs::path generic = fs::path(TH_SOURCE_DIR) / "content/standardizeme";
+    std::vector<std::string> names = {"lee_perry_smith", "makehuman_base",  "ict_neutral",
+                                      "ict_identity_s1", "ict_identity_s7", "standardizeme_example"};
+    bool check = true, unseen = true;
+    fs::path out = fs::temp_directory_path() / "bench_fit_heads";
+    calibrate::FitOptions refined;
+    refined.method = calibrate::FitMethod::Refined;
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "--generic" && i + 1 < argc) {
+        generic = argv[++i];
+      } else if (a == "--heads" && i + 1 < argc) {
+        names.clear();
+        std::stringstream ss(argv[++i]);
+        for (std::string n; std::getline(ss, n, ',');) names.push_back(n);
+      } else if (a == "--no-check") {
+        check = false;
+      } else if (a == "--no-unseen") {
+        unseen = false;
+      } else if (a == "--out" && i + 1 < argc) {
+        out = argv[++i];
+      } else if (const auto eq = a.find('='); eq != std::string::npos) {
+        setOption(refined, a.substr(0, eq), std::stod(a.substr(eq + 1)));
+      } else {
+        std::fprintf(stderr, "usage: see the comment at the top of bench_fit_heads.cpp\n");
+        return 2;
+      }
+    }
+    fs::create_directories(out);
+    std::vector<Head> heads;
+    for (const std::string& n : names)
+      heads.push_back({n, kShared / "data/heads" / (n + ".obj"),
+                       kShared / "data/heads" / (n + ".landmarks.json")});
+    if (unseen && !app::defaultFacePath().empty() && fs::exists(app::defaultFacePath()))
+      for (double s : {0.6, 1.6}) heads.push_back(unseenHead(out, s));
+    std::printf("generic %s; %% of head height (top of head to 2.1); times: fit with a warm cache\n",
+                generic.string().c_str());
+    std::printf("%-22s %-7s %14s %14s %6s %7s %5s %6s", "head", "method", "fit→in mean/max",
+                "in→fit mean/max", "Haus.", "landm.", "inv", "time");
+    if (check) std::printf(" | %14s %14s %8s", "indep. f→i", "indep. i→f", "bvh-diff");
+    std::printf("\n");
+    for (const Head& h : heads) {
+      if (!fs::exists(h.obj)) {
+        std::printf("%-22s skipped (%s missing)\n", h.name.c_str(), h.obj.string().c_str());
+        continue;
+      }
+      const th::Mesh input = th::readObj(h.obj);
+      for (const bool isRefined : {false, true}) {
+        app::FitRequest r;
+        r.generic = generic;
+        r.input = h.obj;
+        r.landmarks = h.landmarks;
+        r.out = out / h.name / (isRefined ? "refined" : "paper");
+        r.cacheDir = out / "cache";
+        r.options.method = calibrate::FitMethod::Paper;
+        if (isRefined) r.options = refined;
+        app::fitFace(r);  // warms the cache
+        const nlohmann::json rep = app::fitFace(r);
+        const Row row = rowOf(rep);
+        std::printf("%-22s %-7s %6.3f/%6.2f  %6.3f/%6.2f  %6.2f %7.4f %5d %5.2fs",
+                    h.name.c_str(), isRefined ? "refined" : "paper", row.f2iMean, row.f2iMax,
+                    row.i2fMean, row.i2fMax, row.hausdorff, row.landmark, row.inverted,
+                    row.seconds);
+        if (isRefined) {
+          std::printf(" (refine %.2fs", rep["timings_s"]["refine"].get<double>());
+          if (rep["refine"].contains("fold_repair"))
+            std::printf(", %d new folds repaired, %d vertices pulled",
+                        rep["refine"]["fold_repair"]["new_inversions_before"].get<int>(),
+                        rep["refine"]["fold_repair"]["vertices_pulled"].get<int>());
+          std::printf(")");
+        }
+        if (check) {
+          const th::Mesh fitted = th::readObj(r.out / "mesh.obj");
+          const double height = rep["quality"]["height"].get<double>();
+          const Independent a = independent(fitted, input), b = independent(input, fitted);
+          std::printf(" | %6.3f/%6.2f  %6.3f/%6.2f  %8.1e", 100 * a.mean / height,
+                      100 * a.max / height, 100 * b.mean / height, 100 * b.max / height,
+                      std::max(a.bvhDisagreement, b.bvhDisagreement));
+        }
+        std::printf("\n");
+        std::fflush(stdout);
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
