@@ -39,6 +39,7 @@ struct EditArgs {
   std::string syntheticInput;  // tests: window events, one per frame, then quit
   bool headless = false, noCache = false, validation = false, keepGoing = false, quiet = false;
   int resolution = calibrate::HarmonicOptions{}.resolution;
+  int samples = 4;
 };
 
 std::pair<int, int> parseEditSize(const std::string& spec) {
@@ -91,6 +92,7 @@ int runScript(EditSession& session, const EditArgs& a, const std::vector<nlohman
     ro.width = width;
     ro.height = height;
     ro.validation = a.validation;
+    ro.samples = a.samples;
     renderer = std::make_unique<engine::Renderer>(ro);
     fs::create_directories(a.render);
   }
@@ -165,6 +167,7 @@ int runWindow(EditSession& session, const EditArgs& a) {
   vo.height = height;
   vo.title = "talkinghead edit";
   vo.validation = a.validation;
+  vo.samples = a.samples;
   engine::Viewer viewer(vo);
   EditScene scene(session);
   EditView view;
@@ -356,6 +359,9 @@ void registerEditCommand(CLI::App& cli) {
   cmd->add_flag("--no-cache", a.noCache, "always recompute the generic's harmonic coordinates");
   cmd->add_option("--resolution", a.resolution, "harmonic grid cells along the cage's longest side")
       ->check(CLI::Range(8, 256));
+  cmd->add_option("--msaa", a.samples, "samples per pixel (1 or 4; 1 halves lavapipe's frame time)")
+      ->check(CLI::IsMember({1, 4}))
+      ->capture_default_str();
   cmd->add_flag("--keep-going", a.keepGoing, "script: go on after a failing action");
   cmd->add_flag("--validation", a.validation, "enable the Vulkan validation layer");
   cmd->add_flag("--quiet", a.quiet, "no per-action lines, no progress bar");

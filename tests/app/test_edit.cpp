@@ -68,9 +68,9 @@ TEST(EditScript, ReplayOfSharedLandmarksEqualsFitByteForByte) {
   TH_REQUIRE_SHARED(landmarks, "heads/ict_neutral.landmarks.json");
   const fs::path tmp = th::test::freshTempDir("edit_replay");
   const auto fit =
-      runCommand("timeout 300 " + kExe + " fit --method paper --quiet --no-measure --input '" + head.string() +
-                 "' --landmarks '" + landmarks.string() + "' --out '" + (tmp / "fit").string() +
-                 "' --cache-dir '" + cacheDir().string() + "'");
+      runCommand("timeout 300 " + kExe + " fit --method paper --quiet --no-measure --input '" +
+                 head.string() + "' --landmarks '" + landmarks.string() + "' --out '" +
+                 (tmp / "fit").string() + "' --cache-dir '" + cacheDir().string() + "'");
   ASSERT_EQ(fit.status, 0) << fit.output;
   nlohmann::json actions = placeActions(landmarks);
   actions.push_back({{"action", "save"}});
@@ -307,6 +307,19 @@ TEST(EditSession, ResumesPartialMarksUndoRedoAndRejectsBadDrags) {
   // The GPU's cage reproduces fitted() through H (harmonic coordinates sum to one).
   const th::MatX3d viaGpuCage = s.binding().H * s.gpuCage();
   EXPECT_LT((viaGpuCage - s.fitted()).cwiseAbs().maxCoeff(), 1e-4 * s.headHeight());
+  // Mirror mode: clearing 3.5 and placing it as the mirror image of its partner lands it next
+  // to where the file has it (the built-in face is symmetric).
+  const std::string partnerName = s.mirrorOf("3.5");
+  ASSERT_FALSE(partnerName.empty());
+  ASSERT_TRUE(s.clear("3.5").ok);
+  ASSERT_TRUE(s.placeMirror(partnerName).ok);
+  const int k35 = 31;  // 3.5 in canonical order
+  ASSERT_EQ(std::string(calibrate::requiredLandmarkNames()[k35]), "3.5");
+  ASSERT_TRUE(s.marks()[k35].has_value());
+  const th::Mesh head = th::readObj(d.head);
+  EXPECT_LT((s.marks()[k35]->position - head.V.row(missingVertex).transpose()).norm(),
+            0.01 * s.headHeight());
+  EXPECT_TRUE(s.hasFit());
   // Clearing a point drops the fit; the autosave follows every change.
   ASSERT_TRUE(s.clear("2.1").ok);
   EXPECT_FALSE(s.hasFit());
