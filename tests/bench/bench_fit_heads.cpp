@@ -121,6 +121,7 @@ std::vector<Eigen::Vector3d> samples(const th::Mesh& m, long long extra, unsigne
 
 struct Independent {
   double mean = 0, max = 0, bvhDisagreement = 0;
+  Eigen::Vector3d worst = Eigen::Vector3d::Zero();  // the sample at the max
 };
 Independent independent(const th::Mesh& from, const th::Mesh& to) {
   const std::vector<Eigen::Vector3d> pts = samples(from, 2 * from.V.rows(), 12345);
@@ -130,7 +131,7 @@ Independent independent(const th::Mesh& from, const th::Mesh& to) {
   for (const Eigen::Vector3d& p : pts) {
     const double d = brute.distance(p);
     r.mean += d;
-    r.max = std::max(r.max, d);
+    if (d > r.max) r.max = d, r.worst = p;
     r.bvhDisagreement = std::max(r.bvhDisagreement, std::abs(d - bvh.closest(p).distance));
   }
   r.mean /= static_cast<double>(pts.size());
@@ -297,6 +298,18 @@ int main(int argc, char** argv) {
           std::printf(" | %6.3f/%6.2f  %6.3f/%6.2f  %8.1e", 100 * a.mean / height,
                       100 * a.max / height, 100 * b.mean / height, 100 * b.max / height,
                       std::max(a.bvhDisagreement, b.bvhDisagreement));
+          // Where the fit→input max lies: the nearest fitted feature point.
+          const calibrate::Landmarks marks =
+              calibrate::readLandmarks(r.out / "landmarks.json", fitted);
+          const calibrate::Landmark* near = nullptr;
+          for (const calibrate::Landmark& l : marks.points)
+            if (!near || (l.position - a.worst).norm() < (near->position - a.worst).norm())
+              near = &l;
+          // …and how far below the top of the head (100 % = the chin 2.1, more = the neck).
+          if (near)
+            std::printf(" max %.0f%% below the top, nearest FP %s at %.1f%%",
+                        100 * (th::boundingBox(input.V).max.y() - a.worst.y()) / height,
+                        near->name.c_str(), 100 * (near->position - a.worst).norm() / height);
         }
         std::printf("\n");
         std::fflush(stdout);

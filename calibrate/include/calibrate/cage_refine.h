@@ -35,7 +35,7 @@ struct LandmarkConstraint {
 };
 
 struct RefineOptions {
-  int iterations = 10;
+  int iterations = 15;
   double smoothness = 1e-3;     // α, relative to the data term's total weight (scale-free)
   double landmarkWeight = 10;  // μ per landmark, relative to one data vertex
   double maxDistance = 0;       // absolute; 0 → 5 % of the input's bounding-box diagonal
@@ -76,7 +76,7 @@ RefineResult refineCage(const th::MatX3d& P0, const SparseWeights& H, const th::
 // zones keep their vertices; their raised-cosine weights are recomputed on the new rest mesh when
 // the face is loaded (faps::buildFaceRig), so FAP amplitudes follow the new shape.
 struct ProjectOptions {
-  int passes = 2;
+  int passes = 4;
   double stiffness = 2.0;  // λ
   double maxDistance = 0;  // 0 → 3 % of the input's bounding-box diagonal
   double minNormalDot = 0.5;
