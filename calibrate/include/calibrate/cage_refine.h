@@ -18,6 +18,11 @@
 //      one #C×#C sparse SPD system for three right-hand sides; the symbolic factorisation is
 //      computed once and reused.
 // H is sparse (rows: fitted vertices, columns: cage vertices); shapes are checked with assert.
+//
+// fit's refined pipeline (calibrate/fit.cpp): refineCage → followCageRigidly (parts that are not
+// skin) → projectToSurface (skin, fold-guarded) → repairFolds (toward the paper's H·C₀).
+// Landmarks are held moderately (RefineOptions/ProjectOptions::landmarkWeight): on the seed's
+// generic an exact hold costs hundreds of folds, which repairFolds then undoes around them.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <vector>
