@@ -67,6 +67,13 @@ TEST(EditScript, ReplayOfSharedLandmarksEqualsFitByteForByte) {
   TH_REQUIRE_SHARED(head, "heads/ict_neutral.obj");
   TH_REQUIRE_SHARED(landmarks, "heads/ict_neutral.landmarks.json");
   const fs::path tmp = th::test::freshTempDir("edit_replay");
+  // Both runs take the binding from the same cache: a freshly solved H (double) and the cached
+  // one (float, binding_cache.h) differ by ~1e-7, so a warm-up fit fills the cache first.
+  const auto warm =
+      runCommand("timeout 300 " + kExe + " fit --method paper --quiet --no-measure --input '" +
+                 head.string() + "' --landmarks '" + landmarks.string() + "' --out '" +
+                 (tmp / "warm").string() + "' --cache-dir '" + cacheDir().string() + "'");
+  ASSERT_EQ(warm.status, 0) << warm.output;
   const auto fit =
       runCommand("timeout 300 " + kExe + " fit --method paper --quiet --no-measure --input '" +
                  head.string() + "' --landmarks '" + landmarks.string() + "' --out '" +
