@@ -449,22 +449,11 @@ ActionResult EditSession::save(const fs::path& dirIn) {
 
 void writePartialLandmarks(const fs::path& path, const std::vector<std::optional<Mark>>& marks,
                            const std::string& meshName) {
-  nlohmann::json doc;
-  doc["mesh"] = meshName;
-  doc["index_base"] = 0;
-  doc["order"] = "the 56 required feature points in CreateCage order";
-  nlohmann::json list = nlohmann::json::array();
+  std::vector<calibrate::Landmark> placed;
   const auto names = calibrate::requiredLandmarkNames();
-  for (size_t i = 0; i < marks.size() && i < names.size(); ++i) {
-    if (!marks[i]) continue;
-    nlohmann::json item;
-    item["name"] = std::string(names[i]);
-    if (marks[i]->vertex >= 0) item["vertex"] = marks[i]->vertex;
-    item["position"] = {marks[i]->position.x(), marks[i]->position.y(), marks[i]->position.z()};
-    list.push_back(item);
-  }
-  doc["landmarks"] = list;
-  th::writeJsonFile(path, doc);
+  for (size_t i = 0; i < marks.size() && i < names.size(); ++i)
+    if (marks[i]) placed.push_back({std::string(names[i]), marks[i]->vertex, marks[i]->position});
+  calibrate::writeLandmarkPoints(path, placed, meshName);
 }
 
 std::vector<std::optional<Mark>> readPartialLandmarks(const fs::path& path, const th::Mesh& mesh) {

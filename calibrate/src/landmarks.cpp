@@ -137,12 +137,17 @@ Landmarks readLandmarks(const std::filesystem::path& path, const th::Mesh& mesh,
 
 void writeLandmarks(const std::filesystem::path& path, const Landmarks& landmarks,
                     const std::string& meshName) {
+  writeLandmarkPoints(path, landmarks.points, meshName);
+}
+
+void writeLandmarkPoints(const std::filesystem::path& path, const std::vector<Landmark>& points,
+                         const std::string& meshName) {
   nlohmann::json doc;
   doc["mesh"] = meshName;
   doc["index_base"] = 0;
   doc["order"] = "the 56 required feature points in CreateCage order";
   nlohmann::json list = nlohmann::json::array();
-  for (const Landmark& l : landmarks.points) {
+  for (const Landmark& l : points) {
     nlohmann::json item;
     item["name"] = l.name;
     if (l.vertex >= 0) item["vertex"] = l.vertex;

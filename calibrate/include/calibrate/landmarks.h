@@ -53,6 +53,9 @@ Landmarks parseLandmarks(const std::string& text, const std::string& file, const
 // Writes the same JSON layout (atomically).
 void writeLandmarks(const std::filesystem::path& path, const Landmarks& landmarks,
                     const std::string& meshName);
+// The same layout for any list of points (e.g. a partial set while marking), in list order.
+void writeLandmarkPoints(const std::filesystem::path& path, const std::vector<Landmark>& points,
+                         const std::string& meshName);
 
 // Closest distance from q to the triangle mesh (exact point–triangle distance).
 double distanceToMesh(const th::MatX3d& V, const th::MatX3i& F, const Eigen::Vector3d& q);
