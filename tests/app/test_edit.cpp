@@ -11,6 +11,7 @@
 
 #include "common/obj_io.h"
 #include "edit_session.h"
+#include "edit_test_support.h"
 #include "face_folder.h"
 #include "fit_face.h"
 #include "test_support.h"
@@ -168,14 +169,7 @@ TEST(EditScript, TwoDragsAndAnUndoLeaveFitPlusTheRemainingDrag) {
 }
 
 // The built-in face as the head (its own 56 landmarks): no ../shared needed.
-struct DefaultHead {
-  fs::path head, landmarks;
-  DefaultHead() {
-    const app::FaceManifest m = app::readFaceManifest(app::defaultFacePath());
-    head = m.mesh;
-    landmarks = m.landmarks;
-  }
-};
+using th::test::DefaultHead;
 
 TEST(EditScript, UnknownPointNameFailsClearlyAndKeepsTheAutosave) {
   const DefaultHead d;
@@ -257,18 +251,10 @@ TEST(EditSession, ResumesPartialMarksUndoRedoAndRejectsBadDrags) {
   const DefaultHead d;
   const fs::path tmp = th::test::freshTempDir("edit_session");
   // A partial file: all but 3.5.
-  nlohmann::json doc;
-  std::ifstream(d.landmarks) >> doc;
-  nlohmann::json partial = doc;
-  partial["landmarks"] = nlohmann::json::array();
-  int missingVertex = -1;
-  for (const auto& l : doc["landmarks"]) {
-    if (l["name"] == "3.5")
-      missingVertex = l["vertex"].get<int>();
-    else
-      partial["landmarks"].push_back(l);
-  }
-  std::ofstream(tmp / "partial.json") << partial.dump();
+  const auto dropped = th::test::writeLandmarkSubset(d.landmarks, tmp / "partial.json",
+                                                     [](const nlohmann::json& l, size_t) { return l["name"] != "3.5"; });
+  ASSERT_EQ(dropped.size(), 1u);
+  const int missingVertex = dropped[0]["vertex"].get<int>();
   app::EditConfig config;
   config.input = d.head;
   config.landmarks = tmp / "partial.json";

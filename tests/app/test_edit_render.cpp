@@ -11,6 +11,7 @@
 #include "edit_actions.h"
 #include "edit_scene.h"
 #include "edit_session.h"
+#include "edit_test_support.h"
 #include "engine/pick.h"
 #include "engine_test_support.h"
 #include "face_folder.h"
@@ -23,14 +24,7 @@ fs::path cacheDir() {
   return th::test::binaryDir() / "test_tmp" / "edit_cache";
 }
 
-struct DefaultHead {
-  fs::path head, landmarks;
-  DefaultHead() {
-    const app::FaceManifest m = app::readFaceManifest(app::defaultFacePath());
-    head = m.mesh;
-    landmarks = m.landmarks;
-  }
-};
+using th::test::DefaultHead;
 
 app::EditConfig configFor(const DefaultHead& d, const fs::path& out,
                           const std::optional<fs::path>& landmarks) {
@@ -66,12 +60,8 @@ TEST(EngineGoldenEdit, MarkingFittedAndDraggedFrames) {
   const DefaultHead d;
   const fs::path tmp = th::test::freshTempDir("edit_golden");
   // Marking: the first 20 points placed; the guide beside the head shows the next one.
-  nlohmann::json doc;
-  std::ifstream(d.landmarks) >> doc;
-  nlohmann::json partial = doc;
-  partial["landmarks"] = nlohmann::json::array();
-  for (size_t i = 0; i < 20; ++i) partial["landmarks"].push_back(doc["landmarks"][i]);
-  std::ofstream(tmp / "partial.json") << partial.dump();
+  th::test::writeLandmarkSubset(d.landmarks, tmp / "partial.json",
+                                [](const nlohmann::json&, size_t i) { return i < 20; });
   {
     app::EditSession marking(configFor(d, tmp / "a", tmp / "partial.json"));
     app::EditScene scene(marking);
@@ -139,19 +129,11 @@ TEST(EditWindow, SyntheticClicksPlaceDragAndSaveUnderXvfb) {
   const DefaultHead d;
   const fs::path tmp = th::test::freshTempDir("edit_window");
   // All points but the chin 2.1.
-  nlohmann::json doc;
-  std::ifstream(d.landmarks) >> doc;
-  nlohmann::json partial = doc;
-  partial["landmarks"] = nlohmann::json::array();
+  const auto dropped = th::test::writeLandmarkSubset(d.landmarks, tmp / "partial.json",
+                                                     [](const nlohmann::json& l, size_t) { return l["name"] != "2.1"; });
+  ASSERT_EQ(dropped.size(), 1u);
   Eigen::Vector3d chin = Eigen::Vector3d::Zero();
-  for (const auto& l : doc["landmarks"]) {
-    if (l["name"] != "2.1") {
-      partial["landmarks"].push_back(l);
-      continue;
-    }
-    for (int c = 0; c < 3; ++c) chin[c] = l["position"][static_cast<size_t>(c)].get<double>();
-  }
-  std::ofstream(tmp / "partial.json") << partial.dump();
+  for (int c = 0; c < 3; ++c) chin[c] = dropped[0]["position"][static_cast<size_t>(c)].get<double>();
 
   // Where the chin and the dragged cage vertex appear in the 640×480 window (as the command
   // computes its camera: the scene before the fit frames the head and the guide).
