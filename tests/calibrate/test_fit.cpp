@@ -10,6 +10,7 @@
 #include "common/obj_io.h"
 #include "face_folder.h"
 #include "fit_face.h"
+#include "seed_binding.h"
 #include "test_support.h"
 
 namespace {
@@ -127,22 +128,12 @@ TEST(Fit, BadInputIsAnInputError) {
 
 TEST(Fit, GenericHarmonicCoordinatesAreLinearlyPrecise) {
   TH_REQUIRE_SHARED(sm, "standardizeme");
-  const th::Mesh g = th::readObj(sm / "generic_model.obj");
-  const calibrate::Landmarks l = calibrate::readLandmarks(sm / "generic_landmarks.json", g);
-  const calibrate::CageTopology t =
-      calibrate::deriveCageTopology(calibrate::baseCagePoints(l, g.V));
   calibrate::FitOptions o;
   o.harmonic.resolution = 20;
-  const calibrate::GenericBinding b = calibrate::bindGeneric(g, l, t, o, {});
-  EXPECT_LT((b.H.rowwise().sum().array() - 1).abs().maxCoeff(), 1e-10);
-  EXPECT_GT(b.H.minCoeff(), -1e-3);  // MVC at outside corners may dip slightly below 0
-  Eigen::Matrix3d A;
-  A << 0.9, 0.3, 0, -0.2, 1.2, 0.1, 0.05, 0, 1.4;
-  const Eigen::RowVector3d shift(3, -1, 2);
-  const th::MatX3d moved = b.H * ((b.cage.V * A.transpose()).rowwise() + shift);
-  const th::MatX3d expected = (g.V * A.transpose()).rowwise() + shift;
-  const double diag = th::boundingBox(g.V).extent().norm();
-  EXPECT_LT((moved - expected).rowwise().norm().maxCoeff() / diag, 1e-6);  // solver precision
+  const th::test::SeedBinding s = th::test::bindSeedGeneric(sm, o);
+  EXPECT_LT((s.binding.H.rowwise().sum().array() - 1).abs().maxCoeff(), 1e-10);
+  EXPECT_GT(s.binding.H.minCoeff(), -1e-3);  // MVC at outside corners may dip slightly below 0
+  EXPECT_LT(th::test::affinePrecisionError(s), 1e-6);  // solver precision
 }
 
 }  // namespace

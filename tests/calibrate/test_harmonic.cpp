@@ -13,6 +13,7 @@
 #include "calibrate/mean_value.h"
 #include "calibrate/winding_number.h"
 #include "common/obj_io.h"
+#include "seed_binding.h"
 #include "synthetic_cage.h"
 #include "test_support.h"
 
@@ -298,26 +299,15 @@ TEST(BoundaryHarmonicCoordinates, ConvergeAtSecondOrderAsTheFluxIsRefined) {
 
 TEST(BoundaryHarmonicCoordinates, SeedGenericIsLinearlyPrecise) {
   TH_REQUIRE_SHARED(sm, "standardizeme");
-  const th::Mesh g = th::readObj(sm / "generic_model.obj");
-  const calibrate::Landmarks l = calibrate::readLandmarks(sm / "generic_landmarks.json", g);
-  const calibrate::CageTopology t =
-      calibrate::deriveCageTopology(calibrate::baseCagePoints(l, g.V));
   calibrate::FitOptions o;
   o.harmonic.method = calibrate::HarmonicMethod::Boundary;
-  calibrate::BindReport report;
-  const calibrate::GenericBinding b = calibrate::bindGeneric(g, l, t, o, {}, &report);
-  EXPECT_NEAR(report.harmonic.minWinding, 1.0, 1e-6);  // every vertex inside its cage
-  EXPECT_LT((b.H.rowwise().sum().array() - 1).abs().maxCoeff(), 1e-10);
+  const th::test::SeedBinding s = th::test::bindSeedGeneric(sm, o);
+  EXPECT_NEAR(s.report.harmonic.minWinding, 1.0, 1e-6);  // every vertex inside its cage
+  EXPECT_LT((s.binding.H.rowwise().sum().array() - 1).abs().maxCoeff(), 1e-10);
   // Vertices within a cage edge length of the cage dip below 0 (measured -0.02; the grid's
   // MVC corners give -1e-3): the P0 flux's discretisation error, see the bench's refinement.
-  EXPECT_GT(b.H.minCoeff(), -0.05);
-  Eigen::Matrix3d A;
-  A << 0.9, 0.3, 0, -0.2, 1.2, 0.1, 0.05, 0, 1.4;
-  const Eigen::RowVector3d shift(3, -1, 2);
-  const th::MatX3d moved = b.H * ((b.cage.V * A.transpose()).rowwise() + shift);
-  const th::MatX3d expected = (g.V * A.transpose()).rowwise() + shift;
-  const double diag = th::boundingBox(g.V).extent().norm();
-  EXPECT_LT((moved - expected).rowwise().norm().maxCoeff() / diag, 1e-10);  // solver precision
+  EXPECT_GT(s.binding.H.minCoeff(), -0.05);
+  EXPECT_LT(th::test::affinePrecisionError(s), 1e-10);  // solver precision
 }
 
 }  // namespace
