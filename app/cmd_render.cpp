@@ -136,17 +136,18 @@ void registerRenderCommand(CLI::App& cli) {
     for (int i = first; i <= last; ++i) {
       const auto values = faps::lowLevelValues(resolved[static_cast<size_t>(i)]);
       const engine::Camera cam = engine::presetCamera(preset, box, aspect, i, count);
+      const engine::RgbaImage* image = nullptr;
       try {
-        const engine::RgbaImage& image = renderer.render(frameInput(rig, values), cam);
-        char name[32];
-        std::snprintf(name, sizeof name, "frame_%05d.png", i);
-        writer.push(fs::path(out) / name, image);  // encoded while the next frame renders
+        image = &renderer.render(frameInput(rig, values), cam);
       } catch (const th::EnvironmentError& e) {
         // A lost or hung device: what is on disk stays valid, and no MP4 is started.
         throw th::EnvironmentError(std::string(e.what()) + "; stopped at frame " + std::to_string(i) + ", " +
                                    std::to_string(i - first) + " complete frames are in " + out +
                                    (mp4.empty() ? "" : ", no MP4 written"));
       }
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%05d.png", i);
+      writer.push(fs::path(out) / name, *image);  // encoded while the next frame renders
       bar.update(i - first + 1);
     }
     writer.finish();
