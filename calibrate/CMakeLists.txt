@@ -11,6 +11,7 @@ add_library(th_calibrate STATIC
   src/binding_cache.cpp
   src/boundary_harmonic.cpp
   src/cage.cpp
+  src/cholmod_factor.cpp
   src/fit.cpp
   src/harmonic.cpp
   src/hole_caps.cpp
@@ -26,4 +27,4 @@ add_library(th_calibrate STATIC
 target_include_directories(th_calibrate PUBLIC include)
 target_include_directories(th_calibrate PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(th_calibrate PUBLIC th_common Eigen3::Eigen
-  PRIVATE th_warnings Threads::Threads ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY} LAPACK::LAPACK)
+  PRIVATE th_warnings Threads::Threads ${CMAKE_DL_LIBS} ${CHOLMOD_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY} LAPACK::LAPACK)

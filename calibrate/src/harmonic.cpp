@@ -1,28 +1,40 @@
 #include "calibrate/harmonic.h"
 
-#include <Eigen/CholmodSupport>
+#include <time.h>
 #include <Eigen/SparseCore>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 #include <unordered_map>
 
 #include "calibrate/boundary_harmonic.h"
 #include "calibrate/mean_value.h"
 #include "calibrate/parallel.h"
 #include "calibrate/triangle_bvh.h"
+#include "cholmod_factor.h"
 #include "common/stopwatch.h"
 
 namespace calibrate {
 namespace {
 using th::Clock;
 
+double processCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> gridHarmonicCoordinates(
     const th::MatX3d& cageV, const th::MatX3i& cageF, const th::MatX3d& points,
     const HarmonicOptions& options, HarmonicStats* statsOut, const ProgressFn& progress) {
   HarmonicStats stats;
   const auto t0 = Clock::now();
+  const double cpu0 = processCpuSeconds();
   const int m = static_cast<int>(cageV.rows());
   const th::Aabb box = th::boundingBox(cageV);
   const double h = box.extent().maxCoeff() / options.resolution;
@@ -165,42 +177,74 @@ Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> gridHarmo
     for (const auto& [r, o, w] : outsideUse) H.row(r) += w * M.row(o);
   }
   stats.assembleSeconds = th::secondsSince(t0);
+  const double cpu1 = processCpuSeconds();
+  stats.assembleCpuSeconds = cpu1 - cpu0;
 
   const auto t1 = Clock::now();
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> solver;
-  solver.compute(A);
-  if (solver.info() != Eigen::Success)
-    throw std::runtime_error("Cholesky factorisation of the grid Laplacian failed");
-  stats.factorNonzeros = static_cast<long long>(solver.cholmod().lnz);
+  const CholmodFactor factor(A);
+  stats.factorNonzeros = factor.nonzeros();
   stats.factorSeconds = th::secondsSince(t1);
+  const double cpu2 = processCpuSeconds();
+  stats.factorCpuSeconds = cpu2 - cpu1;
 
+  // The right-hand sides are independent: split them into blocks and solve the blocks on all
+  // cores at once against the one factor, each thread with its own CHOLMOD workspace and
+  // OpenBLAS single-threaded inside (its supernodes are too small for threaded BLAS to pay:
+  // measured, one solve with 2 BLAS threads is no faster than with 1).
   const auto t2 = Clock::now();
-  const int bs = std::max(1, options.blockSize);
-  if (m <= np) {
-    // H += E · A⁻¹ · B, blocks of B's columns.
-    const int blocks = (m + bs - 1) / bs;
-    for (int b = 0; b < blocks; ++b) {
-      const int c0 = b * bs, cn = std::min(bs, m - c0);
-      const Eigen::MatrixXd rhs = Eigen::MatrixXd(B.middleCols(c0, cn));
-      const Eigen::MatrixXd X = solver.solve(rhs);
+  const int threads = std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 8);
+  const bool cageSide = m <= np;  // solve for B's columns, else for Eᵀ's (A is symmetric)
+  const int count = cageSide ? m : static_cast<int>(np);
+  const int wanted = std::max(1, options.solveBlockSize);
+  int blocks = (count + wanted - 1) / wanted;
+  blocks = std::min(count, std::max(blocks, threads));
+  blocks = (blocks + threads - 1) / threads * threads;  // the same number per thread
+  const int bs = (count + blocks - 1) / blocks;
+  blocks = (count + bs - 1) / bs;
+  const Eigen::SparseMatrix<double> Et = cageSide ? Eigen::SparseMatrix<double>() : E.transpose();
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> Bt =
+      cageSide ? Eigen::SparseMatrix<double, Eigen::RowMajor>() : B.transpose();
+  std::mutex progressMutex;
+  int done = 0;
+  std::exception_ptr failure;
+  auto solveBlock = [&](CholmodFactor::Workspace& workspace, Eigen::MatrixXd& rhs,
+                        Eigen::MatrixXd& X, int b) {
+    const int c0 = b * bs, cn = std::min(bs, count - c0);
+    if (cageSide) {
+      // H += E · A⁻¹ · B for B's columns c0..c0+cn (disjoint columns of H per block).
+      rhs = B.middleCols(c0, cn);
+      workspace.solve(rhs, X);
       H.middleCols(c0, cn) += E * X;
-      if (progress) progress(b + 1, blocks);
+    } else {
+      // H += (A⁻¹ Eᵀ)ᵀ · B for points c0..c0+cn.
+      rhs = Et.middleCols(c0, cn);
+      workspace.solve(rhs, X);
+      H.middleRows(c0, cn) += (Bt * X).transpose();
     }
-  } else {
-    // H += (A⁻¹ Eᵀ)ᵀ · B, blocks of points (A is symmetric).
-    const Eigen::SparseMatrix<double> Et = E.transpose();
-    const Eigen::SparseMatrix<double, Eigen::RowMajor> Bt = B.transpose();
-    const int count = static_cast<int>(np);
-    const int blocks = (count + bs - 1) / bs;
-    for (int b = 0; b < blocks; ++b) {
-      const int r0 = b * bs, rn = std::min(bs, count - r0);
-      const Eigen::MatrixXd rhs = Eigen::MatrixXd(Et.middleCols(r0, rn));
-      const Eigen::MatrixXd Y = solver.solve(rhs);  // n×rn
-      H.middleRows(r0, rn) += (Bt * Y).transpose();
-      if (progress) progress(b + 1, blocks);
-    }
+    const std::lock_guard<std::mutex> lock(progressMutex);
+    ++done;
+    if (progress) progress(done, blocks);
+  };
+  {
+    const SingleThreadedBlas singleThreadedBlas;
+    std::vector<std::thread> pool;
+    const int used = std::min(threads, blocks);
+    for (int t = 0; t < used; ++t)
+      pool.emplace_back([&, t] {
+        try {
+          CholmodFactor::Workspace workspace(factor);
+          Eigen::MatrixXd rhs, X;
+          for (int b = t; b < blocks; b += used) solveBlock(workspace, rhs, X, b);
+        } catch (...) {
+          const std::lock_guard<std::mutex> lock(progressMutex);
+          if (!failure) failure = std::current_exception();
+        }
+      });
+    for (auto& worker : pool) worker.join();
   }
+  if (failure) std::rethrow_exception(failure);
   stats.solveSeconds = th::secondsSince(t2);
+  stats.solveCpuSeconds = processCpuSeconds() - cpu2;
   if (statsOut) *statsOut = stats;
   return H;
 }

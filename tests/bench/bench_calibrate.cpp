@@ -77,7 +77,8 @@ calibrate::HarmonicOptions harmonicOptions(calibrate::HarmonicMethod method, int
     h.resolution = r;
   else
     h.fluxSubdivisions = r;
-  if (block > 0) h.blockSize = block;
+  if (block > 0)
+    (method == calibrate::HarmonicMethod::Grid ? h.solveBlockSize : h.blockSize) = block;
   return h;
 }
 
@@ -94,9 +95,12 @@ int precompute(calibrate::HarmonicMethod method, int resolution, int block) {
   const auto& h = r.harmonic;
   std::printf(
       "precompute %s R=%d block=%d: cage %.3f s, harmonic %.3f s (assemble %.3f, factor %.3f, "
-      "solve %.3f), total %.3f s wall, %.3f s CPU\n",
-      calibrate::harmonicMethodName(method), resolution, o.harmonic.blockSize, r.cageSeconds,
-      r.harmonicSeconds, h.assembleSeconds, h.factorSeconds, h.solveSeconds, total, cpu);
+      "solve %.3f), total %.3f s wall, %.3f s CPU\n"
+      "  CPU s (all threads): assemble %.3f, factor %.3f, solve %.3f\n",
+      calibrate::harmonicMethodName(method), resolution,
+      method == calibrate::HarmonicMethod::Grid ? o.harmonic.solveBlockSize : o.harmonic.blockSize,
+      r.cageSeconds, r.harmonicSeconds, h.assembleSeconds, h.factorSeconds, h.solveSeconds, total,
+      cpu, h.assembleCpuSeconds, h.factorCpuSeconds, h.solveCpuSeconds);
   if (method == calibrate::HarmonicMethod::Grid)
     std::printf(
         "  grid %dx%dx%d h=%.4f, unknowns %d, cut links %d (fallbacks %d), MVC corners %d, "
@@ -148,8 +152,7 @@ int refine(calibrate::HarmonicMethod method, int r1, int r2) {
       ++count[bin];
     }
     std::printf("  max |ΔH| by distance to the cage (mean cage edge %.3f):", edge);
-    for (int k = 0; k < 6; ++k)
-      std::printf(" ≤%g: %.3g (%g v)", bounds[k], worst[k], count[k]);
+    for (int k = 0; k < 6; ++k) std::printf(" ≤%g: %.3g (%g v)", bounds[k], worst[k], count[k]);
     std::printf("\n  min weight %.3g → %.3g\n", a.H.minCoeff(), b.H.minCoeff());
   }
   // Also the effect on a real fit: the generic deformed by both onto one head's cage.
@@ -165,7 +168,8 @@ int refine(calibrate::HarmonicMethod method, int r1, int r2) {
   std::printf(
       "refine %s R=%d → R=%d: max |ΔH| %.3g, max row L1 %.3g, mean |ΔH| %.3g; fitted ict_neutral "
       "moves by max %.3g, mean %.3g (%% of head height)\n",
-      calibrate::harmonicMethodName(method), r1, r2, d.cwiseAbs().maxCoeff(), d.cwiseAbs().rowwise().sum().maxCoeff(), d.cwiseAbs().mean(),
+      calibrate::harmonicMethodName(method), r1, r2, d.cwiseAbs().maxCoeff(),
+      d.cwiseAbs().rowwise().sum().maxCoeff(), d.cwiseAbs().mean(),
       100 * (fa.V - fb.V).rowwise().norm().maxCoeff() / height,
       100 * (fa.V - fb.V).rowwise().norm().mean() / height);
   return 0;
@@ -189,9 +193,10 @@ int accuracy() {
       {calibrate::HarmonicMethod::Grid, 64}};
   for (const auto& [m, r] : candidates) {
     const calibrate::RowMatrix d = bind(m, r).H - ref;
-    std::printf("accuracy %s R=%d vs boundary R=1: max |ΔH| %.3g, max row L1 %.3g, mean |ΔH| %.3g\n",
-                calibrate::harmonicMethodName(m), r, d.cwiseAbs().maxCoeff(),
-                d.cwiseAbs().rowwise().sum().maxCoeff(), d.cwiseAbs().mean());
+    std::printf(
+        "accuracy %s R=%d vs boundary R=1: max |ΔH| %.3g, max row L1 %.3g, mean |ΔH| %.3g\n",
+        calibrate::harmonicMethodName(m), r, d.cwiseAbs().maxCoeff(),
+        d.cwiseAbs().rowwise().sum().maxCoeff(), d.cwiseAbs().mean());
   }
   return 0;
 }

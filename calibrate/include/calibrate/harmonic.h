@@ -13,8 +13,9 @@
 //   - a query point takes the trilinear interpolation of its cell's corners; a corner outside
 //     the cage takes mean value coordinates (mean_value.h), also linearly precise.
 // So H = E·A⁻¹·B (E: trilinear rows, B: boundary coupling), solved with one sparse Cholesky
-// factorisation (CHOLMOD supernodal) over blocks of right-hand sides, on whichever side is
-// narrower (#cage columns of B or #points columns of Eᵀ).
+// factorisation (CHOLMOD supernodal, METIS ordering) over small blocks of right-hand sides,
+// solved on all cores at once, on whichever side is narrower (#cage columns of B or #points
+// columns of Eᵀ).
 #include <Eigen/Core>
 #include <functional>
 
@@ -27,7 +28,11 @@ enum class HarmonicMethod { Grid, Boundary };
 struct HarmonicOptions {
   int resolution = 32;  // grid: cells along the longest side of the cage's box (refinement)
   int padding = 2;      // grid: empty cells around the box
-  int blockSize = 512;  // grid: right-hand sides per solve; boundary: points per BLAS-3 product
+  int blockSize = 512;  // boundary: points per BLAS-3 product
+  // grid: right-hand sides per CHOLMOD solve, each thread solving its own blocks. Small blocks
+  // keep the solve's n×block work arrays in cache: on the seed's generic 32 takes a third of
+  // the CPU time of 512 (tests/bench/bench_calibrate precompute grid 32 BLOCK).
+  int solveBlockSize = 32;
   // Grid stays the default: on the seed's generic it changes less under refinement (max entry),
   // stays non-negative and its fits are never worse; boundary is faster, smaller and exactly
   // linear (calibrate/README.md has the measurements).
@@ -53,9 +58,13 @@ struct HarmonicStats {
   double minWinding = 0;      // smallest winding number of the points (1 inside)
   // grid: assembly, Cholesky, solves; boundary: collocation system, LU + solve, evaluation
   double assembleSeconds = 0, factorSeconds = 0, solveSeconds = 0;
+  // grid: the same stages in CPU seconds of the whole process, all threads (steadier than wall
+  // time on a shared machine; solve CPU / solve wall ≈ the cores the solve kept busy).
+  double assembleCpuSeconds = 0, factorCpuSeconds = 0, solveCpuSeconds = 0;
 };
 
-// progress(done, total) is called after each block of solves.
+// progress(done, total) is called after each block of solves (from the solving threads, one call
+// at a time).
 using ProgressFn = std::function<void(int done, int total)>;
 
 // H: #points × #cageV, row-major. points must lie inside the cage (callers check with a winding
