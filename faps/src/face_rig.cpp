@@ -152,10 +152,21 @@ FaceRig buildFaceRig(const MatX3d& V, const MatX3i& F, const Fdp& fdp, const Fea
     }
     const Eigen::Vector3d c = V.row(item.controlVertex);
     std::vector<int> zone = item.indices;
+    // The weight profile: the item's own per-vertex weights when it carries them (their value
+    // at the control vertex is the profile's peak), else the raised cosine per influence.
+    std::vector<double> profile = item.weights;
+    if (!profile.empty() && profile.size() != zone.size())
+      throw std::invalid_argument("FDP item " + item.name + ": " + std::to_string(profile.size()) +
+                                  " weights for " + std::to_string(zone.size()) + " zone vertices");
     if (!std::binary_search(zone.begin(), zone.end(), item.controlVertex)) {
-      zone.insert(std::lower_bound(zone.begin(), zone.end(), item.controlVertex),
-                  item.controlVertex);
+      const auto at = std::lower_bound(zone.begin(), zone.end(), item.controlVertex);
+      if (!profile.empty()) profile.insert(profile.begin() + (at - zone.begin()), 0.0);
+      zone.insert(at, item.controlVertex);
     }
+    double controlProfile = 1.0;
+    if (!profile.empty())
+      controlProfile = profile[static_cast<size_t>(
+          std::lower_bound(zone.begin(), zone.end(), item.controlVertex) - zone.begin())];
     for (auto& [fap, influences] : byFap) {
       const FapInfo& info = fapInfo(fap);
       if (info.kind == FapKind::HighLevel || info.kind == FapKind::EyeRotation ||
@@ -168,12 +179,14 @@ FaceRig buildFaceRig(const MatX3d& V, const MatX3i& F, const Fdp& fdp, const Fea
       for (const Influence& in : influences) coefSum += in.weight;
       double gain = 1.0;
       if (options.gain == GainMode::Standard) {
-        if (coefSum == 0.0) {
+        if (coefSum == 0.0 || controlProfile <= 0.0) {
           rig.notes.push_back("FDP " + item.name + ": FAP " + std::to_string(fap) +
-                              " disabled (influence weight 0)");
+                              " disabled (" +
+                              (coefSum == 0.0 ? "influence weight 0" : "control vertex weight 0") +
+                              ")");
           continue;
         }
-        gain = 1.0 / (2.0 * coefSum);
+        gain = 1.0 / (2.0 * coefSum * controlProfile);
       }
       const double unit = fapu.unitValue(info.unit);
       // Tongue roll lifts by lateral distance from the tongue's mid-line.
@@ -184,12 +197,15 @@ FaceRig buildFaceRig(const MatX3d& V, const MatX3i& F, const Fdp& fdp, const Fea
         double dmax = 0;
         for (int v : zone)
           dmax = std::max(dmax, influenceDistance(in.type, V.row(v).transpose(), c));
-        for (int v : zone) {
+        for (size_t k = 0; k < zone.size(); ++k) {
+          const int v = zone[k];
           const Eigen::Vector3d p = V.row(v);
           const double d = influenceDistance(in.type, p, c);
           // dmax == 0: every zone vertex sits at the control point's distance 0 → full weight.
-          const double w = dmax > 0 ? in.weight * (1.0 + std::cos(std::numbers::pi * d / dmax))
-                                    : 2.0 * in.weight;
+          const double w =
+              !profile.empty() ? 2.0 * in.weight * profile[k]
+              : dmax > 0       ? in.weight * (1.0 + std::cos(std::numbers::pi * d / dmax))
+                               : 2.0 * in.weight;
           if (w == 0.0) continue;
           Eigen::Vector3d dir = info.direction;
           if (info.kind == FapKind::Radial) {

@@ -181,6 +181,44 @@ Fdp parseFdp(const std::string& text, const std::string& file, int vertexCount) 
         item.indices.push_back(static_cast<int>(*v));
       }
     }
+    if (pugi::xml_node weights = n.child("weights")) {
+      // talkinghead extension: one weight in [0, 1] per zone index, in the same order.
+      for (std::string_view tok : th::splitTokens(weights.text().get())) {
+        auto w = th::parseFiniteDouble(tok);
+        if (!w || *w < 0 || *w > 1)
+          throw InputError(file, c.lineOf(weights),
+                           "bad weight '" + std::string(tok) + "' (need a number in [0, 1])",
+                           where + "/weights");
+        item.weights.push_back(*w);
+      }
+      if (item.weights.size() != item.indices.size())
+        throw InputError(file, c.lineOf(weights),
+                         std::to_string(item.weights.size()) + " weights for " +
+                             std::to_string(item.indices.size()) + " zone indices",
+                         where + "/weights");
+      std::vector<std::pair<int, double>> zone;
+      for (size_t k = 0; k < item.indices.size(); ++k)
+        zone.push_back({item.indices[k], item.weights[k]});
+      std::sort(zone.begin(), zone.end());
+      for (size_t k = 0; k < zone.size(); ++k) {
+        if (k > 0 && zone[k].first == zone[k - 1].first)
+          throw InputError(file, c.lineOf(indices),
+                           "zone index " + std::to_string(zone[k].first) +
+                               " is given twice (each weighted vertex once)",
+                           where + "/indices");
+        item.indices[k] = zone[k].first;
+        item.weights[k] = zone[k].second;
+      }
+      const auto control = std::lower_bound(item.indices.begin(), item.indices.end(), item.controlVertex);
+      if (!item.influences.empty() || n.child("influence")) {
+        if (control == item.indices.end() || *control != item.controlVertex ||
+            item.weights[static_cast<size_t>(control - item.indices.begin())] <= 0)
+          throw InputError(file, c.lineOf(weights),
+                           "the control vertex " + std::to_string(item.controlVertex) +
+                               " needs a weight > 0 in its own zone",
+                           where + "/weights");
+      }
+    }
     std::sort(item.indices.begin(), item.indices.end());
     item.indices.erase(std::unique(item.indices.begin(), item.indices.end()), item.indices.end());
     for (pugi::xml_node inf : n.children("influence")) {
@@ -311,6 +349,14 @@ std::string formatFdp(const Fdp& fdp) {
          std::to_string(item.controlVertex) + "\" name=\"" + esc(item.name) + "\">\n\t\t<indices>";
     for (int v : item.indices) o += std::to_string(v) + " ";
     o += "</indices>\n";
+    if (!item.weights.empty()) {
+      o += "\t\t<weights>";
+      for (double w : item.weights) {
+        appendNumber(o, w);
+        o += ' ';
+      }
+      o += "</weights>\n";
+    }
     for (const Influence& in : item.influences) {
       o += "\t\t<influence fap=\"" + std::to_string(in.fap - 1) + "\" type=\"" +
            influenceTypeName(in.type) + "\"";

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "faps/face_rig.h"
 
@@ -65,15 +66,16 @@ Synthetic makeSynthetic() {
   };
   using faps::InfluenceType;
   s.fdp.items.push_back(
-      {"2.1", gridId(0, -6), "synthetic", zone(0, -6, 3), {{3, InfluenceType::Sph, 0.3}}});
+      {"2.1", gridId(0, -6), "synthetic", zone(0, -6, 3), {{3, InfluenceType::Sph, 0.3}}, {}});
   s.fdp.items.push_back({"4.1",
                          gridId(2, 6),
                          "synthetic",
                          zone(2, 6, 2),
-                         {{31, InfluenceType::WaveY, 0.2}, {37, InfluenceType::Sph, 0.3}}});
+                         {{31, InfluenceType::WaveY, 0.2}, {37, InfluenceType::Sph, 0.3}},
+                         {}});
   // A one-vertex zone (dmax = 0): must not produce NaN.
   s.fdp.items.push_back(
-      {"5.1", gridId(5, -2), "synthetic", {gridId(5, -2)}, {{39, InfluenceType::Sph, 0.25}}});
+      {"5.1", gridId(5, -2), "synthetic", {gridId(5, -2)}, {{39, InfluenceType::Sph, 0.25}}, {}});
   s.points = faps::featurePointsFromFdp(s.fdp, s.V);
   s.points["3.5"] = s.V.row(s.leftEyeFront).transpose();
   s.points["3.6"] = s.V.row(rightFront).transpose();
@@ -234,6 +236,37 @@ TEST(FaceRig, TransformsAgreeWithDeform) {
 TEST(FaceRig, RejectsAnFdpThatDoesNotFitTheMesh) {
   Synthetic s = makeSynthetic();
   s.fdp.items[0].indices.push_back(100000);
+  EXPECT_THROW(faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu), std::invalid_argument);
+}
+
+TEST(FaceRig, AWeightProfileReplacesTheRaisedCosine) {
+  Synthetic s = makeSynthetic();
+  faps::FdpItem& jaw = s.fdp.items[0];
+  const Eigen::Vector3d c = s.V.row(jaw.controlVertex);
+  // The same zone once as Xface defines it and once with its raised cosine written out as
+  // weights: the same deformation.
+  double dmax = 0;
+  for (int v : jaw.indices) dmax = std::max(dmax, (s.V.row(v).transpose() - c).norm());
+  for (int v : jaw.indices) jaw.weights.push_back(0.5 * (1 + std::cos(std::numbers::pi * (s.V.row(v).transpose() - c).norm() / dmax)));
+  const FaceRig plain = faps::buildFaceRig(s.V, s.F, makeSynthetic().fdp, s.points, s.fapu);
+  const FaceRig weighted = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu);
+  EXPECT_LT((plain.basis - weighted.basis).cwiseAbs().maxCoeff(), 1e-15);
+  // Any profile: each vertex moves by its weight relative to the control vertex's, which moves
+  // by value × FAPU (Standard) or 2·coef·weight × value × FAPU (Xface).
+  for (size_t k = 0; k < jaw.weights.size(); ++k) jaw.weights[k] = jaw.indices[k] == jaw.controlVertex ? 0.8 : 0.1 * static_cast<double>(k % 7);
+  const FaceRig standard = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu);
+  faps::RigOptions xface;
+  xface.gain = faps::GainMode::Xface;
+  const FaceRig raw = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu, xface);
+  const double mns = 2.0 / 1024;
+  for (size_t k = 0; k < jaw.indices.size(); ++k) {
+    const int v = jaw.indices[k];
+    EXPECT_NEAR(displacement(standard, frame({{3, 512}}), v).y(), -512 * mns * jaw.weights[k] / 0.8, 1e-12) << v;
+    EXPECT_NEAR(displacement(raw, frame({{3, 512}}), v).y(), -2 * 0.3 * jaw.weights[k] * 512 * mns, 1e-12) << v;
+  }
+  EXPECT_NEAR(displacement(standard, frame({{3, 512}}), jaw.controlVertex).y(), -512 * mns, 1e-12);
+  // A profile that does not match its zone is refused.
+  jaw.weights.pop_back();
   EXPECT_THROW(faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu), std::invalid_argument);
 }
 

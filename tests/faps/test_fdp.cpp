@@ -113,4 +113,46 @@ TEST(Fdp, ReadsTheStandardizeMeVariant) {
   EXPECT_THROW(faps::readFdp(path, 1000), th::InputError);
 }
 
+// talkinghead's extension: a zone may carry one weight per index (zone_builder.h).
+const char* kWeighted = R"(<?xml version="1.0"?>
+<xfdp>
+  <head>
+    <file version="0.2" />
+  </head>
+  <fdp affects="face.obj" index="1" name="2.1">
+    <indices>3 1 2 0</indices>
+    <weights>0.25 1 0.5 0</weights>
+    <influence fap="2" type="RaisedCosInfluenceSph" weight="0.5" />
+  </fdp>
+</xfdp>
+)";
+
+TEST(Fdp, PerVertexWeightsFollowTheirIndicesAndRoundTrip) {
+  const faps::Fdp f = faps::parseFdp(kWeighted, "w.fdp", 4);
+  ASSERT_EQ(f.items.size(), 1u);
+  EXPECT_EQ(f.items[0].indices, (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(f.items[0].weights, (std::vector<double>{0, 1, 0.5, 0.25}));  // sorted with them
+  const std::string once = faps::formatFdp(f);
+  EXPECT_NE(once.find("<weights>0 1 0.5 0.25 </weights>"), std::string::npos) << once;
+  const faps::Fdp again = faps::parseFdp(once, "again.fdp", 4);
+  EXPECT_EQ(f, again);
+  EXPECT_EQ(faps::formatFdp(again), once);
+  // Files without the element read as before: no weights.
+  EXPECT_TRUE(faps::parseFdp(kXfaceStyle, "x.fdp").items[0].weights.empty());
+  EXPECT_EQ(faps::formatFdp(faps::parseFdp(kXfaceStyle, "x.fdp")).find("<weights>"), std::string::npos);
+}
+
+TEST(Fdp, BadPerVertexWeightsAreNamed) {
+  auto err = [](const std::string& text) { return errorOf(text, 4); };
+  EXPECT_NE(err(replaced(kWeighted, "0.25 1 0.5 0<", "0.25 1 0.5<")).find("3 weights for 4 zone indices"),
+            std::string::npos);
+  EXPECT_NE(err(replaced(kWeighted, "0.25 1 0.5 0<", "0.25 1 1.5 0<")).find("fdp[name=2.1]/weights"),
+            std::string::npos);
+  EXPECT_NE(err(replaced(kWeighted, "0.25 1 0.5 0<", "0.25 1 nan 0<")).find("bad weight 'nan'"), std::string::npos);
+  EXPECT_NE(err(replaced(kWeighted, "<indices>3 1 2 0", "<indices>3 1 2 2")).find("given twice"), std::string::npos);
+  EXPECT_NE(err(replaced(kWeighted, "0.25 1 0.5 0<", "0.25 0 0.5 0<")).find("control vertex 1 needs a weight"),
+            std::string::npos);
+  EXPECT_NE(err(replaced(kWeighted, "0.25 1 0.5 0<", "0.25 1 -1 0<")).find("bad.fdp:8"), std::string::npos);
+}
+
 }  // namespace

@@ -5,12 +5,15 @@
 //   1. Translational FAPs form a linear basis. For every FDP item and influence, zone vertex i
 //      gets a raised-cosine weight  w_i = coef·(1 + cos(π·d_i/dmax))  with d the Sph (3-D) or
 //      WaveX/Y/Z (one-axis) distance to the control vertex; dmax = 0 (a one-vertex zone) gives
-//      the control vertex 2·coef instead of 0/0. Contributions of every item add (no 8-slot
+//      the control vertex 2·coef instead of 0/0. An item that carries its own weight profile
+//      (fdp.h `weights`, made by zone_builder.h) uses w_i = 2·coef·weights_i instead, for every
+//      influence type. Contributions of every item add (no 8-slot
 //      limit). Column n−1 of `basis` is D_n = Σ w_i · direction_n · FAPU_n, so a frame is
 //          p = neutral + Σ_n value_n · D_n          (values in FAPU counts)
 //      Gain: in Standard mode (default) each item's weights for FAP n are divided by the control
-//      vertex's raw weight 2·Σcoef, so the feature point moves exactly value × FAPU along the
-//      standard's positive direction; Xface mode keeps the raw 2·coef gain.
+//      vertex's raw weight 2·Σcoef (2·Σcoef·weights_control with a profile), so the feature
+//      point moves exactly value × FAPU along the standard's positive direction; Xface mode
+//      keeps the raw 2·coef gain.
 //      FAPs 29/30 (pupil) displace radially in the eye's xy plane; FAP 47 (tongue roll) lifts the
 //      tongue sides by lateral distance × angle (small-angle linearisation).
 //   2. Eyeballs (FAPs 23–26, AU = 1e-5 rad): rotation R_y(yaw)·R_x(pitch) about each eye's

@@ -28,6 +28,11 @@ struct FdpItem {
   std::string affects;       // mesh name
   std::vector<int> indices;  // zone of influence (sorted, unique)
   std::vector<Influence> influences;
+  // Optional per-vertex weight profile (talkinghead extension, `<weights>` after `<indices>`):
+  // empty, or one value in [0, 1] per entry of `indices`, in the same order. When present it
+  // replaces the raised cosine's shape (1 + cos(π·d/dmax))/2, so a zone can fade smoothly
+  // into its neighbours (see face_rig.h). Xface files never carry it.
+  std::vector<double> weights;
   bool operator==(const FdpItem&) const = default;
 };
 
