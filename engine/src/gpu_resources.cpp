@@ -14,12 +14,13 @@ Buffer::Buffer(Context& ctx, VkDeviceSize bytes, VkBufferUsageFlags usage) : dev
   VK_CHECK(vkCreateBuffer(device, &bi, nullptr, &buffer));
   VkMemoryRequirements req;
   vkGetBufferMemoryRequirements(device, buffer, &req);
-  VkMemoryAllocateInfo ai{.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
-                          .allocationSize = req.size,
-                          .memoryTypeIndex = ctx.memoryType(
-                              req.memoryTypeBits,
-                              VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
-                              VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT)};
+  VkMemoryAllocateInfo ai{
+      .sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO,
+      .allocationSize = req.size,
+      .memoryTypeIndex =
+          ctx.memoryType(req.memoryTypeBits,
+                         VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT,
+                         VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT)};
   VK_CHECK(vkAllocateMemory(device, &ai, nullptr, &memory));
   VK_CHECK(vkBindBufferMemory(device, buffer, memory, 0));
   VK_CHECK(vkMapMemory(device, memory, 0, VK_WHOLE_SIZE, 0, &mapped));
@@ -121,7 +122,8 @@ void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect,
                           .dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
                           .image = image,
                           .subresourceRange = {aspect, baseMip, mipCount, 0, 1}};
-  VkDependencyInfo di{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO, .imageMemoryBarrierCount = 1,
+  VkDependencyInfo di{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO,
+                      .imageMemoryBarrierCount = 1,
                       .pImageMemoryBarriers = &b};
   vkCmdPipelineBarrier2(cmd, &di);
 }
@@ -133,15 +135,51 @@ void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccess
                      .srcAccessMask = srcAccess,
                      .dstStageMask = dstStage,
                      .dstAccessMask = dstAccess};
-  VkDependencyInfo di{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO, .memoryBarrierCount = 1,
-                      .pMemoryBarriers = &b};
+  VkDependencyInfo di{
+      .sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO, .memoryBarrierCount = 1, .pMemoryBarriers = &b};
   vkCmdPipelineBarrier2(cmd, &di);
 }
 
+void BarrierBatch::memory(VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+                          VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
+  m_memory.push_back({.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER_2,
+                      .srcStageMask = srcStage,
+                      .srcAccessMask = srcAccess,
+                      .dstStageMask = dstStage,
+                      .dstAccessMask = dstAccess});
+}
+
+void BarrierBatch::image(VkImage image, VkImageAspectFlags aspect, VkImageLayout from,
+                         VkImageLayout to, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+                         VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
+  m_images.push_back({.sType = VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2,
+                      .srcStageMask = srcStage,
+                      .srcAccessMask = srcAccess,
+                      .dstStageMask = dstStage,
+                      .dstAccessMask = dstAccess,
+                      .oldLayout = from,
+                      .newLayout = to,
+                      .srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
+                      .dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
+                      .image = image,
+                      .subresourceRange = {aspect, 0, VK_REMAINING_MIP_LEVELS, 0, 1}});
+}
+
+void BarrierBatch::record(VkCommandBuffer cmd) {
+  if (m_memory.empty() && m_images.empty()) return;
+  VkDependencyInfo di{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO,
+                      .memoryBarrierCount = static_cast<uint32_t>(m_memory.size()),
+                      .pMemoryBarriers = m_memory.data(),
+                      .imageMemoryBarrierCount = static_cast<uint32_t>(m_images.size()),
+                      .pImageMemoryBarriers = m_images.data()};
+  vkCmdPipelineBarrier2(cmd, &di);
+  m_memory.clear();
+  m_images.clear();
+}
+
 VkShaderModule createShader(VkDevice device, const uint32_t* code, size_t bytes) {
-  VkShaderModuleCreateInfo ci{.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO,
-                              .codeSize = bytes,
-                              .pCode = code};
+  VkShaderModuleCreateInfo ci{
+      .sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO, .codeSize = bytes, .pCode = code};
   VkShaderModule m;
   VK_CHECK(vkCreateShaderModule(device, &ci, nullptr, &m));
   return m;

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <utility>
+#include <vector>
 
 #include "vk_context.h"
 
@@ -51,12 +52,29 @@ struct Image {
 };
 
 // One image layout transition (or memory dependency) with synchronization2.
-void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect,
-                  VkImageLayout from, VkImageLayout to, VkPipelineStageFlags2 srcStage,
-                  VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess,
-                  uint32_t baseMip = 0, uint32_t mipCount = VK_REMAINING_MIP_LEVELS);
+void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout from,
+                  VkImageLayout to, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+                  VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess, uint32_t baseMip = 0,
+                  uint32_t mipCount = VK_REMAINING_MIP_LEVELS);
 void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
                    VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess);
+
+// Dependencies collected and recorded as ONE vkCmdPipelineBarrier2. Lavapipe finishes all
+// prior work at every barrier command, so a frame's transitions go in as few calls as possible.
+class BarrierBatch {
+ public:
+  void memory(VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+              VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess);
+  void image(VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,
+             VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
+             VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess);
+  // Records everything collected (nothing when empty) and starts over.
+  void record(VkCommandBuffer cmd);
+
+ private:
+  std::vector<VkMemoryBarrier2> m_memory;
+  std::vector<VkImageMemoryBarrier2> m_images;
+};
 
 VkShaderModule createShader(VkDevice device, const uint32_t* code, size_t bytes);
 

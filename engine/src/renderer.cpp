@@ -24,14 +24,17 @@ using vk::Image;
 
 void DeformableMesh::validate() const {
   const size_t V = rest.size() / 3;
-  auto bad = [](const std::string& what) { throw std::invalid_argument("DeformableMesh: " + what); };
+  auto bad = [](const std::string& what) {
+    throw std::invalid_argument("DeformableMesh: " + what);
+  };
   if (rest.size() % 3 || V == 0) bad("rest must be #V×3 with #V > 0");
   if (triangles.size() % 3 || triangles.empty()) bad("triangles must be #F×3 with #F > 0");
   for (uint32_t t : triangles)
     if (t >= V) bad("triangle index out of range");
   if (!cornerUv.empty() && cornerUv.size() != triangles.size() * 2) bad("cornerUv must be #F×3×2");
   if (!material.empty() && material.size() != V) bad("material must have #V entries");
-  if (coefficientCount < 0 || coefficientCount > kMaxCoefficients) bad("coefficientCount out of range");
+  if (coefficientCount < 0 || coefficientCount > kMaxCoefficients)
+    bad("coefficientCount out of range");
   if (basis.size() != 3 * V * static_cast<size_t>(coefficientCount)) bad("basis must be 3·#V·K");
   if (boneCount < 0 || boneCount > kMaxBones) bad("boneCount out of range");
   if (!skinBone.empty() || boneCount > 0) {
@@ -65,7 +68,7 @@ Renderer::Impl::Impl(const RendererOptions& opts) : options(opts) {
   VkSampleCountFlags supported = ctx->properties.limits.framebufferColorSampleCounts &
                                  ctx->properties.limits.framebufferDepthSampleCounts;
   samples = (opts.samples >= 4 && (supported & VK_SAMPLE_COUNT_4_BIT)) ? VK_SAMPLE_COUNT_4_BIT
-                                                                        : VK_SAMPLE_COUNT_1_BIT;
+                                                                       : VK_SAMPLE_COUNT_1_BIT;
   VkDevice dev = ctx->device;
   VkFenceCreateInfo fi{.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
   VK_CHECK(vkCreateFence(dev, &fi, nullptr, &frameFence));
@@ -74,14 +77,16 @@ Renderer::Impl::Impl(const RendererOptions& opts) : options(opts) {
                                  .level = VK_COMMAND_BUFFER_LEVEL_PRIMARY,
                                  .commandBufferCount = 1};
   VK_CHECK(vkAllocateCommandBuffers(dev, &ai, &frameCmd));
-  VkSamplerCreateInfo si{.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO,
-                         .magFilter = VK_FILTER_LINEAR,
-                         .minFilter = VK_FILTER_LINEAR,
-                         .mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST,  // one bilinear lookup: lavapipe samples on the CPU
-                         .addressModeU = VK_SAMPLER_ADDRESS_MODE_REPEAT,
-                         .addressModeV = VK_SAMPLER_ADDRESS_MODE_REPEAT,
-                         .addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT,
-                         .maxLod = VK_LOD_CLAMP_NONE};
+  VkSamplerCreateInfo si{
+      .sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO,
+      .magFilter = VK_FILTER_LINEAR,
+      .minFilter = VK_FILTER_LINEAR,
+      .mipmapMode =
+          VK_SAMPLER_MIPMAP_MODE_NEAREST,  // one bilinear lookup: lavapipe samples on the CPU
+      .addressModeU = VK_SAMPLER_ADDRESS_MODE_REPEAT,
+      .addressModeV = VK_SAMPLER_ADDRESS_MODE_REPEAT,
+      .addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT,
+      .maxLod = VK_LOD_CLAMP_NONE};
   VK_CHECK(vkCreateSampler(dev, &si, nullptr, &sampler));
   frameParams = Buffer(*ctx, sizeof(gpu::FrameParams), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   std::memset(frameParams.mapped, 0, sizeof(gpu::FrameParams));
@@ -100,15 +105,16 @@ Renderer::Impl::~Impl() {
     if (p) vkDestroyPipeline(dev, p, nullptr);
   for (VkPipelineLayout l : {deformLayout, normalsLayout, faceLayout, pointsLayout})
     if (l) vkDestroyPipelineLayout(dev, l, nullptr);
-  for (VkDescriptorSetLayout l : {deformSetLayout, normalsSetLayout, faceSetLayout, pointsSetLayout})
+  for (VkDescriptorSetLayout l :
+       {deformSetLayout, normalsSetLayout, faceSetLayout, pointsSetLayout})
     if (l) vkDestroyDescriptorSetLayout(dev, l, nullptr);
   if (descriptorPool) vkDestroyDescriptorPool(dev, descriptorPool, nullptr);
   if (sampler) vkDestroySampler(dev, sampler, nullptr);
   if (frameFence) vkDestroyFence(dev, frameFence, nullptr);
   // Buffers and images release themselves (members) before ctx, which is declared first.
-  for (Buffer* b : {&frameParams, &rest, &basisOffsets, &basisEntries, &calOffsets, &calEntries,
-                    &cage, &skin, &positions, &normals, &triangles, &adjOffsets, &adjFaces, &corners,
-                    &renderIndices, &marked, &readback})
+  for (Buffer* b :
+       {&frameParams, &rest, &basisOffsets, &basisEntries, &calOffsets, &calEntries, &cage, &skin,
+        &positions, &normals, &adjOffsets, &adjEdges, &corners, &renderIndices, &marked, &readback})
     b->reset();
   for (Image* i : {&texture, &msaaColor, &depth, &resolved}) i->reset();
 }
@@ -120,7 +126,8 @@ VkDescriptorSetLayout storageLayout(VkDevice dev, uint32_t count, VkShaderStageF
   for (uint32_t i = 0; i < count; ++i)
     b.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages, nullptr});
   if (withSampler)
-    b.push_back({count, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr});
+    b.push_back({count, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT,
+                 nullptr});
   VkDescriptorSetLayoutCreateInfo ci{.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO,
                                      .bindingCount = static_cast<uint32_t>(b.size()),
                                      .pBindings = b.data()};
@@ -142,14 +149,16 @@ VkPipelineLayout pipelineLayout(VkDevice dev, VkDescriptorSetLayout set, uint32_
   return l;
 }
 
-VkPipeline computePipeline(VkDevice dev, VkPipelineLayout layout, const uint32_t* code, size_t bytes) {
+VkPipeline computePipeline(VkDevice dev, VkPipelineLayout layout, const uint32_t* code,
+                           size_t bytes) {
   VkShaderModule m = vk::createShader(dev, code, bytes);
-  VkComputePipelineCreateInfo ci{.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO,
-                                 .stage = {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
-                                           .stage = VK_SHADER_STAGE_COMPUTE_BIT,
-                                           .module = m,
-                                           .pName = "main"},
-                                 .layout = layout};
+  VkComputePipelineCreateInfo ci{
+      .sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO,
+      .stage = {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+                .stage = VK_SHADER_STAGE_COMPUTE_BIT,
+                .module = m,
+                .pName = "main"},
+      .layout = layout};
   VkPipeline p;
   VkResult r = vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &p);
   vkDestroyShaderModule(dev, m, nullptr);
@@ -171,37 +180,50 @@ VkPipeline graphicsPipeline(VkDevice dev, VkPipelineLayout layout, const Graphic
   VkShaderModule vs = vk::createShader(dev, d.vert, d.vertBytes);
   VkShaderModule fs = vk::createShader(dev, d.frag, d.fragBytes);
   VkPipelineShaderStageCreateInfo stages[2] = {
-      {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_VERTEX_BIT,
-       .module = vs, .pName = "main"},
-      {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
-       .module = fs, .pName = "main"}};
-  VkPipelineVertexInputStateCreateInfo vi{.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-  VkPipelineInputAssemblyStateCreateInfo ia{.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO,
-                                            .topology = d.topology};
-  VkPipelineViewportStateCreateInfo vp{.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
-                                       .viewportCount = 1, .scissorCount = 1};
+      {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+       .stage = VK_SHADER_STAGE_VERTEX_BIT,
+       .module = vs,
+       .pName = "main"},
+      {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+       .stage = VK_SHADER_STAGE_FRAGMENT_BIT,
+       .module = fs,
+       .pName = "main"}};
+  VkPipelineVertexInputStateCreateInfo vi{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+  VkPipelineInputAssemblyStateCreateInfo ia{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO, .topology = d.topology};
+  VkPipelineViewportStateCreateInfo vp{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO,
+      .viewportCount = 1,
+      .scissorCount = 1};
   // Back faces culled: on lavapipe this saves about a third of the frame (the far side of
   // the head is never rasterised), and an open mouth without a mouth bag shows a dark opening
   // instead of the inside of the skull. Points (overlay) are not culled.
-  VkPipelineRasterizationStateCreateInfo rs{.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
-                                            .polygonMode = VK_POLYGON_MODE_FILL,
-                                            .cullMode = d.topology == VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST
-                                                            ? VkCullModeFlags(VK_CULL_MODE_BACK_BIT)
-                                                            : VkCullModeFlags(VK_CULL_MODE_NONE),
-                                            .frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE,
-                                            .lineWidth = 1.0f};
-  VkPipelineMultisampleStateCreateInfo ms{.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
-                                          .rasterizationSamples = samples};
-  VkPipelineDepthStencilStateCreateInfo ds{.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO,
-                                           .depthTestEnable = d.depthTest,
-                                           .depthWriteEnable = d.depthTest,
-                                           .depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL};
+  VkPipelineRasterizationStateCreateInfo rs{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO,
+      .polygonMode = VK_POLYGON_MODE_FILL,
+      .cullMode = d.topology == VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST
+                      ? VkCullModeFlags(VK_CULL_MODE_BACK_BIT)
+                      : VkCullModeFlags(VK_CULL_MODE_NONE),
+      .frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE,
+      .lineWidth = 1.0f};
+  VkPipelineMultisampleStateCreateInfo ms{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO,
+      .rasterizationSamples = samples};
+  VkPipelineDepthStencilStateCreateInfo ds{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO,
+      .depthTestEnable = d.depthTest,
+      .depthWriteEnable = d.depthTest,
+      .depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL};
   VkPipelineColorBlendAttachmentState cba{.colorWriteMask = 0xF};
-  VkPipelineColorBlendStateCreateInfo cb{.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
-                                         .attachmentCount = 1, .pAttachments = &cba};
+  VkPipelineColorBlendStateCreateInfo cb{
+      .sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO,
+      .attachmentCount = 1,
+      .pAttachments = &cba};
   VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
   VkPipelineDynamicStateCreateInfo dy{.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO,
-                                      .dynamicStateCount = 2, .pDynamicStates = dyn};
+                                      .dynamicStateCount = 2,
+                                      .pDynamicStates = dyn};
   VkPipelineRenderingCreateInfo ri{.sType = VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO,
                                    .colorAttachmentCount = 1,
                                    .pColorAttachmentFormats = &color,
@@ -232,7 +254,7 @@ void Renderer::Impl::createPipelines() {
   VkDevice dev = ctx->device;
   const VkShaderStageFlags gfx = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
   deformSetLayout = storageLayout(dev, 9, VK_SHADER_STAGE_COMPUTE_BIT);
-  normalsSetLayout = storageLayout(dev, 5, VK_SHADER_STAGE_COMPUTE_BIT);
+  normalsSetLayout = storageLayout(dev, 4, VK_SHADER_STAGE_COMPUTE_BIT);
   faceSetLayout = storageLayout(dev, 3, VK_SHADER_STAGE_VERTEX_BIT, true);
   pointsSetLayout = storageLayout(dev, 2, VK_SHADER_STAGE_VERTEX_BIT);
   deformLayout = pipelineLayout(dev, deformSetLayout, 0, 0);
@@ -242,23 +264,28 @@ void Renderer::Impl::createPipelines() {
   deformPipeline = computePipeline(dev, deformLayout, spv_deform_comp, sizeof spv_deform_comp);
   normalsPipeline = computePipeline(dev, normalsLayout, spv_normals_comp, sizeof spv_normals_comp);
   facePipeline = graphicsPipeline(dev, faceLayout,
-                                  {spv_face_vert, sizeof spv_face_vert, spv_face_frag, sizeof spv_face_frag,
-                                   VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, true},
+                                  {spv_face_vert, sizeof spv_face_vert, spv_face_frag,
+                                   sizeof spv_face_frag, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, true},
                                   samples, kColorFormat, depthFormat);
-  pointsPipeline = graphicsPipeline(dev, pointsLayout,
-                                    {spv_points_vert, sizeof spv_points_vert, spv_points_frag,
-                                     sizeof spv_points_frag, VK_PRIMITIVE_TOPOLOGY_POINT_LIST, false},
-                                    samples, kColorFormat, depthFormat);
+  pointsPipeline =
+      graphicsPipeline(dev, pointsLayout,
+                       {spv_points_vert, sizeof spv_points_vert, spv_points_frag,
+                        sizeof spv_points_frag, VK_PRIMITIVE_TOPOLOGY_POINT_LIST, false},
+                       samples, kColorFormat, depthFormat);
 
   VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 32},
                                    {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2}};
   VkDescriptorPoolCreateInfo pci{.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO,
-                                 .maxSets = 4, .poolSizeCount = 2, .pPoolSizes = sizes};
+                                 .maxSets = 4,
+                                 .poolSizeCount = 2,
+                                 .pPoolSizes = sizes};
   VK_CHECK(vkCreateDescriptorPool(dev, &pci, nullptr, &descriptorPool));
-  VkDescriptorSetLayout layouts[4] = {deformSetLayout, normalsSetLayout, faceSetLayout, pointsSetLayout};
+  VkDescriptorSetLayout layouts[4] = {deformSetLayout, normalsSetLayout, faceSetLayout,
+                                      pointsSetLayout};
   VkDescriptorSet sets[4];
   VkDescriptorSetAllocateInfo dai{.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO,
-                                  .descriptorPool = descriptorPool, .descriptorSetCount = 4,
+                                  .descriptorPool = descriptorPool,
+                                  .descriptorSetCount = 4,
                                   .pSetLayouts = layouts};
   VK_CHECK(vkAllocateDescriptorSets(dev, &dai, sets));
   deformSet = sets[0];
@@ -294,7 +321,8 @@ void Renderer::Impl::uploadTexture(int w, int h, const uint8_t* rgba) {
   vkGetPhysicalDeviceFormatProperties(ctx->physical, kColorFormat, &fp);
   if (!(fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT)) mips = 1;
   texture = Image(*ctx, static_cast<uint32_t>(w), static_cast<uint32_t>(h), kColorFormat,
-                  VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                  VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+                      VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                   VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_ASPECT_COLOR_BIT, mips);
   const size_t bytes = static_cast<size_t>(w) * h * 4;
   Buffer staging(*ctx, bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT);
@@ -304,9 +332,11 @@ void Renderer::Impl::uploadTexture(int w, int h, const uint8_t* rgba) {
     vk::imageBarrier(cmd, texture.image, color, VK_IMAGE_LAYOUT_UNDEFINED,
                      VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, 0,
                      VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
-    VkBufferImageCopy region{.imageSubresource = {color, 0, 0, 1},
-                             .imageExtent = {static_cast<uint32_t>(w), static_cast<uint32_t>(h), 1}};
-    vkCmdCopyBufferToImage(cmd, staging.buffer, texture.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+    VkBufferImageCopy region{
+        .imageSubresource = {color, 0, 0, 1},
+        .imageExtent = {static_cast<uint32_t>(w), static_cast<uint32_t>(h), 1}};
+    vkCmdCopyBufferToImage(cmd, staging.buffer, texture.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                           1, &region);
     // Mip chain by successive linear blits (texture minification at small render sizes).
     int mw = w, mh = h;
     for (uint32_t m = 1; m < mips; ++m) {
@@ -351,10 +381,10 @@ void Renderer::Impl::updateDescriptors() {
                       .pBufferInfo = &infos.back()});
   };
   const Buffer* deformBuffers[9] = {&frameParams, &rest, &basisOffsets, &basisEntries, &calOffsets,
-                                    &calEntries, &cage, &skin, &positions};
+                                    &calEntries,  &cage, &skin,         &positions};
   for (uint32_t i = 0; i < 9; ++i) add(deformSet, i, *deformBuffers[i]);
-  const Buffer* normalBuffers[5] = {&positions, &triangles, &adjOffsets, &adjFaces, &normals};
-  for (uint32_t i = 0; i < 5; ++i) add(normalsSet, i, *normalBuffers[i]);
+  const Buffer* normalBuffers[4] = {&positions, &adjOffsets, &adjEdges, &normals};
+  for (uint32_t i = 0; i < 4; ++i) add(normalsSet, i, *normalBuffers[i]);
   add(faceSet, 0, positions);
   add(faceSet, 1, normals);
   add(faceSet, 2, corners);
@@ -367,7 +397,8 @@ void Renderer::Impl::updateDescriptors() {
                     .descriptorCount = 1,
                     .descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
                     .pImageInfo = &ii});
-  vkUpdateDescriptorSets(ctx->device, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
+  vkUpdateDescriptorSets(ctx->device, static_cast<uint32_t>(writes.size()), writes.data(), 0,
+                         nullptr);
 }
 
 namespace {
@@ -398,17 +429,20 @@ void Renderer::Impl::writeFrame(const FrameInput& frame) {
 void Renderer::Impl::recordDeform(VkCommandBuffer cmd) {
   const uint32_t groups = (vertexCount + 63) / 64;
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, deformPipeline);
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, deformLayout, 0, 1, &deformSet, 0, nullptr);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, deformLayout, 0, 1, &deformSet, 0,
+                          nullptr);
   vkCmdDispatch(cmd, groups, 1, 1);
-  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                    VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                    VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, normalsPipeline);
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, normalsLayout, 0, 1, &normalsSet, 0, nullptr);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, normalsLayout, 0, 1, &normalsSet, 0,
+                          nullptr);
   vkCmdPushConstants(cmd, normalsLayout, VK_SHADER_STAGE_COMPUTE_BIT, 0, 4, &vertexCount);
   vkCmdDispatch(cmd, groups, 1, 1);
-  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                    VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
-                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_HOST_READ_BIT);
+  pending.memory(VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                 VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_HOST_BIT,
+                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_HOST_READ_BIT);
 }
 
 void Renderer::Impl::recordDraw(VkCommandBuffer cmd, const Camera& camera) {
@@ -416,31 +450,34 @@ void Renderer::Impl::recordDraw(VkCommandBuffer cmd, const Camera& camera) {
   const bool msaa = samples != VK_SAMPLE_COUNT_1_BIT;
   const VkPipelineStageFlags2 attachStage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
   if (msaa)
-    vk::imageBarrier(cmd, msaaColor.image, color, VK_IMAGE_LAYOUT_UNDEFINED,
-                     VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, attachStage, 0, attachStage,
-                     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    pending.image(msaaColor.image, color, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, attachStage, 0, attachStage,
+                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
   // The previous frame's readback/blit of `resolved` must finish before it is overwritten.
-  vk::imageBarrier(cmd, resolved.image, color, VK_IMAGE_LAYOUT_UNDEFINED,
-                   VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                   VK_PIPELINE_STAGE_2_TRANSFER_BIT | attachStage, 0, attachStage,
-                   VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+  pending.image(resolved.image, color, VK_IMAGE_LAYOUT_UNDEFINED,
+                VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                VK_PIPELINE_STAGE_2_TRANSFER_BIT | attachStage, 0, attachStage,
+                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
   const VkPipelineStageFlags2 depthStages =
       VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
-  vk::imageBarrier(cmd, depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                   VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, depthStages, 0, depthStages,
-                   VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+  pending.image(depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, depthStages, 0, depthStages,
+                VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+
+  pending.record(cmd);
 
   VkClearValue clear{};
   clear.color = {{options.background[0], options.background[1], options.background[2], 1.0f}};
-  VkRenderingAttachmentInfo colorAtt{.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
-                                     .imageView = msaa ? msaaColor.view : resolved.view,
-                                     .imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                                     .resolveMode = msaa ? VK_RESOLVE_MODE_AVERAGE_BIT : VK_RESOLVE_MODE_NONE,
-                                     .resolveImageView = msaa ? resolved.view : VK_NULL_HANDLE,
-                                     .resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                                     .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
-                                     .storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE,
-                                     .clearValue = clear};
+  VkRenderingAttachmentInfo colorAtt{
+      .sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
+      .imageView = msaa ? msaaColor.view : resolved.view,
+      .imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+      .resolveMode = msaa ? VK_RESOLVE_MODE_AVERAGE_BIT : VK_RESOLVE_MODE_NONE,
+      .resolveImageView = msaa ? resolved.view : VK_NULL_HANDLE,
+      .resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+      .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
+      .storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE,
+      .clearValue = clear};
   VkClearValue clearDepth{};
   clearDepth.depthStencil = {1.0f, 0};
   VkRenderingAttachmentInfo depthAtt{.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
@@ -472,22 +509,24 @@ void Renderer::Impl::recordDraw(VkCommandBuffer cmd, const Camera& camera) {
     push.cameraUp[3] = hasTexture ? 1.0f : 0.0f;
     const VkShaderStageFlags gfx = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, facePipeline);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, faceLayout, 0, 1, &faceSet, 0, nullptr);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, faceLayout, 0, 1, &faceSet, 0,
+                            nullptr);
     vkCmdPushConstants(cmd, faceLayout, gfx, 0, sizeof push, &push);
     vkCmdBindIndexBuffer(cmd, renderIndices.buffer, 0, VK_INDEX_TYPE_UINT32);
     vkCmdDrawIndexed(cmd, renderIndexCount, 1, 0, 0, 0);
     if (markedCount > 0) {
       vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pointsPipeline);
-      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pointsLayout, 0, 1, &pointsSet, 0, nullptr);
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pointsLayout, 0, 1, &pointsSet,
+                              0, nullptr);
       vkCmdPushConstants(cmd, pointsLayout, gfx, 0, sizeof push, &push);
       vkCmdDraw(cmd, markedCount, 1, 0, 0);
     }
   }
   vkCmdEndRendering(cmd);
-  vk::imageBarrier(cmd, resolved.image, color, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                   VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, attachStage,
-                   VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
-                   VK_ACCESS_2_TRANSFER_READ_BIT);
+  pending.image(resolved.image, color, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, attachStage,
+                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                VK_ACCESS_2_TRANSFER_READ_BIT);
 }
 
 VkCommandBuffer Renderer::Impl::beginFrame() {
@@ -502,7 +541,8 @@ void Renderer::Impl::submitFrame(VkCommandBuffer cmd, const VkSemaphoreSubmitInf
                                  const VkSemaphoreSubmitInfo* signal) {
   VK_CHECK(vkEndCommandBuffer(cmd));
   VK_CHECK(vkResetFences(ctx->device, 1, &frameFence));
-  VkCommandBufferSubmitInfo cbi{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO, .commandBuffer = cmd};
+  VkCommandBufferSubmitInfo cbi{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO,
+                                .commandBuffer = cmd};
   VkSubmitInfo2 si{.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO_2,
                    .waitSemaphoreInfoCount = wait ? 1u : 0u,
                    .pWaitSemaphoreInfos = wait,
@@ -518,10 +558,18 @@ void Renderer::Impl::submitFrame(VkCommandBuffer cmd, const VkSemaphoreSubmitInf
 
 Renderer::Renderer(const RendererOptions& options) : m_impl(std::make_unique<Impl>(options)) {}
 Renderer::~Renderer() = default;
-const DeviceInfo& Renderer::device() const { return m_impl->ctx->info; }
-int Renderer::validationMessageCount() const { return m_impl->ctx->validationMessages(); }
-int Renderer::width() const { return m_impl->width; }
-int Renderer::height() const { return m_impl->height; }
+const DeviceInfo& Renderer::device() const {
+  return m_impl->ctx->info;
+}
+int Renderer::validationMessageCount() const {
+  return m_impl->ctx->validationMessages();
+}
+int Renderer::width() const {
+  return m_impl->width;
+}
+int Renderer::height() const {
+  return m_impl->height;
+}
 
 void Renderer::resize(int width, int height) {
   if (width <= 0 || height <= 0 || width > 16384 || height > 16384)
@@ -542,7 +590,8 @@ void Renderer::setMesh(const DeformableMesh& mesh) {
 
   std::vector<float> rest4(4 * size_t{V});
   for (uint32_t i = 0; i < V; ++i) {
-    for (int c = 0; c < 3; ++c) rest4[4 * i + static_cast<uint32_t>(c)] = mesh.rest[3 * i + static_cast<uint32_t>(c)];
+    for (int c = 0; c < 3; ++c)
+      rest4[4 * i + static_cast<uint32_t>(c)] = mesh.rest[3 * i + static_cast<uint32_t>(c)];
     rest4[4 * i + 3] = 1.0f;
   }
   s.rest = uploadArray(ctx, rest4, storage);
@@ -594,16 +643,19 @@ void Renderer::setMesh(const DeformableMesh& mesh) {
   s.positions = Buffer(ctx, size_t{V} * 16, storage);
   s.normals = Buffer(ctx, size_t{V} * 16, storage);
 
-  // Normals: vertex→face adjacency.
-  s.triangles = uploadArray(ctx, mesh.triangles, storage);
-  std::vector<uint32_t> adjOffsets(V + 1, 0), adjFaces(3 * size_t{F});
+  // Normals: for each vertex, the edge opposite it in every face around it, in winding order.
+  std::vector<uint32_t> adjOffsets(V + 1, 0), adjEdges(6 * size_t{F});
   for (uint32_t t : mesh.triangles) ++adjOffsets[t + 1];
   for (uint32_t i = 0; i < V; ++i) adjOffsets[i + 1] += adjOffsets[i];
   std::vector<uint32_t> fill(adjOffsets.begin(), adjOffsets.end() - 1);
   for (uint32_t f = 0; f < F; ++f)
-    for (int c = 0; c < 3; ++c) adjFaces[fill[mesh.triangles[3 * f + static_cast<uint32_t>(c)]]++] = f;
+    for (uint32_t c = 0; c < 3; ++c) {
+      const uint32_t at = fill[mesh.triangles[3 * f + c]]++;
+      adjEdges[2 * size_t{at}] = mesh.triangles[3 * f + (c + 1) % 3];
+      adjEdges[2 * size_t{at} + 1] = mesh.triangles[3 * f + (c + 2) % 3];
+    }
   s.adjOffsets = uploadArray(ctx, adjOffsets, storage);
-  s.adjFaces = uploadArray(ctx, adjFaces, storage);
+  s.adjEdges = uploadArray(ctx, adjEdges, storage);
 
   // Render corners: one render vertex per distinct (vertex, uv) pair.
   std::vector<gpu::RenderVertex> corners;
@@ -646,12 +698,14 @@ void Renderer::setMesh(const DeformableMesh& mesh) {
 void Renderer::setCagePositions(const std::vector<float>& cagePositions) {
   Impl& s = *m_impl;
   if (cagePositions.size() != 3 * size_t{s.cageCount})
-    throw std::invalid_argument("setCagePositions: expected #C×3 = " + std::to_string(3 * s.cageCount) +
-                                " floats, got " + std::to_string(cagePositions.size()));
+    throw std::invalid_argument(
+        "setCagePositions: expected #C×3 = " + std::to_string(3 * s.cageCount) + " floats, got " +
+        std::to_string(cagePositions.size()));
   vkDeviceWaitIdle(s.ctx->device);  // the previous frame may still read the cage
   auto* dst = static_cast<float*>(s.cage.mapped);
   for (uint32_t j = 0; j < s.cageCount; ++j) {
-    for (int c = 0; c < 3; ++c) dst[4 * j + static_cast<uint32_t>(c)] = cagePositions[3 * j + static_cast<uint32_t>(c)];
+    for (int c = 0; c < 3; ++c)
+      dst[4 * j + static_cast<uint32_t>(c)] = cagePositions[3 * j + static_cast<uint32_t>(c)];
     dst[4 * j + 3] = 1.0f;
   }
 }
@@ -659,11 +713,14 @@ void Renderer::setCagePositions(const std::vector<float>& cagePositions) {
 void Renderer::setMarkedVertices(const std::vector<uint32_t>& vertices) {
   Impl& s = *m_impl;
   for (uint32_t v : vertices)
-    if (v >= s.vertexCount) throw std::invalid_argument("setMarkedVertices: vertex index out of range");
+    if (v >= s.vertexCount)
+      throw std::invalid_argument("setMarkedVertices: vertex index out of range");
   vkDeviceWaitIdle(s.ctx->device);
-  s.marked = Buffer(*s.ctx, std::max<size_t>(vertices.size(), 1) * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  s.marked =
+      Buffer(*s.ctx, std::max<size_t>(vertices.size(), 1) * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   s.marked.write(vertices.data(), vertices.size() * 4);
-  s.markedCount = s.ctx->largePoints || vertices.empty() ? static_cast<uint32_t>(vertices.size()) : 0u;
+  s.markedCount =
+      s.ctx->largePoints || vertices.empty() ? static_cast<uint32_t>(vertices.size()) : 0u;
   if (s.hasMesh) s.updateDescriptors();
 }
 
@@ -675,9 +732,12 @@ const RgbaImage& Renderer::render(const FrameInput& frame, const Camera& camera)
     s.recordDeform(cmd);
   }
   s.recordDraw(cmd, camera);
-  VkBufferImageCopy region{.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1},
-                           .imageExtent = {static_cast<uint32_t>(s.width), static_cast<uint32_t>(s.height), 1}};
-  vkCmdCopyImageToBuffer(cmd, s.resolved.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, s.readback.buffer, 1, &region);
+  s.pending.record(cmd);
+  VkBufferImageCopy region{
+      .imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1},
+      .imageExtent = {static_cast<uint32_t>(s.width), static_cast<uint32_t>(s.height), 1}};
+  vkCmdCopyImageToBuffer(cmd, s.resolved.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                         s.readback.buffer, 1, &region);
   vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                     VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
   s.submitFrame(cmd);
@@ -691,11 +751,13 @@ std::vector<float> Renderer::deform(const FrameInput& frame) {
   VkCommandBuffer cmd = s.beginFrame();
   s.writeFrame(frame);
   s.recordDeform(cmd);
+  s.pending.record(cmd);
   s.submitFrame(cmd);
   std::vector<float> out(3 * size_t{s.vertexCount});
   const auto* p = static_cast<const float*>(s.positions.mapped);
   for (uint32_t i = 0; i < s.vertexCount; ++i)
-    for (int c = 0; c < 3; ++c) out[3 * i + static_cast<uint32_t>(c)] = p[4 * i + static_cast<uint32_t>(c)];
+    for (int c = 0; c < 3; ++c)
+      out[3 * i + static_cast<uint32_t>(c)] = p[4 * i + static_cast<uint32_t>(c)];
   return out;
 }
 

@@ -25,8 +25,8 @@ struct Renderer::Impl {
   VkPipeline deformPipeline = VK_NULL_HANDLE, normalsPipeline = VK_NULL_HANDLE,
              facePipeline = VK_NULL_HANDLE, pointsPipeline = VK_NULL_HANDLE;
   VkDescriptorPool descriptorPool = VK_NULL_HANDLE;
-  VkDescriptorSet deformSet = VK_NULL_HANDLE, normalsSet = VK_NULL_HANDLE,
-                  faceSet = VK_NULL_HANDLE, pointsSet = VK_NULL_HANDLE;
+  VkDescriptorSet deformSet = VK_NULL_HANDLE, normalsSet = VK_NULL_HANDLE, faceSet = VK_NULL_HANDLE,
+                  pointsSet = VK_NULL_HANDLE;
   VkSampler sampler = VK_NULL_HANDLE;
 
   // Mesh data.
@@ -35,7 +35,7 @@ struct Renderer::Impl {
   uint32_t vertexCount = 0, renderIndexCount = 0, markedCount = 0, cageCount = 0;
   uint32_t coefficientCount = 0, boneCount = 0;
   vk::Buffer frameParams, rest, basisOffsets, basisEntries, calOffsets, calEntries, cage, skin,
-      positions, normals, triangles, adjOffsets, adjFaces, corners, renderIndices, marked;
+      positions, normals, adjOffsets, adjEdges, corners, renderIndices, marked;
   vk::Image texture;
 
   // Targets.
@@ -55,9 +55,13 @@ struct Renderer::Impl {
   void updateDescriptors();
   void uploadTexture(int w, int h, const uint8_t* rgba);
   void writeFrame(const FrameInput& frame);
-  // Deformation + normals; leaves positions/normals readable by vertex shaders and the host.
+  // Dependencies not yet recorded: the record* calls leave their trailing barrier here so the
+  // next one merges with it (lavapipe waits at every barrier command). Record before use.
+  vk::BarrierBatch pending;
+  // Deformation + normals; leaves positions/normals readable by vertex shaders and the host
+  // once `pending` is recorded.
   void recordDeform(VkCommandBuffer cmd);
-  // Draws into the targets; leaves `resolved` in TRANSFER_SRC_OPTIMAL.
+  // Draws into the targets; leaves `resolved` in TRANSFER_SRC_OPTIMAL once `pending` is recorded.
   void recordDraw(VkCommandBuffer cmd, const Camera& camera);
   VkCommandBuffer beginFrame();
   void submitFrame(VkCommandBuffer cmd, const VkSemaphoreSubmitInfo* wait = nullptr,

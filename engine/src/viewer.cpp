@@ -61,40 +61,68 @@ namespace {
 std::string glfwLastError() {
   const char* description = nullptr;
   const int code = glfwGetError(&description);
-  return description ? std::string(description) + " (GLFW error " + std::to_string(code) + ")" : "unknown GLFW error";
+  return description ? std::string(description) + " (GLFW error " + std::to_string(code) + ")"
+                     : "unknown GLFW error";
 }
 
 Key mapKey(int key, bool& known) {
   known = true;
   switch (key) {
-    case GLFW_KEY_SPACE: return Key::Space;
-    case GLFW_KEY_LEFT: return Key::Left;
-    case GLFW_KEY_RIGHT: return Key::Right;
-    case GLFW_KEY_HOME: return Key::Home;
-    case GLFW_KEY_END: return Key::End;
-    case GLFW_KEY_L: return Key::L;
-    case GLFW_KEY_O: return Key::O;
-    case GLFW_KEY_F: return Key::F;
-    case GLFW_KEY_C: return Key::C;
-    case GLFW_KEY_R: return Key::R;
+    case GLFW_KEY_SPACE:
+      return Key::Space;
+    case GLFW_KEY_LEFT:
+      return Key::Left;
+    case GLFW_KEY_RIGHT:
+      return Key::Right;
+    case GLFW_KEY_HOME:
+      return Key::Home;
+    case GLFW_KEY_END:
+      return Key::End;
+    case GLFW_KEY_L:
+      return Key::L;
+    case GLFW_KEY_O:
+      return Key::O;
+    case GLFW_KEY_F:
+      return Key::F;
+    case GLFW_KEY_C:
+      return Key::C;
+    case GLFW_KEY_R:
+      return Key::R;
     case GLFW_KEY_EQUAL:
-    case GLFW_KEY_KP_ADD: return Key::Plus;
+    case GLFW_KEY_KP_ADD:
+      return Key::Plus;
     case GLFW_KEY_MINUS:
-    case GLFW_KEY_KP_SUBTRACT: return Key::Minus;
-    case GLFW_KEY_ESCAPE: return Key::Escape;
-    case GLFW_KEY_Q: return Key::Q;
-    case GLFW_KEY_Z: return Key::Z;
-    case GLFW_KEY_Y: return Key::Y;
-    case GLFW_KEY_S: return Key::S;
-    case GLFW_KEY_M: return Key::M;
-    case GLFW_KEY_H: return Key::H;
-    case GLFW_KEY_D: return Key::D;
-    case GLFW_KEY_N: return Key::N;
-    case GLFW_KEY_P: return Key::P;
-    case GLFW_KEY_TAB: return Key::Tab;
-    case GLFW_KEY_DELETE: return Key::Delete;
-    case GLFW_KEY_BACKSPACE: return Key::Backspace;
-    default: known = false; return Key::Escape;
+    case GLFW_KEY_KP_SUBTRACT:
+      return Key::Minus;
+    case GLFW_KEY_ESCAPE:
+      return Key::Escape;
+    case GLFW_KEY_Q:
+      return Key::Q;
+    case GLFW_KEY_Z:
+      return Key::Z;
+    case GLFW_KEY_Y:
+      return Key::Y;
+    case GLFW_KEY_S:
+      return Key::S;
+    case GLFW_KEY_M:
+      return Key::M;
+    case GLFW_KEY_H:
+      return Key::H;
+    case GLFW_KEY_D:
+      return Key::D;
+    case GLFW_KEY_N:
+      return Key::N;
+    case GLFW_KEY_P:
+      return Key::P;
+    case GLFW_KEY_TAB:
+      return Key::Tab;
+    case GLFW_KEY_DELETE:
+      return Key::Delete;
+    case GLFW_KEY_BACKSPACE:
+      return Key::Backspace;
+    default:
+      known = false;
+      return Key::Escape;
   }
 }
 }  // namespace
@@ -105,14 +133,18 @@ Viewer::Viewer(const ViewerOptions& options) : m_impl(std::make_unique<Impl>()) 
   const char* wayland = std::getenv("WAYLAND_DISPLAY");
   if ((!display || !*display) && (!wayland || !*wayland))
     throw th::EnvironmentError(
-        "no display: DISPLAY is not set (for headless output use `talkinghead render`, or run under xvfb-run)");
-  if (!glfwInit()) throw th::EnvironmentError("cannot initialise the window system: " + glfwLastError());
+        "no display: DISPLAY is not set (for headless output use `talkinghead render`, or run "
+        "under xvfb-run)");
+  if (!glfwInit())
+    throw th::EnvironmentError("cannot initialise the window system: " + glfwLastError());
   try {
     if (!glfwVulkanSupported())
       throw th::EnvironmentError("GLFW found no Vulkan loader/ICD that can present to a window");
     uint32_t count = 0;
     const char** required = glfwGetRequiredInstanceExtensions(&count);
-    if (!required) throw th::EnvironmentError("no Vulkan surface extensions for this window system: " + glfwLastError());
+    if (!required)
+      throw th::EnvironmentError("no Vulkan surface extensions for this window system: " +
+                                 glfwLastError());
     RendererOptions ro;
     ro.width = std::max(1, options.width);
     ro.height = std::max(1, options.height);
@@ -123,14 +155,16 @@ Viewer::Viewer(const ViewerOptions& options) : m_impl(std::make_unique<Impl>()) 
 
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
     glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
-    s.window = glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, nullptr);
+    s.window =
+        glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, nullptr);
     if (!s.window) throw th::EnvironmentError("cannot create a window: " + glfwLastError());
     glfwSetWindowUserPointer(s.window, &s);
     glfwSetKeyCallback(s.window, [](GLFWwindow* w, int key, int, int action, int mods) {
       if (action != GLFW_PRESS && action != GLFW_REPEAT) return;
       bool known = false;
       const Key k = mapKey(key, known);
-      if (known) static_cast<Impl*>(glfwGetWindowUserPointer(w))->onKey(k, (mods & GLFW_MOD_SHIFT) != 0);
+      if (known)
+        static_cast<Impl*>(glfwGetWindowUserPointer(w))->onKey(k, (mods & GLFW_MOD_SHIFT) != 0);
     });
     glfwSetMouseButtonCallback(s.window, [](GLFWwindow* w, int button, int action, int mods) {
       auto* self = static_cast<Impl*>(glfwGetWindowUserPointer(w));
@@ -154,9 +188,11 @@ Viewer::Viewer(const ViewerOptions& options) : m_impl(std::make_unique<Impl>()) 
     VkResult r = glfwCreateWindowSurface(s.ctx().instance, s.window, nullptr, &s.surface);
     if (r != VK_SUCCESS) vk::fail(r, "glfwCreateWindowSurface", __FILE__, __LINE__);
     VkBool32 canPresent = VK_FALSE;
-    VK_CHECK(vkGetPhysicalDeviceSurfaceSupportKHR(s.ctx().physical, s.ctx().queueFamily, s.surface, &canPresent));
+    VK_CHECK(vkGetPhysicalDeviceSurfaceSupportKHR(s.ctx().physical, s.ctx().queueFamily, s.surface,
+                                                  &canPresent));
     if (!canPresent)
-      throw th::EnvironmentError(s.ctx().info.name + " cannot present to this window (no presentation support)");
+      throw th::EnvironmentError(s.ctx().info.name +
+                                 " cannot present to this window (no presentation support)");
     VkSemaphoreCreateInfo si{.sType = VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
     VK_CHECK(vkCreateSemaphore(s.ctx().device, &si, nullptr, &s.acquired));
     s.createSwapchain();
@@ -209,16 +245,22 @@ void Viewer::Impl::createSwapchain() {
   }
   extent = caps.currentExtent.width != UINT32_MAX
                ? caps.currentExtent
-               : VkExtent2D{std::clamp(static_cast<uint32_t>(fw), caps.minImageExtent.width, caps.maxImageExtent.width),
-                            std::clamp(static_cast<uint32_t>(fh), caps.minImageExtent.height, caps.maxImageExtent.height)};
+               : VkExtent2D{std::clamp(static_cast<uint32_t>(fw), caps.minImageExtent.width,
+                                       caps.maxImageExtent.width),
+                            std::clamp(static_cast<uint32_t>(fh), caps.minImageExtent.height,
+                                       caps.maxImageExtent.height)};
   if (!(caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_DST_BIT))
-    throw th::EnvironmentError("the window's swapchain images cannot be written by transfers on " + c.info.name);
+    throw th::EnvironmentError("the window's swapchain images cannot be written by transfers on " +
+                               c.info.name);
   uint32_t n = 0;
   VK_CHECK(vkGetPhysicalDeviceSurfaceFormatsKHR(c.physical, surface, &n, nullptr));
   std::vector<VkSurfaceFormatKHR> formats(n);
   VK_CHECK(vkGetPhysicalDeviceSurfaceFormatsKHR(c.physical, surface, &n, formats.data()));
   // The shader writes display-ready (sRGB-encoded) values, so a UNORM swapchain shows them as is.
-  VkSurfaceFormatKHR chosen = formats.empty() ? VkSurfaceFormatKHR{VK_FORMAT_B8G8R8A8_UNORM, VK_COLOR_SPACE_SRGB_NONLINEAR_KHR} : formats[0];
+  VkSurfaceFormatKHR chosen =
+      formats.empty()
+          ? VkSurfaceFormatKHR{VK_FORMAT_B8G8R8A8_UNORM, VK_COLOR_SPACE_SRGB_NONLINEAR_KHR}
+          : formats[0];
   for (const auto& f : formats)
     if (f.format == VK_FORMAT_B8G8R8A8_UNORM || f.format == VK_FORMAT_R8G8B8A8_UNORM) {
       chosen = f;
@@ -226,20 +268,22 @@ void Viewer::Impl::createSwapchain() {
     }
   format = chosen.format;
   const VkSwapchainKHR old = swapchain;
-  VkSwapchainCreateInfoKHR ci{.sType = VK_STRUCTURE_TYPE_SWAPCHAIN_CREATE_INFO_KHR,
-                              .surface = surface,
-                              .minImageCount = std::min(caps.minImageCount + 1, caps.maxImageCount ? caps.maxImageCount : 8u),
-                              .imageFormat = chosen.format,
-                              .imageColorSpace = chosen.colorSpace,
-                              .imageExtent = extent,
-                              .imageArrayLayers = 1,
-                              .imageUsage = VK_IMAGE_USAGE_TRANSFER_DST_BIT,
-                              .imageSharingMode = VK_SHARING_MODE_EXCLUSIVE,
-                              .preTransform = caps.currentTransform,
-                              .compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR,
-                              .presentMode = VK_PRESENT_MODE_FIFO_KHR,  // always available
-                              .clipped = VK_TRUE,
-                              .oldSwapchain = old};
+  VkSwapchainCreateInfoKHR ci{
+      .sType = VK_STRUCTURE_TYPE_SWAPCHAIN_CREATE_INFO_KHR,
+      .surface = surface,
+      .minImageCount =
+          std::min(caps.minImageCount + 1, caps.maxImageCount ? caps.maxImageCount : 8u),
+      .imageFormat = chosen.format,
+      .imageColorSpace = chosen.colorSpace,
+      .imageExtent = extent,
+      .imageArrayLayers = 1,
+      .imageUsage = VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+      .imageSharingMode = VK_SHARING_MODE_EXCLUSIVE,
+      .preTransform = caps.currentTransform,
+      .compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR,
+      .presentMode = VK_PRESENT_MODE_FIFO_KHR,  // always available
+      .clipped = VK_TRUE,
+      .oldSwapchain = old};
   VK_CHECK(vkCreateSwapchainKHR(c.device, &ci, nullptr, &swapchain));
   for (VkSemaphore sem : renderDone) vkDestroySemaphore(c.device, sem, nullptr);
   renderDone.clear();
@@ -254,30 +298,50 @@ void Viewer::Impl::createSwapchain() {
   needRecreate = false;
 }
 
-Renderer& Viewer::renderer() { return *m_impl->renderer; }
-int Viewer::width() const { return static_cast<int>(m_impl->extent.width); }
-int Viewer::height() const { return static_cast<int>(m_impl->extent.height); }
-int Viewer::swapchainRecreations() const { return m_impl->recreations; }
-void Viewer::resizeWindow(int w, int h) { glfwSetWindowSize(m_impl->window, std::max(1, w), std::max(1, h)); }
-void Viewer::setTitle(const std::string& title) { glfwSetWindowTitle(m_impl->window, title.c_str()); }
+Renderer& Viewer::renderer() {
+  return *m_impl->renderer;
+}
+int Viewer::width() const {
+  return static_cast<int>(m_impl->extent.width);
+}
+int Viewer::height() const {
+  return static_cast<int>(m_impl->extent.height);
+}
+int Viewer::swapchainRecreations() const {
+  return m_impl->recreations;
+}
+void Viewer::resizeWindow(int w, int h) {
+  glfwSetWindowSize(m_impl->window, std::max(1, w), std::max(1, h));
+}
+void Viewer::setTitle(const std::string& title) {
+  glfwSetWindowTitle(m_impl->window, title.c_str());
+}
 
 void Viewer::inject(const SyntheticInput& e) {
   Impl& s = *m_impl;
   switch (e.kind) {
-    case SyntheticInput::Kind::Key: s.onKey(e.key, e.shift); break;
-    case SyntheticInput::Kind::Cursor: s.onCursor(e.x, e.y); break;
+    case SyntheticInput::Kind::Key:
+      s.onKey(e.key, e.shift);
+      break;
+    case SyntheticInput::Kind::Cursor:
+      s.onCursor(e.x, e.y);
+      break;
     case SyntheticInput::Kind::Button:
       s.onCursor(e.x, e.y);
       s.onButton(e.button, e.pressed, e.shift);
       break;
-    case SyntheticInput::Kind::Scroll: s.pending.scroll += e.y; break;
+    case SyntheticInput::Kind::Scroll:
+      s.pending.scroll += e.y;
+      break;
   }
 }
 
 ViewerInput Viewer::poll(double timeoutSeconds) {
   Impl& s = *m_impl;
-  if (timeoutSeconds > 0) glfwWaitEventsTimeout(timeoutSeconds);
-  else glfwPollEvents();
+  if (timeoutSeconds > 0)
+    glfwWaitEventsTimeout(timeoutSeconds);
+  else
+    glfwPollEvents();
   ViewerInput out = std::move(s.pending);
   s.pending = {};
   out.cursorX = s.cursorX;
@@ -295,13 +359,16 @@ void Viewer::present(const FrameInput& frame, const Camera& camera) {
   if (!s.swapchain) return;
   vk::Context& c = s.ctx();
   uint32_t index = 0;
-  VkResult r = vkAcquireNextImageKHR(c.device, s.swapchain, vk::kFenceTimeoutNs, s.acquired, VK_NULL_HANDLE, &index);
+  VkResult r = vkAcquireNextImageKHR(c.device, s.swapchain, vk::kFenceTimeoutNs, s.acquired,
+                                     VK_NULL_HANDLE, &index);
   if (r == VK_ERROR_OUT_OF_DATE_KHR) {
     s.needRecreate = true;
     return;  // the next present recreates it
   }
-  if (r == VK_TIMEOUT) throw th::EnvironmentError("the window system did not hand out a swapchain image within 20 s");
-  if (r != VK_SUCCESS && r != VK_SUBOPTIMAL_KHR) vk::fail(r, "vkAcquireNextImageKHR", __FILE__, __LINE__);
+  if (r == VK_TIMEOUT)
+    throw th::EnvironmentError("the window system did not hand out a swapchain image within 20 s");
+  if (r != VK_SUCCESS && r != VK_SUBOPTIMAL_KHR)
+    vk::fail(r, "vkAcquireNextImageKHR", __FILE__, __LINE__);
 
   Renderer::Impl& ri = s.renderer->impl();
   VkCommandBuffer cmd = ri.beginFrame();
@@ -309,13 +376,16 @@ void Viewer::present(const FrameInput& frame, const Camera& camera) {
     ri.writeFrame(frame);
     ri.recordDeform(cmd);
   }
-  ri.recordDraw(cmd, camera);  // leaves ri.resolved in TRANSFER_SRC_OPTIMAL
+  ri.recordDraw(cmd, camera);  // leaves ri.resolved in TRANSFER_SRC_OPTIMAL (pending)
   const VkImage target = s.images[index];
-  vk::imageBarrier(cmd, target, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+  ri.pending.image(target, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_TRANSFER_BIT, 0,
                    VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
-  const auto w = static_cast<int32_t>(std::min<uint32_t>(s.extent.width, static_cast<uint32_t>(ri.width)));
-  const auto h = static_cast<int32_t>(std::min<uint32_t>(s.extent.height, static_cast<uint32_t>(ri.height)));
+  ri.pending.record(cmd);
+  const auto w =
+      static_cast<int32_t>(std::min<uint32_t>(s.extent.width, static_cast<uint32_t>(ri.width)));
+  const auto h =
+      static_cast<int32_t>(std::min<uint32_t>(s.extent.height, static_cast<uint32_t>(ri.height)));
   VkImageBlit blit{.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1},
                    .srcOffsets = {{0, 0, 0}, {w, h, 1}},
                    .dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1},
@@ -339,8 +409,10 @@ void Viewer::present(const FrameInput& frame, const Camera& camera) {
                       .pSwapchains = &s.swapchain,
                       .pImageIndices = &index};
   r = vkQueuePresentKHR(c.queue, &pi);
-  if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR) s.needRecreate = true;
-  else if (r != VK_SUCCESS) vk::fail(r, "vkQueuePresentKHR", __FILE__, __LINE__);
+  if (r == VK_ERROR_OUT_OF_DATE_KHR || r == VK_SUBOPTIMAL_KHR)
+    s.needRecreate = true;
+  else if (r != VK_SUCCESS)
+    vk::fail(r, "vkQueuePresentKHR", __FILE__, __LINE__);
 }
 
 }  // namespace engine
