@@ -262,7 +262,9 @@ nlohmann::json fitFace(const FitRequest& req) {
                                          {"vertices_pulled", fit.foldRepair.verticesPulled},
                                          {"new_inversions_after", fit.foldRepair.remaining},
                                          {"untangle_rounds", fit.foldRepair.untangleRounds},
-                                         {"inverted_after", fit.foldRepair.inverted}};
+                                         {"inverted_after", fit.foldRepair.inverted},
+                                         {"toward", fit.repairedTowardCage ? "refined cage"
+                                                                           : "paper"}};
   }
   report["rescale_factor"] = {fit.rescaleFactor.x(), fit.rescaleFactor.y(), fit.rescaleFactor.z()};
   report["fapu"] = {{"IRISD0", fapu.IRISD0}, {"ES0", fapu.ES0}, {"ENS0", fapu.ENS0},

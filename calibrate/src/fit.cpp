@@ -1,5 +1,6 @@
 #include "calibrate/fit.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "common/error.h"
@@ -106,6 +107,7 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
     out.inputCage.V = refined.cage;
     out.V = refined.V;
     out.rigidParts = followCageRigidly(out.V, generic.V, label);
+    const th::MatX3d cageV = out.V;
     // Landmarks on parts (the pupils on eyeballs) moved their part through the cage; the
     // projection moves skin only.
     std::vector<LandmarkConstraint> heldSkin;
@@ -115,8 +117,48 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
       out.V = projectToSurface(out.V, generic.F, skin, bvh, inputNormals, heldSkin,
                                options.project, &generic.V);
     if (options.repairFolds) {
-      out.foldRepair = repairFolds(out.V, out.deformed, generic.V, generic.F, skin);
+      const std::vector<bool>& movable = skin;
+      // Two candidates, both folding nothing the paper's fit does not:
+      //  A. toward the refined cage's face (nearer the input and the landmarks than the
+      //     paper's); it may itself fold a few triangles that untangling leaves, which then go
+      //     toward the paper's fit, first with the feature points held, else without;
+      //  B. toward the paper's fit.
+      // The one with fewer inversions wins, then the one nearer the landmarks.
+      const auto landmarkMax = [&](const th::MatX3d& X) {
+        double worst = 0;
+        for (const LandmarkConstraint& l : held)
+          worst = std::max(worst, (X.row(l.vertex).transpose() - l.target).norm());
+        return worst;
+      };
+      const auto towardPaper = [&](const th::MatX3d& X, const std::vector<bool>& mask) {
+        return repairFolds(X, out.deformed, generic.V, generic.F, mask);
+      };
+      const th::MatX3d projected = out.V;
+      out.foldRepair = towardPaper(projected, movable);
       out.V = out.foldRepair.V;
+      if (options.repairTowardCage) {
+        FoldRepairResult a = repairFolds(projected, cageV, generic.V, generic.F, movable);
+        std::vector<bool> aroundLandmarks = movable;
+        for (const LandmarkConstraint& l : heldSkin)
+          aroundLandmarks[static_cast<size_t>(l.vertex)] = false;
+        for (const std::vector<bool>* mask :
+             std::initializer_list<const std::vector<bool>*>{&aroundLandmarks, &movable}) {
+          if (a.inverted == 0) break;
+          FoldRepairResult next = towardPaper(a.V, *mask);
+          if (next.inverted >= a.inverted && mask == &aroundLandmarks) continue;
+          next.newInversions = a.newInversions;
+          next.verticesPulled += a.verticesPulled;
+          next.rounds += a.rounds;
+          next.untangleRounds += a.untangleRounds;
+          a = std::move(next);
+        }
+        if (a.inverted < out.foldRepair.inverted ||
+            (a.inverted == out.foldRepair.inverted && landmarkMax(a.V) < landmarkMax(out.V))) {
+          out.foldRepair = std::move(a);
+          out.V = out.foldRepair.V;
+          out.repairedTowardCage = true;
+        }
+      }
       out.foldRepair.V.resize(0, 3);
     }
     out.deformed = out.V;

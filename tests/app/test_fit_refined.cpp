@@ -33,8 +33,15 @@ TEST(FitRefined, BeatsThePaperOnASharedHead) {
   // the mouth corners and ears; an exact hold there would fold the skin (see ProjectOptions).
   EXPECT_LT(q["landmark_max_percent_of_height"].get<double>(),
             paper["landmark_max_percent_of_height"].get<double>());
+  // Repairing the folds toward the refined cage's face instead of the paper's keeps the
+  // feature points far nearer their landmarks than the paper does (7.7 % → 1.7 % here).
+  EXPECT_LT(q["landmark_max_percent_of_height"].get<double>(),
+            0.5 * paper["landmark_max_percent_of_height"].get<double>());
+  EXPECT_LT(refinedMean, 0.25) << "issue 7's target, % of head height";
   EXPECT_LE(q["inverted_triangles"].get<int>(), paper["inverted_triangles"].get<int>());
+  EXPECT_EQ(q["inverted_triangles"].get<int>(), 0);
   EXPECT_EQ(rep["refine"]["fold_repair"]["new_inversions_after"].get<int>(), 0);
+  EXPECT_EQ(rep["refine"]["fold_repair"]["toward"], "refined cage");
   EXPECT_EQ(rep["method"], "refined");
   ASSERT_FALSE(rep["refine"]["iterations"].empty());
 }

@@ -3,7 +3,8 @@
 // Not a test: prints a table, run by hand on a quiet machine.
 //
 //   bench_fit_heads [--generic FACE] [--heads a,b,...] [--no-check] [--no-unseen] [--out DIR]
-//                   [name=value ...]   (refined options, e.g. refine.smoothness=1e-2)
+//                   [--worst-landmarks N] [name=value ...]
+//                   (refined options, e.g. refine.smoothness=1e-2)
 //
 // Per head and method: fit→input and input→fit mean/max, two-sided Hausdorff (% of the head
 // height, top of head to 2.1, calibrate/measure.h), landmark error, triangles inverted w.r.t. the
@@ -188,6 +189,8 @@ void setOption(calibrate::FitOptions& o, const std::string& key, double v) {
     o.project.foldRetries = static_cast<int>(v);
   } else if (key == "repair") {
     o.repairFolds = v != 0;
+  } else if (key == "repairTowardCage") {
+    o.repairTowardCage = v != 0;
   } else if (key == "projection") {
     o.projectToSurface = v != 0;
   } else if (auto it = d.find(key); it != d.end() && it->second) {
@@ -224,6 +227,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> names = {"lee_perry_smith", "makehuman_base",  "ict_neutral",
                                       "ict_identity_s1", "ict_identity_s7", "standardizeme_example"};
     bool check = true, unseen = true;
+    int worstLandmarks = 0;
     fs::path out = fs::temp_directory_path() / "bench_fit_heads";
     calibrate::FitOptions refined;
     refined.method = calibrate::FitMethod::Refined;
@@ -237,6 +241,8 @@ int main(int argc, char** argv) {
         for (std::string n; std::getline(ss, n, ',');) names.push_back(n);
       } else if (a == "--no-check") {
         check = false;
+      } else if (a == "--worst-landmarks" && i + 1 < argc) {
+        worstLandmarks = std::atoi(argv[++i]);
       } else if (a == "--no-unseen") {
         unseen = false;
       } else if (a == "--out" && i + 1 < argc) {
@@ -286,8 +292,9 @@ int main(int argc, char** argv) {
         if (isRefined) {
           std::printf(" (refine %.2fs", rep["timings_s"]["refine"].get<double>());
           if (rep["refine"].contains("fold_repair"))
-            std::printf(", %d new folds repaired, %d vertices pulled",
+            std::printf(", %d new folds repaired toward %s, %d vertices pulled",
                         rep["refine"]["fold_repair"]["new_inversions_before"].get<int>(),
+                        rep["refine"]["fold_repair"]["toward"].get<std::string>().c_str(),
                         rep["refine"]["fold_repair"]["vertices_pulled"].get<int>());
           std::printf(")");
         }
@@ -312,6 +319,22 @@ int main(int argc, char** argv) {
                         near->name.c_str(), 100 * (near->position - a.worst).norm() / height);
         }
         std::printf("\n");
+        if (worstLandmarks > 0) {
+          // Which feature points miss their landmarks most (fitted vertex vs input landmark).
+          const th::Mesh fitted = th::readObj(r.out / "mesh.obj");
+          const calibrate::Landmarks got = calibrate::readLandmarks(r.out / "landmarks.json", fitted);
+          const calibrate::Landmarks want = calibrate::readLandmarks(h.landmarks, input);
+          const double height = rep["quality"]["height"].get<double>();
+          std::vector<std::pair<double, std::string>> errors;
+          for (const calibrate::Landmark& l : want.points)
+            if (const calibrate::Landmark* g = got.find(l.name))
+              errors.emplace_back(100 * (g->position - l.position).norm() / height, l.name);
+          std::sort(errors.rbegin(), errors.rend());
+          std::printf("    worst landmarks:");
+          for (size_t k = 0; k < errors.size() && k < static_cast<size_t>(worstLandmarks); ++k)
+            std::printf(" %s %.2f%%", errors[k].second.c_str(), errors[k].first);
+          std::printf("\n");
+        }
         std::fflush(stdout);
       }
     }

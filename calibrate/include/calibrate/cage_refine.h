@@ -20,9 +20,12 @@
 // H is sparse (rows: fitted vertices, columns: cage vertices); shapes are checked with assert.
 //
 // fit's refined pipeline (calibrate/fit.cpp): refineCage → followCageRigidly (parts that are not
-// skin) → projectToSurface (skin, fold-guarded) → repairFolds (toward the paper's H·C₀).
+// skin) → projectToSurface (skin, fold-guarded) → repairFolds, toward the refined cage's face
+// (its own few folds then toward the paper's H·C₀) or toward the paper's, whichever keeps no
+// more inversions and the landmarks nearer (FitOptions::repairTowardCage).
 // Landmarks are held moderately (RefineOptions/ProjectOptions::landmarkWeight): on the seed's
-// generic an exact hold costs hundreds of folds, which repairFolds then undoes around them.
+// generic an exact hold costs hundreds of folds (eyelids, ear lobes, mouth corners), which
+// repairFolds then undoes around them.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <vector>

@@ -45,6 +45,10 @@ struct FitOptions {
   // refined: pull the face back toward the paper's H·C' wherever it folds a triangle the
   // paper's fit does not (repairFolds), so refined never inverts more triangles than paper.
   bool repairFolds = true;
+  // refined: also try repairFolds toward the refined cage's face (followCageRigidly applied;
+  // its own few folds then toward the paper's) and keep it when it has no more inversions and
+  // is nearer the landmarks than the repair toward the paper's fit.
+  bool repairTowardCage = true;
   CageOptions cage;
   HarmonicOptions harmonic;
   Rescale rescale = Rescale::PerAxis;
@@ -78,7 +82,8 @@ struct FitResult {
   th::MatX3d paperV;
   std::vector<RefineIteration> refineIterations;
   double truncatedMass = 0;
-  FoldRepairResult foldRepair;  // its V left empty
+  FoldRepairResult foldRepair;    // its V left empty
+  bool repairedTowardCage = false;  // the fold repair kept toward the refined cage's face
   int rigidParts = 0;           // parts that are not skin, moved by one similarity each
   double refineSeconds = 0;
 };
