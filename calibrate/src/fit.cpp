@@ -120,8 +120,9 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
       const std::vector<bool>& movable = skin;
       // Two candidates, both folding nothing the paper's fit does not:
       //  A. toward the refined cage's face (nearer the input and the landmarks than the
-      //     paper's); it may itself fold a few triangles that untangling leaves, which then go
-      //     toward the paper's fit, first with the feature points held, else without;
+      //     paper's), with the feature points held or not; it may itself fold a few triangles
+      //     that untangling leaves, which then go toward the paper's fit, first with the
+      //     feature points held, else without;
       //  B. toward the paper's fit.
       // The one with fewer inversions wins, then the one nearer the landmarks.
       const auto landmarkMax = [&](const th::MatX3d& X) {
@@ -137,26 +138,29 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
       out.foldRepair = towardPaper(projected, movable);
       out.V = out.foldRepair.V;
       if (options.repairTowardCage) {
-        FoldRepairResult a = repairFolds(projected, cageV, generic.V, generic.F, movable);
         std::vector<bool> aroundLandmarks = movable;
         for (const LandmarkConstraint& l : heldSkin)
           aroundLandmarks[static_cast<size_t>(l.vertex)] = false;
-        for (const std::vector<bool>* mask :
-             std::initializer_list<const std::vector<bool>*>{&aroundLandmarks, &movable}) {
-          if (a.inverted == 0) break;
-          FoldRepairResult next = towardPaper(a.V, *mask);
-          if (next.inverted >= a.inverted && mask == &aroundLandmarks) continue;
-          next.newInversions = a.newInversions;
-          next.verticesPulled += a.verticesPulled;
-          next.rounds += a.rounds;
-          next.untangleRounds += a.untangleRounds;
-          a = std::move(next);
-        }
-        if (a.inverted < out.foldRepair.inverted ||
-            (a.inverted == out.foldRepair.inverted && landmarkMax(a.V) < landmarkMax(out.V))) {
-          out.foldRepair = std::move(a);
-          out.V = out.foldRepair.V;
-          out.repairedTowardCage = true;
+        const std::initializer_list<const std::vector<bool>*> masks = {&aroundLandmarks,
+                                                                       &movable};
+        for (const std::vector<bool>* first : masks) {
+          FoldRepairResult a = repairFolds(projected, cageV, generic.V, generic.F, *first);
+          for (const std::vector<bool>* mask : masks) {
+            if (a.inverted == 0) break;
+            FoldRepairResult next = towardPaper(a.V, *mask);
+            if (next.inverted >= a.inverted && mask == &aroundLandmarks) continue;
+            next.newInversions = a.newInversions;
+            next.verticesPulled += a.verticesPulled;
+            next.rounds += a.rounds;
+            next.untangleRounds += a.untangleRounds;
+            a = std::move(next);
+          }
+          if (a.inverted < out.foldRepair.inverted ||
+              (a.inverted == out.foldRepair.inverted && landmarkMax(a.V) < landmarkMax(out.V))) {
+            out.foldRepair = std::move(a);
+            out.V = out.foldRepair.V;
+            out.repairedTowardCage = true;
+          }
         }
       }
       out.foldRepair.V.resize(0, 3);

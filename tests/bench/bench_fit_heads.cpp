@@ -313,9 +313,13 @@ int main(int argc, char** argv) {
             if (!near || (l.position - a.worst).norm() < (near->position - a.worst).norm())
               near = &l;
           // …and how far below the top of the head (100 % = the chin 2.1, more = the neck).
+          // …and where across and front to back (0 % = the bounding box's −x / back side).
+          const th::Aabb box = th::boundingBox(input.V);
+          const Eigen::Vector3d rel =
+              100 * (a.worst - box.min).cwiseQuotient(box.max - box.min);
           if (near)
-            std::printf(" max %.0f%% below the top, nearest FP %s at %.1f%%",
-                        100 * (th::boundingBox(input.V).max.y() - a.worst.y()) / height,
+            std::printf(" max %.0f%% below the top (x %.0f%%, z %.0f%% of the box), nearest FP %s at %.1f%%",
+                        100 * (box.max.y() - a.worst.y()) / height, rel.x(), rel.z(),
                         near->name.c_str(), 100 * (near->position - a.worst).norm() / height);
         }
         std::printf("\n");

@@ -87,7 +87,10 @@ struct ProjectOptions {
   int passes = 4;
   double stiffness = 2.0;  // λ
   double maxDistance = 0;  // 0 → 3 % of the input's bounding-box diagonal
-  double minNormalDot = 0.5;
+  // Lenient (~78°): the generic's ear rims and backs meet the input at steep angles, and a
+  // stricter test leaves them off the input (the fit→input max); the fold guard catches what
+  // folds.
+  double minNormalDot = 0.2;
   // Per landmark, relative to one data vertex. Moderate on purpose: where a head's marked point
   // and the generic's surface correspondence disagree (mouth corners, ears: 3–5 % of the head
   // height on the shared heads) an exact hold folds the skin around it; repairFolds would then
