@@ -84,7 +84,10 @@ std::uint64_t bindingKey(const th::Mesh& generic, const Landmarks& landmarks,
   h = hashBytes(cageParams, sizeof cageParams, h);
   const int hp[] = {static_cast<int>(hopt.method), hopt.resolution, hopt.padding,
                     hopt.fluxSubdivisions};
-  return hashBytes(hp, sizeof hp, h);
+  h = hashBytes(hp, sizeof hp, h);
+  // The near-cage correction changes the grid's weights; the boundary method ignores it.
+  const double band = hopt.method == HarmonicMethod::Grid ? hopt.boundaryBand : 0.0;
+  return hashBytes(&band, sizeof band, h);
 }
 
 void writeBindingCache(const std::filesystem::path& path, std::uint64_t key,

@@ -128,14 +128,57 @@ Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> gridHarmo
   A.setFromTriplets(at.begin(), at.end());
   B.setFromTriplets(bt.begin(), bt.end());
 
-  // Trilinear rows: interior corners into E (#points×n), outside corners into the MVC part.
-  const Eigen::Index np = points.rows();
+  // Near-cage correction (HarmonicOptions::boundaryBand): a point p closer than the band to the
+  // cage also evaluates the grid at its closest cage point q, whose exact coordinates are
+  // the barycentric weights φ(q) of q's triangle. The grid's error there, φ(q) − H(q), is added
+  // to H(p) faded out with the distance: H(p) += s(|p − q|)·(φ(q) − H(q)). The error row sums to
+  // zero and has zero linear moment (both H(q) and φ(q) are partitions of unity and linearly
+  // precise), so the correction keeps partition of unity and linear precision for any s, and
+  // makes the coordinates exact on the cage (s(0) = 1).
+  struct NearCage {
+    Eigen::Index row;  // of the query point
+    double fade;       // s(|p − q|)
+    SurfacePoint q;
+  };
+  std::vector<NearCage> nearCage;
+  if (options.boundaryBand > 0) {
+    // The band is a length of the cage (its mean edge), not of the grid, so that the corrected
+    // coordinates are one function of the cage refined by the grid: a band in cells made
+    // the 32→64 refinement change worse just inside it (measured, calibrate/README.md).
+    double edge = 0;
+    for (Eigen::Index f = 0; f < cageF.rows(); ++f)
+      for (int c = 0; c < 3; ++c)
+        edge += (cageV.row(cageF(f, c)) - cageV.row(cageF(f, (c + 1) % 3))).norm();
+    edge /= 3.0 * static_cast<double>(cageF.rows());
+    const double band = options.boundaryBand * edge;
+    std::vector<SurfacePoint> closest(static_cast<size_t>(points.rows()));
+    parallelFor(static_cast<long long>(points.rows()), [&](long long r) {
+      closest[static_cast<size_t>(r)] = bvh.closest(points.row(r).transpose());
+    });
+    for (Eigen::Index r = 0; r < points.rows(); ++r) {
+      const SurfacePoint& q = closest[static_cast<size_t>(r)];
+      if (q.distance >= band) continue;
+      const double t = q.distance / band;
+      // (1 − t)²: full at the cage, gone at the band's edge. The smoothstep (1 − t)²(1 + 2t),
+      // which corrects more in the band's inner half, gave the same largest refinement change
+      // but weights down to −3e-3 on the seed's generic (this: −4e-7).
+      nearCage.push_back({r, (1 - t) * (1 - t), q});
+    }
+  }
+  stats.nearCagePoints = static_cast<int>(nearCage.size());
+  th::MatX3d evaluated(points.rows() + static_cast<Eigen::Index>(nearCage.size()), 3);
+  evaluated.topRows(points.rows()) = points;
+  for (size_t k = 0; k < nearCage.size(); ++k)
+    evaluated.row(points.rows() + static_cast<Eigen::Index>(k)) = nearCage[k].q.point.transpose();
+
+  // Trilinear rows: interior corners into E (#evaluated×n), outside corners into the MVC part.
+  const Eigen::Index np = evaluated.rows();
   std::vector<Eigen::Triplet<double>> et;
   std::unordered_map<long long, int> outsideCorner;
   std::vector<long long> outsideNodes;
   std::vector<std::tuple<Eigen::Index, int, double>> outsideUse;
   for (Eigen::Index r = 0; r < np; ++r) {
-    const Eigen::Vector3d g = (points.row(r).transpose() - lo) / h;
+    const Eigen::Vector3d g = (evaluated.row(r).transpose() - lo) / h;
     int c0[3];
     double f[3];
     for (int a = 0; a < 3; ++a) {
@@ -245,6 +288,14 @@ Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> gridHarmo
   if (failure) std::rethrow_exception(failure);
   stats.solveSeconds = th::secondsSince(t2);
   stats.solveCpuSeconds = processCpuSeconds() - cpu2;
+
+  for (size_t k = 0; k < nearCage.size(); ++k) {
+    const NearCage& c = nearCage[k];
+    const Eigen::Index qRow = points.rows() + static_cast<Eigen::Index>(k);
+    H.row(c.row) -= c.fade * H.row(qRow);
+    for (int v = 0; v < 3; ++v) H(c.row, cageF(c.q.face, v)) += c.fade * c.q.barycentric[v];
+  }
+  if (!nearCage.empty()) H.conservativeResize(points.rows(), Eigen::NoChange);
   if (statsOut) *statsOut = stats;
   return H;
 }

@@ -1,8 +1,11 @@
 // bench_calibrate: figures for the calibration (not a test; run on a quiet machine).
 //   bench_calibrate precompute METHOD [R] [block]  harmonic coordinates of the seed's generic:
 //                                        time, peak RSS, linear-precision error / bbox diagonal
-//   bench_calibrate refine METHOD R1 R2  weight change between two refinements (grid: cells
-//                                        along the longest side; boundary: flux subdivisions)
+//   bench_calibrate refine METHOD R1 R2 [BAND]  weight change between two refinements (grid:
+//                                        cells along the longest side; boundary: flux
+//                                        subdivisions): mean, 99th percentile and max, overall
+//                                        and by distance to the cage; BAND: the grid's
+//                                        near-cage correction band in cells (0 = off)
 //   bench_calibrate fit METHOD [R] [HEAD]  fit with a warm cache: landmarks → written face folder
 //   bench_calibrate accuracy             grid 32, grid 64 and boundary 0 against boundary 1 (the
 //                                        finest affordable solution, second order), at the
@@ -11,10 +14,12 @@
 // Each mode runs in its own process so the peak RSS is that mode's.
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "calibrate/fit.h"
 #include "calibrate/triangle_bvh.h"
@@ -104,9 +109,9 @@ int precompute(calibrate::HarmonicMethod method, int resolution, int block) {
   if (method == calibrate::HarmonicMethod::Grid)
     std::printf(
         "  grid %dx%dx%d h=%.4f, unknowns %d, cut links %d (fallbacks %d), MVC corners %d, "
-        "nnz(L) %lld\n",
+        "near-cage points %d, nnz(L) %lld\n",
         h.nx, h.ny, h.nz, h.cellSize, h.unknowns, h.cutLinks, h.cutFallbacks, h.mvcCorners,
-        h.factorNonzeros);
+        h.nearCagePoints, h.factorNonzeros);
   else
     std::printf("  flux faces %d, collocation points %d, min winding number %.12f\n",
                 h.fluxUnknowns, h.collocationPoints, h.minWinding);
@@ -122,17 +127,22 @@ int precompute(calibrate::HarmonicMethod method, int resolution, int block) {
   return 0;
 }
 
-int refine(calibrate::HarmonicMethod method, int r1, int r2) {
+int refine(calibrate::HarmonicMethod method, int r1, int r2, double band) {
   const Generic g = loadGeneric();
   calibrate::FitOptions o;
   o.harmonic = harmonicOptions(method, r1, 0);
+  if (band >= 0) o.harmonic.boundaryBand = band;
   const calibrate::GenericBinding a =
       calibrate::bindGeneric(g.mesh, g.landmarks, g.topology, o, {});
   o.harmonic = harmonicOptions(method, r2, 0);
+  if (band >= 0) o.harmonic.boundaryBand = band;
+  std::printf("refine %s R=%d → R=%d, grid near-cage band %g mean cage edges\n",
+              calibrate::harmonicMethodName(method), r1, r2, o.harmonic.boundaryBand);
   const calibrate::GenericBinding b =
       calibrate::bindGeneric(g.mesh, g.landmarks, g.topology, o, {});
   const calibrate::RowMatrix d = a.H - b.H;
-  // The change by distance to the cage, in units of the cage's mean edge length.
+  // The change per model vertex (largest |ΔH| in its row), overall and by distance to the cage,
+  // in cage edges (mean edge length) and in cells of the coarser grid.
   {
     const calibrate::TriangleBvh bvh(a.cage.V, a.cage.F);
     double edge = 0;
@@ -140,20 +150,42 @@ int refine(calibrate::HarmonicMethod method, int r1, int r2) {
       for (int k = 0; k < 3; ++k)
         edge += (a.cage.V.row(a.cage.F(f, k)) - a.cage.V.row(a.cage.F(f, (k + 1) % 3))).norm();
     edge /= 3.0 * static_cast<double>(a.cage.F.rows());
-    const double bounds[] = {0.03, 0.1, 0.3, 1, 3, 1e30};
-    double worst[6] = {}, count[6] = {};
-    for (Eigen::Index i = 0; i < g.mesh.V.rows(); ++i) {
-      const double dist =
-          (bvh.closest(g.mesh.V.row(i).transpose()).point - g.mesh.V.row(i).transpose()).norm() /
-          edge;
-      int bin = 0;
-      while (dist > bounds[bin]) ++bin;
-      worst[bin] = std::max(worst[bin], d.row(i).cwiseAbs().maxCoeff());
-      ++count[bin];
+    const double cell = th::boundingBox(a.cage.V).extent().maxCoeff() / std::max(r1, 1);
+    const Eigen::Index nv = g.mesh.V.rows();
+    std::vector<double> change(static_cast<size_t>(nv)), dist(static_cast<size_t>(nv));
+    for (Eigen::Index i = 0; i < nv; ++i) {
+      change[static_cast<size_t>(i)] = d.row(i).cwiseAbs().maxCoeff();
+      dist[static_cast<size_t>(i)] =
+          (bvh.closest(g.mesh.V.row(i).transpose()).point - g.mesh.V.row(i).transpose()).norm();
     }
-    std::printf("  max |ΔH| by distance to the cage (mean cage edge %.3f):", edge);
-    for (int k = 0; k < 6; ++k) std::printf(" ≤%g: %.3g (%g v)", bounds[k], worst[k], count[k]);
-    std::printf("\n  min weight %.3g → %.3g\n", a.H.minCoeff(), b.H.minCoeff());
+    auto summary = [&](const std::vector<double>& v) {
+      if (v.empty()) return std::string("-");
+      std::vector<double> s = v;
+      std::sort(s.begin(), s.end());
+      double sum = 0;
+      for (double x : s) sum += x;
+      const size_t p99 = std::min(s.size() - 1, static_cast<size_t>(0.99 * s.size()));
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%zu v: mean %.3g, p99 %.3g, max %.3g", s.size(),
+                    sum / static_cast<double>(s.size()), s[p99], s.back());
+      return std::string(buf);
+    };
+    std::printf("  per vertex max_j |ΔH_ij|: %s\n", summary(change).c_str());
+    auto bands = [&](const char* unit, double length, const std::vector<double>& bounds) {
+      std::printf("  by distance to the cage in %s (%.3f):\n", unit, length);
+      double lo = 0;
+      for (double hi : bounds) {
+        std::vector<double> in;
+        for (size_t i = 0; i < change.size(); ++i)
+          if (dist[i] / length >= lo && dist[i] / length < hi) in.push_back(change[i]);
+        std::printf("    [%g, %g): %s\n", lo, hi, summary(in).c_str());
+        lo = hi;
+      }
+    };
+    bands("mean cage edges", edge, {0.03, 0.1, 0.3, 1, 3, 1e30});
+    if (method == calibrate::HarmonicMethod::Grid)
+      bands("coarse grid cells", cell, {0.1, 0.25, 0.5, 1, 2, 4, 1e30});
+    std::printf("  min weight %.3g → %.3g\n", a.H.minCoeff(), b.H.minCoeff());
   }
   // Also the effect on a real fit: the generic deformed by both onto one head's cage.
   const fs::path heads = kShared / "data" / "heads";
@@ -251,7 +283,8 @@ int main(int argc, char** argv) {
     if (mode == "precompute") return precompute(method, r, argc > 4 ? std::atoi(argv[4]) : 0);
     if (mode == "refine")
       return refine(method, argc > 3 ? r : (grid ? 32 : 0),
-                    argc > 4 ? std::atoi(argv[4]) : (grid ? 64 : 1));
+                    argc > 4 ? std::atoi(argv[4]) : (grid ? 64 : 1),
+                    argc > 5 ? std::atof(argv[5]) : -1);
     if (mode == "fit") return fit(method, r, argc > 4 ? argv[4] : "ict_neutral");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
@@ -259,6 +292,6 @@ int main(int argc, char** argv) {
   }
   std::fprintf(stderr,
                "usage: bench_calibrate precompute grid|boundary [R] [block] | refine grid|boundary "
-               "R1 R2 | fit grid|boundary [R] [HEAD] | accuracy\n");
+               "R1 R2 [BAND] | fit grid|boundary [R] [HEAD] | accuracy\n");
   return 2;
 }

@@ -78,7 +78,8 @@ calibrate::TriangleLayers quadratureLayers(const calibrate::TriangleGeometry& T,
   calibrate::TriangleLayers q;
   const Eigen::Vector3d e1 = (T.v[1] - T.v[0]) / n, e2 = (T.v[2] - T.v[0]) / n;
   const double pieceArea = T.area / (n * n);
-  auto addPiece = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  auto addPiece = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                      const Eigen::Vector3d& c) {
     for (const Eigen::Vector3d& x : {Eigen::Vector3d(0.5 * (a + b)), Eigen::Vector3d(0.5 * (b + c)),
                                      Eigen::Vector3d(0.5 * (c + a))}) {
       const Eigen::Vector3d d = x - eta;
@@ -100,14 +101,14 @@ calibrate::TriangleLayers quadratureLayers(const calibrate::TriangleGeometry& T,
 }
 
 TEST(LayerPotentials, MatchQuadratureAroundTheTriangle) {
-  const auto T = calibrate::triangleGeometry(Eigen::Vector3d(0.1, -0.2, 0.3),
-                                             Eigen::Vector3d(1.2, 0.1, 0.2),
-                                             Eigen::Vector3d(0.3, 0.9, 0.6));
+  const auto T =
+      calibrate::triangleGeometry(Eigen::Vector3d(0.1, -0.2, 0.3), Eigen::Vector3d(1.2, 0.1, 0.2),
+                                  Eigen::Vector3d(0.3, 0.9, 0.6));
   const Eigen::Vector3d c = (T.v[0] + T.v[1] + T.v[2]) / 3;
   // Above, below, beside (in the plane, outside), beyond a corner and far away.
-  const Eigen::Vector3d probes[] = {c + 0.4 * T.n, c - 0.3 * T.n + Eigen::Vector3d(0.2, 0.1, 0),
-                                    T.v[1] + 0.5 * (T.v[1] - c), T.v[2] + Eigen::Vector3d(0.3, 0.4, -0.5),
-                                    Eigen::Vector3d(5, -3, 2)};
+  const Eigen::Vector3d probes[] = {
+      c + 0.4 * T.n, c - 0.3 * T.n + Eigen::Vector3d(0.2, 0.1, 0), T.v[1] + 0.5 * (T.v[1] - c),
+      T.v[2] + Eigen::Vector3d(0.3, 0.4, -0.5), Eigen::Vector3d(5, -3, 2)};
   for (const Eigen::Vector3d& p : probes) {
     const auto exact = calibrate::triangleLayers(T, p);
     const auto q = quadratureLayers(T, p, 200);
@@ -217,22 +218,38 @@ TEST_P(HarmonicMethods, InterpolateTheCage) {
   const NearFace n = pointsNearFaces(cage, 0.005);
   ASSERT_GT(calibrate::windingNumbers(cage.V, cage.F, n.pts).minCoeff(), 0.5);
   if (GetParam() == calibrate::HarmonicMethod::Grid) {
-    // First order at the boundary: better as the grid refines.
-    const double coarse = interpolationError(cage, n, harmonicCoordinates(cage.V, cage.F, n.pts,
-                                                                          options(12)));
-    const double fine = interpolationError(cage, n, harmonicCoordinates(cage.V, cage.F, n.pts,
-                                                                        options(40)));
+    // Plain trilinear interpolation: first order at the boundary, better as the grid refines.
+    HarmonicOptions plain = options(12);
+    plain.boundaryBand = 0;
+    const double coarse =
+        interpolationError(cage, n, harmonicCoordinates(cage.V, cage.F, n.pts, plain));
+    plain.resolution = 40;
+    const double fine =
+        interpolationError(cage, n, harmonicCoordinates(cage.V, cage.F, n.pts, plain));
     EXPECT_LT(fine, coarse);
     EXPECT_LT(fine, 0.25);
+    // With the near-cage correction (the default): exact on the cage, and much closer next to
+    // it than the plain grid at the same resolution.
+    calibrate::HarmonicStats stats;
+    const double corrected = interpolationError(
+        cage, n, harmonicCoordinates(cage.V, cage.F, n.pts, options(12), &stats));
+    EXPECT_EQ(stats.nearCagePoints, 4);
+    std::printf("interpolation error at depth 0.005: plain %.3g (12), %.3g (40); corrected %.3g\n",
+                coarse, fine, corrected);
+    EXPECT_LT(corrected, 0.25 * coarse);
+    const NearFace on = pointsNearFaces(cage, 0);
+    EXPECT_LT(
+        interpolationError(cage, on, harmonicCoordinates(cage.V, cage.F, on.pts, options(12))),
+        1e-12);
   } else {
     // Exact layer potentials: better the closer the point, and close already.
-    const double far = interpolationError(
-        cage, n, harmonicCoordinates(cage.V, cage.F, n.pts, options(0)));
+    const double far =
+        interpolationError(cage, n, harmonicCoordinates(cage.V, cage.F, n.pts, options(0)));
     const NearFace closer = pointsNearFaces(cage, 1e-5);
     const double near = interpolationError(
         cage, closer, harmonicCoordinates(cage.V, cage.F, closer.pts, options(0)));
     EXPECT_LT(near, far);
-    EXPECT_LT(far, 0.1);   // measured 0.04 (L1 over the row)
+    EXPECT_LT(far, 0.1);    // measured 0.04 (L1 over the row)
     EXPECT_LT(near, 1e-3);  // measured 8e-5
   }
 }
@@ -256,6 +273,63 @@ INSTANTIATE_TEST_SUITE_P(BothMethods, HarmonicMethods,
                          [](const auto& param) {
                            return std::string(calibrate::harmonicMethodName(param.param));
                          });
+
+// Points between the cage and half an edge inside it, the band the grid's near-cage correction
+// acts on.
+th::MatX3d pointsNearTheCage(const th::test::SyntheticCage& cage, int count, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> face(0, static_cast<int>(cage.F.rows()) - 1);
+  std::uniform_real_distribution<double> u(0, 1);
+  th::MatX3d P(count, 3);
+  for (int i = 0; i < count; ++i) {
+    const int f = face(rng);
+    double a = u(rng), b = u(rng);
+    if (a + b > 1) a = 1 - a, b = 1 - b;
+    const Eigen::Vector3d x = (1 - a - b) * cage.V.row(cage.F(f, 0)).transpose() +
+                              a * cage.V.row(cage.F(f, 1)).transpose() +
+                              b * cage.V.row(cage.F(f, 2)).transpose();
+    P.row(i) = ((1 - 0.15 * u(rng) * u(rng)) * x).transpose();  // star-shaped: inside
+  }
+  return P;
+}
+
+TEST(GridHarmonicCoordinates, NearCageCorrectionKeepsPartitionOfUnityAndLinearPrecision) {
+  const auto cage = th::test::wobblyCage();
+  const th::MatX3d pts = pointsNearTheCage(cage, 200, 6);
+  ASSERT_GT(calibrate::windingNumbers(cage.V, cage.F, pts).minCoeff(), 0.5);
+  HarmonicOptions o;
+  o.resolution = 20;
+  calibrate::HarmonicStats stats;
+  const auto H = harmonicCoordinates(cage.V, cage.F, pts, o, &stats);
+  EXPECT_GT(stats.nearCagePoints, 100);
+  EXPECT_LT((H.rowwise().sum().array() - 1).abs().maxCoeff(), 1e-10);
+  const Eigen::Matrix3d A = someLinearMap();
+  const Eigen::RowVector3d t(0.5, -2, 3);
+  const th::MatX3d moved = H * ((cage.V * A.transpose()).rowwise() + t);
+  const th::MatX3d expected = (pts * A.transpose()).rowwise() + t;
+  EXPECT_LT((moved - expected).rowwise().norm().maxCoeff(), 1e-9);
+  // Not an M-matrix property any more next to the cage, but close to it.
+  EXPECT_GT(H.minCoeff(), -0.01);
+}
+
+TEST(GridHarmonicCoordinates, NearCageCorrectionReducesTheRefinementChangeThere) {
+  // The weights next to the cage change less from one grid to one twice as fine with the
+  // correction than without it (on the seed's generic the max halves: calibrate/README.md).
+  const auto cage = th::test::wobblyCage();
+  const th::MatX3d pts = pointsNearTheCage(cage, 200, 7);
+  auto change = [&](double band) {
+    HarmonicOptions o;
+    o.boundaryBand = band;
+    o.resolution = 16;
+    const auto coarse = harmonicCoordinates(cage.V, cage.F, pts, o);
+    o.resolution = 32;
+    return (coarse - harmonicCoordinates(cage.V, cage.F, pts, o)).cwiseAbs().maxCoeff();
+  };
+  const double plain = change(0), corrected = change(HarmonicOptions{}.boundaryBand);
+  std::printf("max refinement change near the cage: plain %.3g, corrected %.3g\n", plain,
+              corrected);
+  EXPECT_LT(corrected, 0.75 * plain);
+}
 
 TEST(BoundaryHarmonicCoordinates, AgreeWithTheFineGrid) {
   // Two independent discretisations of one Laplace problem: the boundary method against the

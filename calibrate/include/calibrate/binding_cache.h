@@ -19,7 +19,8 @@
 
 namespace calibrate {
 
-constexpr std::uint32_t kBindingCacheVersion = 3;  // 3: harmonic method in the key
+// 3: harmonic method in the key; 4: grid near-cage correction (boundaryBand, in the key), METIS
+constexpr std::uint32_t kBindingCacheVersion = 4;
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 

@@ -11,7 +11,9 @@
 //     matrix A is a symmetric M-matrix, so the coordinates have partition of unity,
 //     non-negativity at the nodes and linear precision to solver precision;
 //   - a query point takes the trilinear interpolation of its cell's corners; a corner outside
-//     the cage takes mean value coordinates (mean_value.h), also linearly precise.
+//     the cage takes mean value coordinates (mean_value.h), also linearly precise;
+//   - a query point near the cage adds the grid's error at its closest cage point, faded out
+//     with the distance (HarmonicOptions::boundaryBand), so the coordinates are exact on the cage.
 // So H = E·A⁻¹·B (E: trilinear rows, B: boundary coupling), solved with one sparse Cholesky
 // factorisation (CHOLMOD supernodal, METIS ordering) over small blocks of right-hand sides,
 // solved on all cores at once, on whichever side is narrower (#cage columns of B or #points
@@ -33,6 +35,13 @@ struct HarmonicOptions {
   // keep the solve's n×block work arrays in cache: on the seed's generic 32 takes a third of
   // the CPU time of 512 (tests/bench/bench_calibrate precompute grid 32 BLOCK).
   int solveBlockSize = 32;
+  // grid: points closer to the cage than boundaryBand × the cage's mean edge length get the
+  // grid's error at their closest cage point (where the exact coordinates are the barycentric
+  // weights of its triangle) added back, faded out across the band. Keeps partition of unity
+  // and linear precision exactly and makes the coordinates exact on the cage; 0 = plain
+  // trilinear interpolation everywhere. 0.6 edges (≈ one cell at resolution 32 on the seed's
+  // generic) halves the largest 32→64 refinement change there (calibrate/README.md).
+  double boundaryBand = 0.6;
   // Grid stays the default: on the seed's generic it changes less under refinement (max entry),
   // stays non-negative and its fits are never worse; boundary is faster, smaller and exactly
   // linear (calibrate/README.md has the measurements).
@@ -47,10 +56,11 @@ struct HarmonicStats {
   // grid
   int nx = 0, ny = 0, nz = 0;
   double cellSize = 0;
-  int unknowns = 0;      // interior grid nodes
-  int cutLinks = 0;      // grid links crossing the cage
-  int cutFallbacks = 0;  // crossings recovered by closest point (grazing rays)
-  int mvcCorners = 0;    // outside cell corners evaluated with mean value coordinates
+  int unknowns = 0;        // interior grid nodes
+  int cutLinks = 0;        // grid links crossing the cage
+  int cutFallbacks = 0;    // crossings recovered by closest point (grazing rays)
+  int mvcCorners = 0;      // outside cell corners evaluated with mean value coordinates
+  int nearCagePoints = 0;  // points within boundaryBand cells of the cage (corrected)
   long long factorNonzeros = 0;
   // boundary
   int fluxUnknowns = 0;       // P0 flux faces
