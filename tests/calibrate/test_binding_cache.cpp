@@ -113,6 +113,13 @@ TEST(BindingCache, KeyDependsOnEveryInput) {
   refined.fluxSubdivisions = 1;
   EXPECT_NE(bindingKey(m, l, t, {}, grid), bindingKey(m, l, t, {}, boundary));
   EXPECT_NE(bindingKey(m, l, t, {}, boundary), bindingKey(m, l, t, {}, refined));
+  // The grid's near-cage band changes its weights, so it is in the key; the boundary method
+  // does not use it, so there it is not (one cache for any band).
+  HarmonicOptions plainGrid = grid, otherBoundary = boundary;
+  plainGrid.boundaryBand = 0;
+  otherBoundary.boundaryBand = 0;
+  EXPECT_NE(bindingKey(m, l, t, {}, grid), bindingKey(m, l, t, {}, plainGrid));
+  EXPECT_EQ(bindingKey(m, l, t, {}, boundary), bindingKey(m, l, t, {}, otherBoundary));
   CageOptions c;
   c.earWeight = 0.6;
   EXPECT_NE(k, bindingKey(m, l, t, c, {}));
