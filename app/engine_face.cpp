@@ -73,8 +73,9 @@ engine::DeformableMesh toDeformableMesh(const Face& face, const faps::FaceRig& r
   return out;
 }
 
-engine::FrameInput frameInput(const faps::FaceRig& rig, const std::array<double, faps::kFapCount>& values) {
+engine::FrameInput frameInput(const faps::FaceRig& rig, const std::array<double, faps::kFapCount>& raw) {
   engine::FrameInput in;
+  const std::array<double, faps::kFapCount> values = rig.limited(raw);  // as FaceRig::deform
   in.coefficients.assign(values.begin(), values.end());
   const faps::FrameTransforms t = rig.transforms(values);
   auto bone = [](const Eigen::Matrix3d& R, const Eigen::Vector3d& T) {

@@ -25,7 +25,8 @@ struct EngineFaceOptions {
 engine::DeformableMesh toDeformableMesh(const Face& face, const faps::FaceRig& rig,
                                         const EngineFaceOptions& options = {});
 
-// Coefficients (68 values in FAPU counts) and the three bones of one frame.
+// Coefficients (68 values in FAPU counts, clamped to the rig's ranges of motion as
+// FaceRig::deform does) and the three bones of one frame.
 engine::FrameInput frameInput(const faps::FaceRig& rig, const std::array<double, faps::kFapCount>& values);
 
 // The neutral face's bounding box (cameras frame it) and its height (y extent).

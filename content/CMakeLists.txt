@@ -15,6 +15,10 @@ target_link_libraries(th_make_default_face PRIVATE th_content_gen th_faps th_cal
 add_executable(th_preview_face tools/preview_face.cpp)
 target_link_libraries(th_preview_face PRIVATE th_common PkgConfig::STB th_warnings)
 
+# Where the FAP zones fold triangles under the FAP streams (content/README.md "Folds").
+add_executable(th_fold_probe EXCLUDE_FROM_ALL tools/fold_probe.cpp)
+target_link_libraries(th_fold_probe PRIVATE th_faps th_common th_warnings)
+
 # The default face, generated at build time into the build tree (a few seconds; nothing large
 # is committed). Every command and test that needs a face without ../shared uses this folder.
 set(TH_DEFAULT_FACE_DIR ${CMAKE_BINARY_DIR}/content/default-face CACHE INTERNAL "generated default face")

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <stdexcept>
@@ -129,6 +130,15 @@ FaceRig buildFaceRig(const MatX3d& V, const MatX3i& F, const Fdp& fdp, const Fea
   rig.neutral = V;
   rig.fapu = fapu;
   rig.basis = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(n), kFapCount);
+  rig.minValue.fill(-std::numeric_limits<double>::infinity());
+  rig.maxValue.fill(std::numeric_limits<double>::infinity());
+  for (const FapRange& r : fdp.ranges) {
+    if (r.fap < 1 || r.fap > kFapCount || !(r.min <= 0 && r.max >= 0))
+      throw std::invalid_argument("FDP range of motion for FAP " + std::to_string(r.fap) +
+                                  " is not valid");
+    rig.minValue[static_cast<size_t>(r.fap - 1)] = r.min;
+    rig.maxValue[static_cast<size_t>(r.fap - 1)] = r.max;
+  }
 
   for (const FdpItem& item : fdp.items) {
     if (item.controlVertex < 0 || item.controlVertex >= n)
@@ -298,7 +308,14 @@ void FaceRig::deformLinear(const std::array<double, kFapCount>& values, MatX3d& 
   out += Eigen::Map<const MatX3d>(d.data(), neutral.rows(), 3);
 }
 
-void FaceRig::deform(const std::array<double, kFapCount>& values, MatX3d& out) const {
+std::array<double, kFapCount> FaceRig::limited(const std::array<double, kFapCount>& values) const {
+  std::array<double, kFapCount> out;
+  for (size_t n = 0; n < out.size(); ++n) out[n] = std::clamp(values[n], minValue[n], maxValue[n]);
+  return out;
+}
+
+void FaceRig::deform(const std::array<double, kFapCount>& raw, MatX3d& out) const {
+  const std::array<double, kFapCount> values = limited(raw);
   deformLinear(values, out);
   const FrameTransforms t = transforms(values);
   auto blend = [&](int i, double w, const Eigen::Matrix3d& R, const Eigen::Vector3d& T) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <pugixml.hpp>
 #include <sstream>
 
@@ -239,6 +240,27 @@ Fdp parseFdp(const std::string& text, const std::string& file, int vertexCount) 
                        where + "/indices");
     fdp.items.push_back(std::move(item));
   }
+  for (pugi::xml_node r : root.children("range")) {
+    FapRange range;
+    const double fap0 = attrNumber(c, r, "fap", "range");
+    if (fap0 != std::floor(fap0) || fap0 < 0 || fap0 > 67)
+      throw InputError(file, c.lineOf(r),
+                       "fap index " + std::string(r.attribute("fap").value()) +
+                           " outside 0..67 (0-based FAP index)",
+                       "range@fap");
+    range.fap = static_cast<int>(fap0) + 1;
+    const std::string where = "range[fap=" + std::string(r.attribute("fap").value()) + "]";
+    // An absent bound is no bound.
+    range.min = attrNumber(c, r, "min", where, false, -std::numeric_limits<double>::infinity());
+    range.max = attrNumber(c, r, "max", where, false, std::numeric_limits<double>::infinity());
+    if (!(range.min <= 0 && range.max >= 0))
+      throw InputError(file, c.lineOf(r), "a range of motion must contain 0 (min <= 0 <= max)",
+                       where);
+    for (const FapRange& other : fdp.ranges)
+      if (other.fap == range.fap)
+        throw InputError(file, c.lineOf(r), "a second range for this FAP", where);
+    fdp.ranges.push_back(range);
+  }
   if (vertexCount > 0) validateFdpIndices(fdp, vertexCount, file);
   return fdp;
 }
@@ -364,6 +386,12 @@ std::string formatFdp(const Fdp& fdp) {
       o += " />\n";
     }
     o += "\t</fdp>\n";
+  }
+  for (const FapRange& r : fdp.ranges) {
+    o += "\t<range fap=\"" + std::to_string(r.fap - 1) + "\"";
+    if (std::isfinite(r.min)) num("min", r.min);
+    if (std::isfinite(r.max)) num("max", r.max);
+    o += " />\n";
   }
   o += "</xfdp>\n";
   return o;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <queue>
 #include <set>
 
@@ -25,6 +26,17 @@ enum class Mask {
   CheekL, CheekR, TongueTip, TongueAll, TongueLeft, TongueRight, IrisL, IrisR
 };
 
+// Widths of the smooth masks' blends (fractions of the FAPU distance named).
+constexpr double kLipSplitBand = 0.2;   // MW0: upper vs lower lip, cheek and nose vs lips
+constexpr double kLidSplitBand = 0.15;  // IRISD0: upper vs lower lid, and across the corner line
+constexpr double kLidBrowBand = 1.0;    // IRISD0: lid vs brow, lower lid vs cheek
+constexpr int kLipSmoothingSteps = 4;   // edge-averaging steps on the mid-lip weights
+
+double smoothstep(double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  return t * t * (3 - 2 * t);
+}
+
 struct Rule {
   const char* point;
   double radius;
@@ -37,14 +49,14 @@ struct Rule {
 const std::vector<Rule>& rules() {
   static const std::vector<Rule> kRules = {
       {"2.1", 1.7, Scale::MW, Mask::Jaw, {3, 14, 15}},
-      {"2.2", 0.65, Scale::MW, Mask::UpperLip, {4, 17}},
-      {"2.3", 0.65, Scale::MW, Mask::LowerLip, {5, 16}},
-      {"2.4", 0.55, Scale::MW, Mask::None, {6, 12}},
-      {"2.5", 0.55, Scale::MW, Mask::None, {7, 13}},
-      {"2.6", 0.55, Scale::MW, Mask::UpperLip, {8}},
-      {"2.7", 0.55, Scale::MW, Mask::UpperLip, {9}},
-      {"2.8", 0.55, Scale::MW, Mask::LowerLip, {10}},
-      {"2.9", 0.55, Scale::MW, Mask::LowerLip, {11}},
+      {"2.2", 0.8, Scale::MW, Mask::UpperLip, {4, 17}},
+      {"2.3", 0.8, Scale::MW, Mask::LowerLip, {5, 16}},
+      {"2.4", 0.75, Scale::MW, Mask::None, {6, 12}},
+      {"2.5", 0.75, Scale::MW, Mask::None, {7, 13}},
+      {"2.6", 0.8, Scale::MW, Mask::UpperLip, {8}},
+      {"2.7", 0.8, Scale::MW, Mask::UpperLip, {9}},
+      {"2.8", 0.8, Scale::MW, Mask::LowerLip, {10}},
+      {"2.9", 0.8, Scale::MW, Mask::LowerLip, {11}},
       {"2.10", 0.6, Scale::MW, Mask::LowerLip, {18}},
       {"3.1", 1.8, Scale::IRISD, Mask::UpperLidL, {19}},
       {"3.2", 1.8, Scale::IRISD, Mask::UpperLidR, {20}},
@@ -52,28 +64,28 @@ const std::vector<Rule>& rules() {
       {"3.4", 1.5, Scale::IRISD, Mask::LowerLidR, {22}},
       {"3.5", 0.6, Scale::IRISD, Mask::IrisL, {29}},
       {"3.6", 0.6, Scale::IRISD, Mask::IrisR, {30}},
-      {"4.1", 0.38, Scale::ES, Mask::BrowL, {31, 37}},
-      {"4.2", 0.38, Scale::ES, Mask::BrowR, {32, 38}},
+      {"4.1", 0.42, Scale::ES, Mask::BrowL, {31, 37}},
+      {"4.2", 0.42, Scale::ES, Mask::BrowR, {32, 38}},
       {"4.3", 0.38, Scale::ES, Mask::BrowL, {33}},
       {"4.4", 0.38, Scale::ES, Mask::BrowR, {34}},
       {"4.5", 0.38, Scale::ES, Mask::BrowL, {35}},
       {"4.6", 0.38, Scale::ES, Mask::BrowR, {36}},
-      {"5.1", 0.4, Scale::ES, Mask::CheekL, {39}},
-      {"5.2", 0.4, Scale::ES, Mask::CheekR, {40}},
-      {"5.3", 0.4, Scale::ES, Mask::CheekL, {41}},
-      {"5.4", 0.4, Scale::ES, Mask::CheekR, {42}},
+      {"5.1", 0.55, Scale::ES, Mask::CheekL, {39}},
+      {"5.2", 0.55, Scale::ES, Mask::CheekR, {40}},
+      {"5.3", 0.55, Scale::ES, Mask::CheekL, {41}},
+      {"5.4", 0.55, Scale::ES, Mask::CheekR, {42}},
       {"6.1", 0.5, Scale::MW, Mask::TongueTip, {43, 44, 45}},
       {"6.2", 10.0, Scale::MW, Mask::TongueAll, {46}},
       {"6.3", 10.0, Scale::MW, Mask::TongueLeft, {47}},
       {"6.4", 10.0, Scale::MW, Mask::TongueRight, {47}},
-      {"8.1", 0.65, Scale::MW, Mask::UpperLip, {51}},
-      {"8.2", 0.65, Scale::MW, Mask::LowerLip, {52}},
-      {"8.3", 0.55, Scale::MW, Mask::None, {53, 59}},
-      {"8.4", 0.55, Scale::MW, Mask::None, {54, 60}},
-      {"8.5", 0.55, Scale::MW, Mask::UpperLip, {55}},
-      {"8.6", 0.55, Scale::MW, Mask::UpperLip, {56}},
-      {"8.7", 0.55, Scale::MW, Mask::LowerLip, {57}},
-      {"8.8", 0.55, Scale::MW, Mask::LowerLip, {58}},
+      {"8.1", 0.8, Scale::MW, Mask::UpperLip, {51}},
+      {"8.2", 0.8, Scale::MW, Mask::LowerLip, {52}},
+      {"8.3", 0.75, Scale::MW, Mask::None, {53, 59}},
+      {"8.4", 0.75, Scale::MW, Mask::None, {54, 60}},
+      {"8.5", 0.8, Scale::MW, Mask::UpperLip, {55}},
+      {"8.6", 0.8, Scale::MW, Mask::UpperLip, {56}},
+      {"8.7", 0.8, Scale::MW, Mask::LowerLip, {57}},
+      {"8.8", 0.8, Scale::MW, Mask::LowerLip, {58}},
       {"9.1", 0.15, Scale::ES, Mask::Nose, {61}},
       {"9.2", 0.15, Scale::ES, Mask::Nose, {62}},
       {"9.3", 0.3, Scale::ES, Mask::Nose, {63, 64}},
@@ -92,6 +104,14 @@ const std::vector<std::string> kLowerLidL = {"3.3", "3.9", "3.98", "3.99"}, kLow
 const std::vector<std::string> kBrowL = {"4.1", "4.3", "4.5"}, kBrowR = {"4.2", "4.4", "4.6"};
 const std::vector<std::string> kInnerLip = {"2.2", "2.3", "2.4", "2.5", "2.6", "2.7", "2.8", "2.9"};
 const std::vector<std::string> kOuterLip = {"8.1", "8.2", "8.3", "8.4", "8.5", "8.6", "8.7", "8.8"};
+// The four lip contours, corner to corner, and the two corners (inner and outer point).
+const std::vector<std::string> kInnerUpperContour = {"2.4", "2.6", "2.2", "2.7", "2.5"};
+const std::vector<std::string> kInnerLowerContour = {"2.4", "2.8", "2.3", "2.9", "2.5"};
+const std::vector<std::string> kOuterUpperContour = {"8.3", "8.5", "8.1", "8.6", "8.4"};
+const std::vector<std::string> kOuterLowerContour = {"8.3", "8.7", "8.2", "8.8", "8.4"};
+const std::vector<std::string> kLeftCorners = {"2.4", "8.3"}, kRightCorners = {"2.5", "8.4"};
+const std::vector<std::string> kAllLip = {"2.2", "2.3", "2.4", "2.5", "2.6", "2.7", "2.8", "2.9",
+                                          "8.1", "8.2", "8.3", "8.4", "8.5", "8.6", "8.7", "8.8"};
 const std::vector<std::string> kNose = {"9.1", "9.2", "9.3", "9.4", "9.5", "9.15"};
 const std::vector<std::string> kCheekL = {"5.1", "5.3"}, kCheekR = {"5.2", "5.4"};
 
@@ -273,8 +293,23 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
     const double unit = rule.scale == Scale::MW ? fapu.MW0 : rule.scale == Scale::IRISD ? fapu.IRISD0 : fapu.ES0;
     const double radius = rule.radius * unit;
     const std::vector<double> d = geodesic(graph, {c}, radius);
-    auto nearer = [&](size_t v, const std::vector<std::string>& own, const std::vector<std::string>& other) {
-      return setDistance(own)[v] <= setDistance(other)[v];
+    // A smooth Voronoi mask: 1 where the vertex is nearer `own` than `other` by at least `band`,
+    // 0 where it is nearer `other` by that much, a linear ramp in between, so two zones split by
+    // it blend (their masks sum to 1) instead of shearing along a seam. The band is capped at
+    // the control point's own distance to `other`, so the point keeps its full weight and the
+    // other set's points get none.
+    auto nearer = [&](size_t v, const std::vector<std::string>& own, const std::vector<std::string>& other,
+                      double band) {
+      const double dOwn = setDistance(own)[v], dOther = setDistance(other)[v];
+      if (dOwn == kInf && dOther == kInf) return 0.0;
+      if (dOther == kInf) return 1.0;
+      if (dOwn == kInf) return 0.0;
+      const double cap = setDistance(other)[static_cast<size_t>(c)];
+      const double b = std::min(band, 0.999 * cap);
+      if (!(b > 0)) return dOwn <= dOther ? 1.0 : 0.0;
+      // Linear: of all monotone blends over the band it has the least slope, and a slope times
+      // the difference of the two zones' displacements is what folds a triangle.
+      return std::clamp(0.5 + (dOther - dOwn) / (2.0 * b), 0.0, 1.0);
     };
     // The corner line of an eye (3.7–3.11 or 3.8–3.12): lids stay on their side of it.
     auto cornerLineY = [&](bool left, double x) {
@@ -287,62 +322,139 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
     const std::string pointName = rule.point;
     const bool innerLip = std::find(kInnerLip.begin(), kInnerLip.end(), pointName) != kInnerLip.end();
     const bool outerLip = std::find(kOuterLip.begin(), kOuterLip.end(), pointName) != kOuterLip.end();
+    const double lipBand = kLipSplitBand * fapu.MW0, lidBand = kLidSplitBand * fapu.IRISD0;
+    // A lip point's share of the mouth (before the inner/outer split). Mid-lip points: inverse
+    // squared distance weights among the points of their own contour (corners included), so the
+    // shares are 1 at the point, 0 at the contour's other points and sum to 1 along it; times
+    // the upper/lower blend. Corners: the linear split d_other/(d_own + d_other) between the
+    // two corners, over the whole mouth (upper and lower lip), so that the corners pulled in
+    // or out compress or stretch the mouth evenly rather than folding it next to the corner.
+    const bool lipPoint = innerLip || outerLip;
+    const bool corner = pointName == "2.4" || pointName == "2.5" || pointName == "8.3" || pointName == "8.4";
+    const bool leftCorner = pointName == "2.4" || pointName == "8.3";
+    const std::vector<std::string>* contour = nullptr;
+    bool upperContour = false;
+    for (const auto* cset : {&kInnerUpperContour, &kInnerLowerContour, &kOuterUpperContour, &kOuterLowerContour})
+      if (!corner && std::find(cset->begin(), cset->end(), pointName) != cset->end()) {
+        contour = cset;
+        upperContour = cset == &kInnerUpperContour || cset == &kOuterUpperContour;
+      }
+    auto lipShare = [&](size_t v) {
+      if (corner) {
+        const double own = setDistance(leftCorner ? kLeftCorners : kRightCorners)[v];
+        const double other = setDistance(leftCorner ? kRightCorners : kLeftCorners)[v];
+        if (own == kInf) return 0.0;
+        if (other == kInf) return 1.0;
+        return own + other > 0 ? other / (own + other) : 1.0;
+      }
+      double mine = 0, sum = 0;
+      const double eps = 1e-9 * fapu.MW0;
+      for (const std::string& q : *contour) {
+        const double dq = setDistance({q})[v];
+        const double phi = dq == kInf ? 0.0 : 1.0 / (dq * dq + eps * eps);
+        sum += phi;
+        if (q == pointName) mine = phi;
+      }
+      const double along = sum > 0 ? mine / sum : 0.0;
+      return along * (upperContour ? nearer(v, kUpperLip, kLowerLip, lipBand) : nearer(v, kLowerLip, kUpperLip, lipBand));
+    };
     std::vector<int> zone;
+    std::vector<double> weights;
+    std::vector<double> dense(static_cast<size_t>(n), 0.0);
     for (int v = 0; v < n; ++v) {
       const size_t vs = static_cast<size_t>(v);
       const Eigen::Vector3d p = mesh.V.row(v).transpose();
-      bool keep = d[vs] <= radius;
-      switch (rule.mask) {
+      double w = 0;
+      if (lipPoint) {
+        // Lips: weight = (share along the lip) × (fall-off away from the mouth). The fall-off
+        // is one raised cosine of the distance to the nearest lip point, the same for every lip
+        // item, so items whose shares sum to 1 move the mouth as one piece when a stream sends
+        // them the same value instead of adding up where their zones overlap.
+        const double dLips = setDistance(kAllLip)[vs];
+        if (!(dLips <= radius)) continue;
+        w = 0.5 * (1.0 + std::cos(std::numbers::pi * dLips / radius)) * lipShare(vs);
+      } else {
+        if (!(d[vs] <= radius)) continue;
+        // The fall-off: a raised cosine of the geodesic distance, 1 at the point and flat (C¹)
+        // at the radius, so the zone's edge does not shear.
+        w = rule.mask == Mask::IrisL || rule.mask == Mask::IrisR ? 1.0 : 0.5 * (1.0 + std::cos(std::numbers::pi * d[vs] / radius));
+      }
+      switch (lipPoint ? Mask::None : rule.mask) {
         case Mask::None: break;
-        case Mask::UpperLip: keep = keep && nearer(vs, kUpperLip, kLowerLip); break;
+        case Mask::UpperLip: w *= nearer(vs, kUpperLip, kLowerLip, lipBand); break;
         case Mask::LowerLip:
-        case Mask::Jaw: keep = keep && nearer(vs, kLowerLip, kUpperLip); break;
+        case Mask::Jaw: w *= nearer(vs, kLowerLip, kUpperLip, lipBand); break;
         case Mask::UpperLidL:
         case Mask::UpperLidR: {
           const bool left = rule.mask == Mask::UpperLidL;
-          keep = keep && p.y() >= cornerLineY(left, p.x()) - 0.02 * fapu.IRISD0 &&
-                 nearer(vs, left ? kUpperLidL : kUpperLidR, left ? kLowerLidL : kLowerLidR) &&
-                 nearer(vs, left ? kUpperLidL : kUpperLidR, left ? kBrowL : kBrowR);
+          w *= smoothstep(0.5 + (p.y() - cornerLineY(left, p.x())) / lidBand) *
+               nearer(vs, left ? kUpperLidL : kUpperLidR, left ? kLowerLidL : kLowerLidR, lidBand) *
+               nearer(vs, left ? kUpperLidL : kUpperLidR, left ? kBrowL : kBrowR, kLidBrowBand * fapu.IRISD0);
           break;
         }
         case Mask::LowerLidL:
         case Mask::LowerLidR: {
           const bool left = rule.mask == Mask::LowerLidL;
-          keep = keep && p.y() <= cornerLineY(left, p.x()) + 0.02 * fapu.IRISD0 &&
-                 nearer(vs, left ? kLowerLidL : kLowerLidR, left ? kUpperLidL : kUpperLidR) &&
-                 nearer(vs, left ? kLowerLidL : kLowerLidR, left ? kCheekL : kCheekR);
+          w *= smoothstep(0.5 + (cornerLineY(left, p.x()) - p.y()) / lidBand) *
+               nearer(vs, left ? kLowerLidL : kLowerLidR, left ? kUpperLidL : kUpperLidR, lidBand) *
+               nearer(vs, left ? kLowerLidL : kLowerLidR, left ? kCheekL : kCheekR, kLidBrowBand * fapu.IRISD0);
           break;
         }
-        // Brows and cheeks fade out over the lids instead of stopping at a mask edge: a hard
-        // edge under a lowered brow or a lifted cheek folds the skin (the raised cosine is not
-        // zero there); a little lid motion is what a real brow or cheek does too.
+        // Brows and cheeks fade out over the lids (their fall-off reaches them) rather than
+        // stopping at a mask edge; a little lid motion is what a real brow or cheek does too.
         case Mask::BrowL:
-        case Mask::BrowR: keep = keep && component[vs] == component[static_cast<size_t>(c)]; break;
-        case Mask::Nose: keep = keep && nearer(vs, kNose, kUpperLip); break;
+        case Mask::BrowR: w *= component[vs] == component[static_cast<size_t>(c)] ? 1.0 : 0.0; break;
+        case Mask::Nose: w *= nearer(vs, kNose, kUpperLip, lipBand); break;
         case Mask::CheekL:
         case Mask::CheekR: {
           const auto& own = rule.mask == Mask::CheekL ? kCheekL : kCheekR;
-          keep = keep && nearer(vs, own, kUpperLip) && nearer(vs, own, kLowerLip);
+          w *= nearer(vs, own, kUpperLip, lipBand) * nearer(vs, own, kLowerLip, lipBand);
           break;
         }
         case Mask::TongueTip:
         case Mask::TongueAll: break;  // every tongue vertex the geodesic reaches
-        case Mask::TongueLeft: keep = keep && nearer(vs, {"6.3"}, {"6.4"}); break;
-        case Mask::TongueRight: keep = keep && nearer(vs, {"6.4"}, {"6.3"}); break;
+        case Mask::TongueLeft: w *= nearer(vs, {"6.3"}, {"6.4"}, kInf); break;
+        case Mask::TongueRight: w *= nearer(vs, {"6.4"}, {"6.3"}, kInf); break;
         case Mask::IrisL:
         case Mask::IrisR:
           // Pupil dilation: the iris region in front of a separate eyeball (Euclidean: the
-          // eyeball's surface around the pupil).
-          keep = component[vs] == component[static_cast<size_t>(c)] && component[vs] != 0 &&
-                 (p - cp).norm() <= radius;
+          // eyeball's surface around the pupil), fading out at its rim.
+          w = component[vs] == component[static_cast<size_t>(c)] && component[vs] != 0 && (p - cp).norm() <= radius
+                  ? 0.5 * (1.0 + std::cos(std::numbers::pi * (p - cp).norm() / radius))
+                  : 0.0;
           break;
       }
-      // Inner (2.2–2.9) and outer (8.1–8.8) lip items split the lips between them, so a stream
-      // that sends both contours (or lip coupling that copies one to the other) moves each
-      // point once, not twice.
-      if (keep && innerLip) keep = nearer(vs, kInnerLip, kOuterLip);
-      if (keep && outerLip) keep = nearer(vs, kOuterLip, kInnerLip);
-      if (keep) zone.push_back(v);
+      // Inner (2.2–2.9) and outer (8.1–8.8) lip items share the lips across the red margin:
+      // the inner item's mask falls from 1 on the inner contour to 0 on the outer contour and
+      // the outer item's rises in step (the masks sum to 1 there), so a stream that sends both
+      // contours (or lip coupling that copies one to the other) moves each point once, and
+      // different inner and outer values bend the lip instead of tearing it.
+      if (innerLip) w *= nearer(vs, kInnerLip, kOuterLip, kInf);
+      if (outerLip) w *= nearer(vs, kOuterLip, kInnerLip, kInf);
+      dense[vs] = w;
+    }
+    // Mid-lip weights multiply a share, two masks and the fall-off; a few Jacobi steps of edge
+    // averaging take out the kinks where those meet on the lips' small triangles (a kink's slope
+    // times a large value is a fold: Greta's inner lower lip at −362 with the outer at −120).
+    // The weights stay in [0, 1] and the rig normalises by the control vertex's weight, so the
+    // point still moves by value × FAPU. Corners keep their linear split unsmoothed.
+    for (int step = 0; lipPoint && !corner && step < kLipSmoothingSteps; ++step) {
+      std::vector<double> next = dense;
+      for (size_t v = 0; v < dense.size(); ++v) {
+        const auto& nb = graph.adj[v];
+        if (nb.empty()) continue;
+        double sum = 0;
+        for (const auto& [u, len] : nb) sum += dense[static_cast<size_t>(u)];
+        next[v] = 0.5 * dense[v] + 0.5 * sum / static_cast<double>(nb.size());
+      }
+      dense.swap(next);
+    }
+    for (int v = 0; v < n; ++v) {
+      const double w = std::round(dense[static_cast<size_t>(v)] * 1e6) * 1e-6;  // six decimals: small file, exact reread
+      if (w > 0) {
+        zone.push_back(v);
+        weights.push_back(w);
+      }
     }
     if (rule.mask == Mask::Jaw) {
       // The lower teeth and the tongue ride on the jaw.
@@ -351,9 +463,18 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
         const int comp = componentOf(name);
         if (comp >= 0 && comp != component[static_cast<size_t>(c)]) riders.insert(comp);
       }
+      // Rigid riders: full weight (the zone is in vertex order, so they append in order).
+      std::vector<std::pair<int, double>> merged;
+      for (size_t k = 0; k < zone.size(); ++k) merged.push_back({zone[k], weights[k]});
       for (int v = 0; v < n; ++v)
-        if (riders.count(component[static_cast<size_t>(v)])) zone.push_back(v);
-      std::sort(zone.begin(), zone.end());
+        if (riders.count(component[static_cast<size_t>(v)])) merged.push_back({v, 1.0});
+      std::sort(merged.begin(), merged.end());
+      zone.clear();
+      weights.clear();
+      for (auto [v, w] : merged) {
+        zone.push_back(v);
+        weights.push_back(w);
+      }
       if (!riders.empty()) note("FP 2.1: the jaw zone carries " + std::to_string(riders.size()) + " separate part(s) (lower teeth, tongue)");
     }
     if ((rule.mask == Mask::IrisL || rule.mask == Mask::IrisR) && component[static_cast<size_t>(c)] == 0) {
@@ -365,6 +486,7 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
     item.controlVertex = c;
     item.affects = meshName;
     item.indices = zone;
+    item.weights = weights;
     for (int f : rule.faps) item.influences.push_back({f, InfluenceType::Sph, 0.5});
     note(std::string("FP ") + rule.point + ": zone of " + std::to_string(zone.size()) + " vertices (radius " +
          std::to_string(radius) + ")");
@@ -385,6 +507,38 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
   };
   for (const FeaturePointInfo& info : featurePointTable()) addStatic(std::string(info.name));
   for (const auto& [name, v] : points) addStatic(name);
+  // Ranges of motion, where a stream asks for more than the face has room for; each bound is a
+  // fraction of a distance between two of its points (th_fold_probe measured them fold-free on
+  // every shared stream, content/README.md "Folds"): the inner brows squeezed past each other
+  // or dropped onto the lids, the lower lip and the corners pulled down onto the chin, the jaw
+  // thrust through the neck.
+  struct RangeRule {
+    int fap;
+    const char *a, *b;
+    double fraction;
+    bool lower, upper;  // which bounds
+  };
+  static const RangeRule kRanges[] = {
+      {14, "2.1", "2.3", 0.2, true, true},   {18, "2.1", "2.3", 0.2, true, true},
+      {37, "4.1", "4.2", 0.25, false, true}, {38, "4.1", "4.2", 0.25, false, true},
+      {31, "4.1", "3.1", 0.3, true, true},   {32, "4.2", "3.2", 0.3, true, true},
+      {5, "2.3", "2.1", 0.25, true, false},  {10, "2.3", "2.1", 0.25, true, false},
+      {11, "2.3", "2.1", 0.25, true, false}, {52, "2.3", "2.1", 0.25, true, false},
+      {57, "2.3", "2.1", 0.25, true, false}, {58, "2.3", "2.1", 0.25, true, false},
+      {16, "2.3", "2.1", 0.15, true, false}, {12, "2.3", "2.1", 0.15, true, false},
+      {13, "2.3", "2.1", 0.15, true, false}, {59, "2.3", "2.1", 0.15, true, false},
+      {60, "2.3", "2.1", 0.15, true, false},
+  };
+  for (const RangeRule& r : kRanges) {
+    auto a = points.find(r.a), b = points.find(r.b);
+    if (a == points.end() || b == points.end()) continue;
+    const double length = (mesh.V.row(a->second) - mesh.V.row(b->second)).norm();
+    const double bound = std::round(r.fraction * length / fapu.unitValue(fapInfo(r.fap).unit));
+    const FapRange range{r.fap, r.lower ? -bound : -kInf, r.upper ? bound : kInf};
+    fdp.ranges.push_back(range);
+    note("FAP " + std::to_string(r.fap) + " " + std::string(fapInfo(r.fap).name) + ": range of motion [" +
+         std::to_string(range.min) + ", " + std::to_string(range.max) + "]");
+  }
   FdpHeaderFapu header;
   header.ES0 = fapu.ES0;
   header.IRISD0 = fapu.IRISD0;

@@ -51,10 +51,11 @@ TEST(DefaultFaceAnimation, All66LowLevelFapsAreActive) {
 }
 
 TEST(DefaultFaceAnimation, TranslationFapsMoveTheirPointByValueTimesFapuInsideTheirZone) {
-  const double value = 300;
   for (const faps::FapInfo& info : faps::fapTable()) {
     if (info.kind != faps::FapKind::Translation || info.number == 27 || info.number == 28) continue;
     SCOPED_TRACE("FAP " + std::to_string(info.number) + " " + std::string(info.name));
+    // 300 units, or the FAP's range of motion where that is smaller.
+    const double value = std::min(300.0, rig().maxValue[static_cast<size_t>(info.number - 1)]);
     const std::string point(info.featurePoint);
     ASSERT_NE(face().fdp.find(point), nullptr);
     const th::MatX3d out = deformOne(info.number, value);
@@ -192,6 +193,26 @@ TEST(DefaultFaceAnimation, BlinkClosesTheLidsOverTheEye) {
   }
 }
 
+TEST(DefaultFaceAnimation, RangesOfMotionAreExplicitAndLeaveRoomToMove) {
+  // The FDP states each range (fdp build, zone_builder.cpp); the rig uses exactly those, and
+  // each bound it sets still lets its FAP move the point a visible distance (>= 2 mm).
+  ASSERT_FALSE(face().fdp.ranges.empty());
+  for (const faps::FapRange& r : face().fdp.ranges) {
+    SCOPED_TRACE("FAP " + std::to_string(r.fap));
+    const size_t i = static_cast<size_t>(r.fap - 1);
+    EXPECT_EQ(rig().minValue[i], r.min);
+    EXPECT_EQ(rig().maxValue[i], r.max);
+    const double unit = face().fapu.unitValue(faps::fapInfo(r.fap).unit);
+    EXPECT_GE(-r.min * unit, 0.2);
+    EXPECT_GE(r.max * unit, 0.2);
+  }
+  // Beyond a bound the face holds still; the test above checks value × FAPU inside it.
+  const faps::FapRange& r = face().fdp.ranges.front();
+  const double bound = std::isfinite(r.max) ? r.max : r.min;
+  const th::MatX3d at = deformOne(r.fap, bound), beyond = deformOne(r.fap, 3 * bound);
+  EXPECT_EQ(at, beyond);
+}
+
 TEST(DefaultFaceAnimation, EveryStreamPlaysWithoutInvertedTrianglesOrRunaways) {
   // The shared streams when ../shared is there, and always the project's own demo stream.
   std::vector<std::filesystem::path> files;
@@ -215,9 +236,10 @@ TEST(DefaultFaceAnimation, EveryStreamPlaysWithoutInvertedTrianglesOrRunaways) {
     const faps::FapStream stream = faps::readFap(file, read);
     const auto frames = faps::resolveFrames(stream);
     th::MatX3d out;
-    int inverted = 0, runaway = 0;
+    int inverted = 0, runaway = 0, clamped = 0;
     for (const auto& frame : frames) {
       std::array<double, faps::kFapCount> values = faps::lowLevelValues(frame);
+      clamped += rig().limited(values) != values;
       // Head rotation is rigid; compare the rest with the neutral orientation of each triangle.
       values[47] = values[48] = values[49] = 0;
       rig().deform(values, out);
@@ -233,12 +255,11 @@ TEST(DefaultFaceAnimation, EveryStreamPlaysWithoutInvertedTrianglesOrRunaways) {
         if (((p - box.min).array() < -slack).any() || ((p - box.max).array() > slack).any()) ++runaway;
       }
     }
-    // Known limit (content/README.md): the raised-cosine zones fold a few mouth-interior and
-    // lid-crease triangles under the streams' largest values (e.g. negative open_jaw, lips moved
-    // 2 cm at Standard gain). Hold the fraction well under 1 % of triangle-frames.
-    const double fraction = static_cast<double>(inverted) / (static_cast<double>(m.faceCount()) * frames.size());
-    EXPECT_LT(fraction, 0.01) << inverted << " inverted triangle-frames";
-    RecordProperty(file.stem().string() + "_inverted_fraction", std::to_string(fraction));
+    // The zones' weights fade into each other and their radii keep the streams' amplitudes
+    // under the fold bound (content/README.md "Folds"): not one triangle turns over.
+    EXPECT_EQ(inverted, 0) << "inverted triangle-frames (th_fold_probe says which FAPs)";
+    RecordProperty(file.stem().string() + "_inverted_triangle_frames", std::to_string(inverted));
+    RecordProperty(file.stem().string() + "_frames_clamped_by_a_range_of_motion", std::to_string(clamped));
     EXPECT_EQ(runaway, 0) << "vertex-frames outside the sane bound";
   }
 }

@@ -270,4 +270,22 @@ TEST(FaceRig, AWeightProfileReplacesTheRaisedCosine) {
   EXPECT_THROW(faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu), std::invalid_argument);
 }
 
+TEST(FaceRig, RangesOfMotionClampTheValuesDeformUses) {
+  Synthetic s = makeSynthetic();
+  s.fdp.ranges.push_back({3, -100, 200});
+  const FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu);
+  const double mns = 2.0 / 1024;
+  EXPECT_NEAR(displacement(rig, frame({{3, 150}}), gridId(0, -6)).y(), -150 * mns, 1e-12);  // inside: linear
+  EXPECT_NEAR(displacement(rig, frame({{3, 512}}), gridId(0, -6)).y(), -200 * mns, 1e-12);
+  EXPECT_NEAR(displacement(rig, frame({{3, -512}}), gridId(0, -6)).y(), 100 * mns, 1e-12);
+  EXPECT_EQ(rig.limited(frame({{3, 512}, {31, 5000}}))[2], 200);
+  EXPECT_EQ(rig.limited(frame({{3, 512}, {31, 5000}}))[30], 5000);  // FAPs without a range: as given
+  // deformLinear is the plain linear map (callers limit first).
+  th::MatX3d lin;
+  rig.deformLinear(frame({{3, 512}}), lin);
+  EXPECT_NEAR(lin(gridId(0, -6), 1) - s.V(gridId(0, -6), 1), -512 * mns, 1e-12);
+  s.fdp.ranges.push_back({31, 10, 20});  // does not contain 0
+  EXPECT_THROW(faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu), std::invalid_argument);
+}
+
 }  // namespace

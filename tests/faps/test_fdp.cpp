@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "common/error.h"
 #include "faps/fdp.h"
 #include "test_support.h"
@@ -153,6 +155,25 @@ TEST(Fdp, BadPerVertexWeightsAreNamed) {
   EXPECT_NE(err(replaced(kWeighted, "0.25 1 0.5 0<", "0.25 0 0.5 0<")).find("control vertex 1 needs a weight"),
             std::string::npos);
   EXPECT_NE(err(replaced(kWeighted, "0.25 1 0.5 0<", "0.25 1 -1 0<")).find("bad.fdp:8"), std::string::npos);
+}
+
+TEST(Fdp, RangesOfMotionRoundTripAndBadOnesAreNamed) {
+  const std::string text = replaced(kWeighted, "</xfdp>",
+                                    "  <range fap=\"36\" max=\"100\" />\n  <range fap=\"13\" min=\"-407\" max=\"407\" />\n</xfdp>");
+  const faps::Fdp f = faps::parseFdp(text, "r.fdp", 4);
+  ASSERT_EQ(f.ranges.size(), 2u);
+  EXPECT_EQ(f.ranges[0].fap, 37);  // 0-based attribute → FAP number
+  EXPECT_EQ(f.ranges[0].min, -std::numeric_limits<double>::infinity());  // absent bound: none
+  EXPECT_EQ(f.ranges[0].max, 100);
+  EXPECT_EQ(f.ranges[1].min, -407);
+  const faps::Fdp again = faps::parseFdp(faps::formatFdp(f), "again.fdp", 4);
+  EXPECT_EQ(f, again);
+  EXPECT_TRUE(faps::parseFdp(kXfaceStyle, "x.fdp").ranges.empty());
+  auto err = [](const std::string& t) { return errorOf(t, 4); };
+  EXPECT_NE(err(replaced(text, "max=\"100\"", "min=\"10\"")).find("must contain 0"), std::string::npos);
+  EXPECT_NE(err(replaced(text, "fap=\"13\"", "fap=\"36\"")).find("a second range"), std::string::npos);
+  EXPECT_NE(err(replaced(text, "fap=\"13\"", "fap=\"68\"")).find("outside 0..67"), std::string::npos);
+  EXPECT_NE(err(replaced(text, "max=\"100\"", "max=\"x\"")).find("range[fap=36]"), std::string::npos);
 }
 
 }  // namespace

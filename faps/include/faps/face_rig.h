@@ -75,17 +75,23 @@ struct FaceRig {
   Eigen::Vector3d headPivot = Eigen::Vector3d::Zero();  // FP 7.1
   Eigen::VectorXd headWeight;                           // #V, in [0,1]
   Fapu fapu;
+  // Ranges of motion (fdp.h FapRange), FAPU counts; ±infinity where the FDP sets none.
+  std::array<double, kFapCount> minValue, maxValue;
   std::bitset<kFapCount> active;   // FAPs that move something on this face
   std::vector<std::string> notes;  // what was estimated, fixed or disabled while building
 
   int vertexCount() const { return static_cast<int>(neutral.rows()); }
 
+  // The values clamped to the ranges of motion. deform() applies this itself; a caller that
+  // feeds basis and transforms elsewhere (the GPU path, app::frameInput) passes limited(values)
+  // to both. Within the ranges the deformation stays linear in the values.
+  std::array<double, kFapCount> limited(const std::array<double, kFapCount>& values) const;
   // Rigid transforms for a frame of low-level values (FAP n at [n−1], FAPU counts).
   FrameTransforms transforms(const std::array<double, kFapCount>& values) const;
-  // The reference deformation: translations, then eye rotations, then head rotation.
-  // `out` is resized to #V×3.
+  // The reference deformation of limited(values): translations, then eye rotations, then head
+  // rotation. `out` is resized to #V×3.
   void deform(const std::array<double, kFapCount>& values, MatX3d& out) const;
-  // Translational part only: neutral + basis·values.
+  // Translational part only: neutral + basis·values (values as given, not limited).
   void deformLinear(const std::array<double, kFapCount>& values, MatX3d& out) const;
 };
 

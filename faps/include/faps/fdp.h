@@ -59,6 +59,16 @@ struct FdpEntity {
   bool operator==(const FdpEntity&) const = default;
 };
 
+// A FAP's range of motion (talkinghead extension, `<range fap=".." min=".." max=".." />` under
+// <xfdp>, fap 0-based like <influence>): the rig clamps that FAP's value to [min, max] FAPU
+// counts before deforming, where a larger value would fold the face's skin (zone_builder.h).
+// A bound the file leaves out is ±infinity.
+struct FapRange {
+  int fap = 0;              // 1..68
+  double min = 0, max = 0;  // min <= 0 <= max
+  bool operator==(const FapRange&) const = default;
+};
+
 struct Fdp {
   std::string fileVersion = "0.2";
   std::optional<FdpHeaderFapu> headerFapu;
@@ -67,6 +77,7 @@ struct Fdp {
   bool hasSource = false;                                // Standardize Me files have none
   std::vector<FdpEntity> source;
   std::vector<FdpItem> items;
+  std::vector<FapRange> ranges;  // empty in Xface files
   bool operator==(const Fdp&) const = default;
 
   const FdpItem* find(const std::string& name) const;
