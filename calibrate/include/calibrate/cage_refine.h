@@ -94,7 +94,7 @@ struct ProjectOptions {
   // Per landmark, relative to one data vertex. Moderate on purpose: where a head's marked point
   // and the generic's surface correspondence disagree (mouth corners, ears: 3–5 % of the head
   // height on the shared heads) an exact hold folds the skin around it; repairFolds would then
-  // pull the whole neighbourhood back to the paper's fit.
+  // pull the whole neighbourhood back toward its reference (fit.h: repairTowardCage).
   double landmarkWeight = 3;
   // Fold guard (with `rest`): after a solve, the corners of triangles it newly inverts and
   // their 1-ring drop their data pull and are held in place (holdWeight, D → 0); up to

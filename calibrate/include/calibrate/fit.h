@@ -42,8 +42,9 @@ struct FitOptions {
   int refineWeightsPerVertex = 32;
   bool projectToSurface = true;  // refined: the last, small surface projection (cage_refine.h)
   ProjectOptions project;
-  // refined: pull the face back toward the paper's H·C' wherever it folds a triangle the
-  // paper's fit does not (repairFolds), so refined never inverts more triangles than paper.
+  // refined: pull the face back toward a reference (the refined cage's face, else the
+  // paper's H·C') wherever it folds a triangle the paper's fit does not (repairFolds), so
+  // refined never inverts more triangles than paper.
   bool repairFolds = true;
   // refined: also try repairFolds toward the refined cage's face (followCageRigidly applied;
   // its own few folds then toward the paper's) and keep it when it has no more inversions and
