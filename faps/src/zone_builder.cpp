@@ -515,26 +515,24 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
   struct RangeRule {
     int fap;
     const char *a, *b;
-    double fraction;
-    bool lower, upper;  // which bounds
+    double lower, upper;  // fractions of |a − b|; 0: no bound on that side
   };
   static const RangeRule kRanges[] = {
-      {14, "2.1", "2.3", 0.2, true, true},   {18, "2.1", "2.3", 0.2, true, true},
-      {37, "4.1", "4.2", 0.25, false, true}, {38, "4.1", "4.2", 0.25, false, true},
-      {31, "4.1", "3.1", 0.3, true, true},   {32, "4.2", "3.2", 0.3, true, true},
-      {5, "2.3", "2.1", 0.25, true, false},  {10, "2.3", "2.1", 0.25, true, false},
-      {11, "2.3", "2.1", 0.25, true, false}, {52, "2.3", "2.1", 0.25, true, false},
-      {57, "2.3", "2.1", 0.25, true, false}, {58, "2.3", "2.1", 0.25, true, false},
-      {16, "2.3", "2.1", 0.15, true, false}, {12, "2.3", "2.1", 0.15, true, false},
-      {13, "2.3", "2.1", 0.15, true, false}, {59, "2.3", "2.1", 0.15, true, false},
-      {60, "2.3", "2.1", 0.15, true, false},
+      {14, "2.1", "2.3", 0.2, 0.2},   {18, "2.1", "2.3", 0.2, 0.2},
+      {37, "4.1", "4.2", 0, 0.25},    {38, "4.1", "4.2", 0, 0.25},
+      {31, "4.1", "3.1", 0.3, 0.46},  {32, "4.2", "3.2", 0.3, 0.46},
+      {5, "2.3", "2.1", 0.25, 0},     {10, "2.3", "2.1", 0.25, 0},  {11, "2.3", "2.1", 0.25, 0},
+      {52, "2.3", "2.1", 0.25, 0},    {57, "2.3", "2.1", 0.25, 0},  {58, "2.3", "2.1", 0.25, 0},
+      {16, "2.3", "2.1", 0.15, 0},    {12, "2.3", "2.1", 0.15, 0},  {13, "2.3", "2.1", 0.15, 0},
+      {59, "2.3", "2.1", 0.15, 0},    {60, "2.3", "2.1", 0.15, 0},
   };
   for (const RangeRule& r : kRanges) {
     auto a = points.find(r.a), b = points.find(r.b);
     if (a == points.end() || b == points.end()) continue;
     const double length = (mesh.V.row(a->second) - mesh.V.row(b->second)).norm();
-    const double bound = std::round(r.fraction * length / fapu.unitValue(fapInfo(r.fap).unit));
-    const FapRange range{r.fap, r.lower ? -bound : -kInf, r.upper ? bound : kInf};
+    const double unitLength = fapu.unitValue(fapInfo(r.fap).unit);
+    const FapRange range{r.fap, r.lower > 0 ? -std::round(r.lower * length / unitLength) : -kInf,
+                         r.upper > 0 ? std::round(r.upper * length / unitLength) : kInf};
     fdp.ranges.push_back(range);
     note("FAP " + std::to_string(r.fap) + " " + std::string(fapInfo(r.fap).name) + ": range of motion [" +
          std::to_string(range.min) + ", " + std::to_string(range.max) + "]");
