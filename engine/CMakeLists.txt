@@ -11,7 +11,7 @@ set(TH_SHADER_OUT ${CMAKE_CURRENT_BINARY_DIR}/shaders)
 file(MAKE_DIRECTORY ${TH_SHADER_OUT})
 file(GLOB TH_SHADER_INCLUDES CONFIGURE_DEPENDS ${TH_SHADER_DIR}/include/*.glsl)
 set(TH_SHADER_HEADERS)
-foreach(shader deform.comp normals.comp face.vert face.frag points.vert points.frag)
+foreach(shader deform.comp normals.comp face.vert face.frag points.vert points.frag lines.vert lines.frag)
   string(REPLACE "." "_" var ${shader})
   set(out ${TH_SHADER_OUT}/${var}.h)
   add_custom_command(

@@ -33,7 +33,7 @@ static_assert(sizeof(RenderVertex) == 16);
 struct ShadePush {
   float viewProj[16];
   float cameraPos[4];
-  float cameraRight[4];
+  float cameraRight[4];  // w: line colour, RGBA8 packed (lines pipeline)
   float cameraUp[4];
 };
 static_assert(sizeof(ShadePush) == 112);

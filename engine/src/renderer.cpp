@@ -12,6 +12,8 @@
 #include "deform_comp.h"
 #include "face_frag.h"
 #include "face_vert.h"
+#include "lines_frag.h"
+#include "lines_vert.h"
 #include "normals_comp.h"
 #include "points_frag.h"
 #include "points_vert.h"
@@ -51,6 +53,24 @@ void DeformableMesh::validate() const {
     for (uint32_t c : calibration.columns)
       if (c >= static_cast<uint32_t>(cageCount)) bad("calibration column out of range");
   }
+  if (lines.size() % 2) bad("lines must be #L×2");
+  for (uint32_t l : lines)
+    if (l >= V) bad("line index out of range");
+  if (parts.size() > static_cast<size_t>(kMaxParts)) bad("more than kMaxParts parts");
+  // Non-empty ranges must come in order without overlap (empty ones may sit anywhere).
+  auto ranges = [&](uint32_t MeshPart::*first, uint32_t MeshPart::*count, size_t total,
+                    const char* what) {
+    size_t next = 0;
+    for (const MeshPart& part : parts) {
+      if (part.*count == 0) continue;
+      if (part.*first < next || size_t{part.*first} + part.*count > total)
+        bad(std::string("part ") + what +
+            " must be in order, non-overlapping and within the mesh's " + what);
+      next = size_t{part.*first} + part.*count;
+    }
+  };
+  ranges(&MeshPart::firstTriangle, &MeshPart::triangleCount, triangles.size() / 3, "triangles");
+  ranges(&MeshPart::firstLine, &MeshPart::lineCount, lines.size() / 2, "lines");
   if (!texture.empty() &&
       texture.size() != static_cast<size_t>(textureWidth) * static_cast<size_t>(textureHeight) * 4)
     bad("texture must be width·height·4 bytes");
@@ -67,8 +87,10 @@ Renderer::Impl::Impl(const RendererOptions& opts) : options(opts) {
 
   VkSampleCountFlags supported = ctx->properties.limits.framebufferColorSampleCounts &
                                  ctx->properties.limits.framebufferDepthSampleCounts;
-  samples = (opts.samples >= 4 && (supported & VK_SAMPLE_COUNT_4_BIT)) ? VK_SAMPLE_COUNT_4_BIT
-                                                                       : VK_SAMPLE_COUNT_1_BIT;
+  // 0 = auto: a CPU rasterizer (lavapipe) pays about 2× per frame for 4 samples, a GPU nothing.
+  const int wanted = opts.samples == 0 ? (ctx->info.type == "cpu" ? 1 : 4) : opts.samples;
+  samples = (wanted >= 4 && (supported & VK_SAMPLE_COUNT_4_BIT)) ? VK_SAMPLE_COUNT_4_BIT
+                                                                 : VK_SAMPLE_COUNT_1_BIT;
   VkDevice dev = ctx->device;
   VkFenceCreateInfo fi{.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
   VK_CHECK(vkCreateFence(dev, &fi, nullptr, &frameFence));
@@ -101,7 +123,8 @@ Renderer::Impl::~Impl() {
   if (!ctx || !ctx->device) return;
   VkDevice dev = ctx->device;
   vkDeviceWaitIdle(dev);
-  for (VkPipeline p : {deformPipeline, normalsPipeline, facePipeline, pointsPipeline})
+  for (VkPipeline p :
+       {deformPipeline, normalsPipeline, facePipeline, pointsPipeline, linesPipeline})
     if (p) vkDestroyPipeline(dev, p, nullptr);
   for (VkPipelineLayout l : {deformLayout, normalsLayout, faceLayout, pointsLayout})
     if (l) vkDestroyPipelineLayout(dev, l, nullptr);
@@ -112,11 +135,11 @@ Renderer::Impl::~Impl() {
   if (sampler) vkDestroySampler(dev, sampler, nullptr);
   if (frameFence) vkDestroyFence(dev, frameFence, nullptr);
   // Buffers and images release themselves (members) before ctx, which is declared first.
-  for (Buffer* b :
-       {&frameParams, &rest, &basisOffsets, &basisEntries, &calOffsets, &calEntries, &cage, &skin,
-        &positions, &normals, &adjOffsets, &adjEdges, &corners, &renderIndices, &marked, &readback})
+  for (Buffer* b : {&frameParams, &rest, &basisOffsets, &basisEntries, &calOffsets, &calEntries,
+                    &cage, &skin, &positions, &normals, &adjOffsets, &adjEdges, &corners,
+                    &renderIndices, &lineIndices, &marked, &readback})
     b->reset();
-  for (Image* i : {&texture, &msaaColor, &depth, &resolved}) i->reset();
+  for (Image* i : {&texture, &msaaColor, &depth, &resolved, &layerColor, &layerDepth}) i->reset();
 }
 
 namespace {
@@ -267,6 +290,11 @@ void Renderer::Impl::createPipelines() {
                                   {spv_face_vert, sizeof spv_face_vert, spv_face_frag,
                                    sizeof spv_face_frag, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, true},
                                   samples, kColorFormat, depthFormat);
+  // The line overlay reads only binding 0 (positions) of the points set.
+  linesPipeline = graphicsPipeline(dev, pointsLayout,
+                                   {spv_lines_vert, sizeof spv_lines_vert, spv_lines_frag,
+                                    sizeof spv_lines_frag, VK_PRIMITIVE_TOPOLOGY_LINE_LIST, false},
+                                   samples, kColorFormat, depthFormat);
   pointsPipeline =
       graphicsPipeline(dev, pointsLayout,
                        {spv_points_vert, sizeof spv_points_vert, spv_points_frag,
@@ -299,15 +327,19 @@ void Renderer::Impl::createTargets(int w, int h) {
   width = w;
   height = h;
   const auto uw = static_cast<uint32_t>(w), uh = static_cast<uint32_t>(h);
+  // Transfer usage on the attachments: the frozen-parts layer is copied out of and into them.
+  const VkImageUsageFlags copies =
+      VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
   if (samples != VK_SAMPLE_COUNT_1_BIT)
-    msaaColor = Image(*ctx, uw, uh, kColorFormat,
-                      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT,
+    msaaColor = Image(*ctx, uw, uh, kColorFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | copies,
                       samples, VK_IMAGE_ASPECT_COLOR_BIT);
-  depth = Image(*ctx, uw, uh, depthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, samples,
-                VK_IMAGE_ASPECT_DEPTH_BIT);
-  resolved = Image(*ctx, uw, uh, kColorFormat,
-                   VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+  depth = Image(*ctx, uw, uh, depthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | copies,
+                samples, VK_IMAGE_ASPECT_DEPTH_BIT);
+  resolved = Image(*ctx, uw, uh, kColorFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | copies,
                    VK_SAMPLE_COUNT_1_BIT, VK_IMAGE_ASPECT_COLOR_BIT);
+  layerColor.reset();
+  layerDepth.reset();
+  layerValid = false;
   readback = Buffer(*ctx, static_cast<VkDeviceSize>(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
   image.width = w;
   image.height = h;
@@ -446,87 +478,200 @@ void Renderer::Impl::recordDeform(VkCommandBuffer cmd) {
 }
 
 void Renderer::Impl::recordDraw(VkCommandBuffer cmd, const Camera& camera) {
-  const VkImageAspectFlags color = VK_IMAGE_ASPECT_COLOR_BIT;
+  const VkImageAspectFlags color = VK_IMAGE_ASPECT_COLOR_BIT,
+                           depthAspect = VK_IMAGE_ASPECT_DEPTH_BIT;
   const bool msaa = samples != VK_SAMPLE_COUNT_1_BIT;
+  const VkImage colorTarget = msaa ? msaaColor.image : resolved.image;
   const VkPipelineStageFlags2 attachStage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
-  if (msaa)
-    pending.image(msaaColor.image, color, VK_IMAGE_LAYOUT_UNDEFINED,
-                  VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, attachStage, 0, attachStage,
-                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-  // The previous frame's readback/blit of `resolved` must finish before it is overwritten.
-  pending.image(resolved.image, color, VK_IMAGE_LAYOUT_UNDEFINED,
-                VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                VK_PIPELINE_STAGE_2_TRANSFER_BIT | attachStage, 0, attachStage,
-                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
   const VkPipelineStageFlags2 depthStages =
       VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
-  pending.image(depth.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, depthStages, 0, depthStages,
-                VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
+  const VkAccessFlags2 colorRw =
+      VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
+  const VkAccessFlags2 depthRw = VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+                                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  // Earlier frames' attachment writes, readback copies and blits of the same images.
+  const VkPipelineStageFlags2 anyStage = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+  const VkAccessFlags2 anyWrite = VK_ACCESS_2_MEMORY_WRITE_BIT;
 
-  pending.record(cmd);
+  const uint32_t frozen = hasMesh ? frozenParts & visibleParts & partMask() : 0u;
+  const bool reuseLayer = frozen != 0 && layerValid && layerViewProj == camera.viewProj &&
+                          layerPosition == camera.position;
+  auto toAttachments = [&](VkImageLayout from, VkPipelineStageFlags2 srcStage,
+                           VkAccessFlags2 srcAccess) {
+    pending.image(colorTarget, color, from, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, srcStage,
+                  srcAccess, attachStage, colorRw);
+    pending.image(depth.image, depthAspect, from, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                  srcStage, srcAccess, depthStages, depthRw);
+  };
+  auto copyImages = [&](VkImage from, VkImage to, VkImageAspectFlags aspect) {
+    VkImageCopy region{.srcSubresource = {aspect, 0, 0, 1},
+                       .dstSubresource = {aspect, 0, 0, 1},
+                       .extent = {static_cast<uint32_t>(width), static_cast<uint32_t>(height), 1}};
+    vkCmdCopyImage(cmd, from, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, to,
+                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+  };
+  auto pass = [&](bool clear, bool resolve, uint32_t parts) {
+    VkClearValue clearColor{};
+    clearColor.color = {
+        {options.background[0], options.background[1], options.background[2], 1.0f}};
+    const VkAttachmentLoadOp load =
+        clear ? VK_ATTACHMENT_LOAD_OP_CLEAR : VK_ATTACHMENT_LOAD_OP_LOAD;
+    VkRenderingAttachmentInfo colorAtt{
+        .sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
+        .imageView = msaa ? msaaColor.view : resolved.view,
+        .imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+        .resolveMode = resolve && msaa ? VK_RESOLVE_MODE_AVERAGE_BIT : VK_RESOLVE_MODE_NONE,
+        .resolveImageView = resolve && msaa ? resolved.view : VK_NULL_HANDLE,
+        .resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+        .loadOp = load,
+        .storeOp = VK_ATTACHMENT_STORE_OP_STORE,
+        .clearValue = clearColor};
+    VkClearValue clearDepth{};
+    clearDepth.depthStencil = {1.0f, 0};
+    VkRenderingAttachmentInfo depthAtt{
+        .sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
+        .imageView = depth.view,
+        .imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+        .loadOp = load,
+        .storeOp = frozen ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE,
+        .clearValue = clearDepth};
+    const VkExtent2D extent{static_cast<uint32_t>(width), static_cast<uint32_t>(height)};
+    VkRenderingInfo ri{.sType = VK_STRUCTURE_TYPE_RENDERING_INFO,
+                       .renderArea = {{0, 0}, extent},
+                       .layerCount = 1,
+                       .colorAttachmentCount = 1,
+                       .pColorAttachments = &colorAtt,
+                       .pDepthAttachment = &depthAtt};
+    vkCmdBeginRendering(cmd, &ri);
+    if (hasMesh) drawParts(cmd, camera, parts, resolve);
+    vkCmdEndRendering(cmd);
+  };
 
-  VkClearValue clear{};
-  clear.color = {{options.background[0], options.background[1], options.background[2], 1.0f}};
-  VkRenderingAttachmentInfo colorAtt{
-      .sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
-      .imageView = msaa ? msaaColor.view : resolved.view,
-      .imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-      .resolveMode = msaa ? VK_RESOLVE_MODE_AVERAGE_BIT : VK_RESOLVE_MODE_NONE,
-      .resolveImageView = msaa ? resolved.view : VK_NULL_HANDLE,
-      .resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-      .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
-      .storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE,
-      .clearValue = clear};
-  VkClearValue clearDepth{};
-  clearDepth.depthStencil = {1.0f, 0};
-  VkRenderingAttachmentInfo depthAtt{.sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
-                                     .imageView = depth.view,
-                                     .imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                                     .loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR,
-                                     .storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE,
-                                     .clearValue = clearDepth};
-  const VkExtent2D extent{static_cast<uint32_t>(width), static_cast<uint32_t>(height)};
-  VkRenderingInfo ri{.sType = VK_STRUCTURE_TYPE_RENDERING_INFO,
-                     .renderArea = {{0, 0}, extent},
-                     .layerCount = 1,
-                     .colorAttachmentCount = 1,
-                     .pColorAttachments = &colorAtt,
-                     .pDepthAttachment = &depthAtt};
-  vkCmdBeginRendering(cmd, &ri);
-  if (hasMesh) {
-    VkViewport vp{0, 0, static_cast<float>(width), static_cast<float>(height), 0.0f, 1.0f};
-    VkRect2D sc{{0, 0}, extent};
-    vkCmdSetViewport(cmd, 0, 1, &vp);
-    vkCmdSetScissor(cmd, 0, 1, &sc);
-    gpu::ShadePush push{};
-    std::memcpy(push.viewProj, camera.viewProj.data(), sizeof push.viewProj);
-    for (int i = 0; i < 3; ++i) {
-      push.cameraPos[i] = camera.position[static_cast<size_t>(i)];
-      push.cameraRight[i] = camera.right[static_cast<size_t>(i)];
-      push.cameraUp[i] = camera.up[static_cast<size_t>(i)];
+  if (frozen != 0 && !reuseLayer) {
+    if (!layerColor.image) {
+      const auto uw = static_cast<uint32_t>(width), uh = static_cast<uint32_t>(height);
+      const VkImageUsageFlags copies =
+          VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+      // Attachment usage too: vk::Image always makes a view, which needs a view-capable usage.
+      layerColor = Image(*ctx, uw, uh, kColorFormat, copies | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT,
+                         samples, VK_IMAGE_ASPECT_COLOR_BIT);
+      layerDepth =
+          Image(*ctx, uw, uh, depthFormat, copies | VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
+                samples, VK_IMAGE_ASPECT_DEPTH_BIT);
     }
-    push.cameraUp[3] = hasTexture ? 1.0f : 0.0f;
-    const VkShaderStageFlags gfx = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    // Capture: the frozen parts alone, copied into the layer; the attachments keep them and
+    // the dynamic parts are drawn on top below.
+    toAttachments(VK_IMAGE_LAYOUT_UNDEFINED, anyStage, anyWrite);
+    pending.record(cmd);
+    pass(true, false, frozen);
+    pending.image(colorTarget, color, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, attachStage,
+                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                  VK_ACCESS_2_TRANSFER_READ_BIT);
+    pending.image(depth.image, depthAspect, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, depthStages,
+                  VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                  VK_ACCESS_2_TRANSFER_READ_BIT);
+    for (const vk::Image* layer : {&layerColor, &layerDepth})
+      pending.image(layer->image, layer == &layerColor ? color : depthAspect,
+                    VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, anyStage,
+                    VK_ACCESS_2_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                    VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    pending.record(cmd);
+    copyImages(colorTarget, layerColor.image, color);
+    copyImages(depth.image, layerDepth.image, depthAspect);
+    toAttachments(VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_TRANSFER_BIT, 0);
+    for (const vk::Image* layer : {&layerColor, &layerDepth})
+      pending.image(layer->image, layer == &layerColor ? color : depthAspect,
+                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                    VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+    layerValid = true;
+    layerViewProj = camera.viewProj;
+    layerPosition = camera.position;
+  } else if (reuseLayer) {
+    // Reuse: start from a copy of the layer instead of a clear.
+    pending.image(colorTarget, color, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, anyStage, anyWrite,
+                  VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    pending.image(depth.image, depthAspect, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, anyStage, anyWrite,
+                  VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    pending.record(cmd);
+    copyImages(layerColor.image, colorTarget, color);
+    copyImages(layerDepth.image, depth.image, depthAspect);
+    toAttachments(VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT);
+  } else {
+    toAttachments(VK_IMAGE_LAYOUT_UNDEFINED, anyStage, anyWrite);
+  }
+  if (msaa)  // the resolve target; the previous frame's readback/blit of it must be done
+    pending.image(resolved.image, color, VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, anyStage, anyWrite, attachStage,
+                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+  pending.record(cmd);
+  pass(frozen == 0, true, hasMesh ? visibleParts & partMask() & ~frozen : 0u);
+  pending.image(resolved.image, color, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, attachStage,
+                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                VK_ACCESS_2_TRANSFER_READ_BIT);
+}
+
+void Renderer::Impl::drawParts(VkCommandBuffer cmd, const Camera& camera, uint32_t parts,
+                               bool withPoints) {
+  VkViewport vp{0, 0, static_cast<float>(width), static_cast<float>(height), 0.0f, 1.0f};
+  VkRect2D sc{{0, 0}, {static_cast<uint32_t>(width), static_cast<uint32_t>(height)}};
+  vkCmdSetViewport(cmd, 0, 1, &vp);
+  vkCmdSetScissor(cmd, 0, 1, &sc);
+  gpu::ShadePush push{};
+  std::memcpy(push.viewProj, camera.viewProj.data(), sizeof push.viewProj);
+  for (int i = 0; i < 3; ++i) {
+    push.cameraPos[i] = camera.position[static_cast<size_t>(i)];
+    push.cameraRight[i] = camera.right[static_cast<size_t>(i)];
+    push.cameraUp[i] = camera.up[static_cast<size_t>(i)];
+  }
+  push.cameraUp[3] = hasTexture ? 1.0f : 0.0f;
+  const VkShaderStageFlags gfx = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+  if (parts != 0) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, facePipeline);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, faceLayout, 0, 1, &faceSet, 0,
                             nullptr);
     vkCmdPushConstants(cmd, faceLayout, gfx, 0, sizeof push, &push);
     vkCmdBindIndexBuffer(cmd, renderIndices.buffer, 0, VK_INDEX_TYPE_UINT32);
-    vkCmdDrawIndexed(cmd, renderIndexCount, 1, 0, 0, 0);
-    if (markedCount > 0) {
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pointsPipeline);
-      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pointsLayout, 0, 1, &pointsSet,
-                              0, nullptr);
-      vkCmdPushConstants(cmd, pointsLayout, gfx, 0, sizeof push, &push);
-      vkCmdDraw(cmd, markedCount, 1, 0, 0);
+    // Neighbouring visible parts go in one draw.
+    for (size_t p = 0; p < partRanges.size();) {
+      if (!(parts >> p & 1u)) {
+        ++p;
+        continue;
+      }
+      const uint32_t first = partRanges[p].firstIndex;
+      uint32_t count = 0;
+      for (; p < partRanges.size() && (parts >> p & 1u); ++p) count += partRanges[p].indexCount;
+      if (count > 0) vkCmdDrawIndexed(cmd, count, 1, first, 0, 0);
+    }
+    bool linesBound = false;
+    for (size_t p = 0; p < partRanges.size(); ++p) {
+      if (!(parts >> p & 1u) || partRanges[p].lineIndexCount == 0) continue;
+      if (!linesBound) {
+        gpu::ShadePush linePush = push;
+        std::memcpy(&linePush.cameraRight[3], &lineColor, 4);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, linesPipeline);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pointsLayout, 0, 1,
+                                &pointsSet, 0, nullptr);
+        vkCmdPushConstants(cmd, pointsLayout, gfx, 0, sizeof linePush, &linePush);
+        vkCmdBindIndexBuffer(cmd, lineIndices.buffer, 0, VK_INDEX_TYPE_UINT32);
+        linesBound = true;
+      }
+      vkCmdDrawIndexed(cmd, partRanges[p].lineIndexCount, 1, partRanges[p].firstLineIndex, 0, 0);
     }
   }
-  vkCmdEndRendering(cmd);
-  pending.image(resolved.image, color, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, attachStage,
-                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_TRANSFER_BIT,
-                VK_ACCESS_2_TRANSFER_READ_BIT);
+  if (withPoints && markedCount > 0) {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pointsPipeline);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pointsLayout, 0, 1, &pointsSet, 0,
+                            nullptr);
+    vkCmdPushConstants(cmd, pointsLayout, gfx, 0, sizeof push, &push);
+    vkCmdDraw(cmd, markedCount, 1, 0, 0);
+  }
 }
 
 VkCommandBuffer Renderer::Impl::beginFrame() {
@@ -679,6 +824,21 @@ void Renderer::setMesh(const DeformableMesh& mesh) {
   s.corners = uploadArray(ctx, corners, storage);
   s.renderIndices = uploadArray(ctx, indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
   s.renderIndexCount = static_cast<uint32_t>(indices.size());
+  s.partRanges.clear();
+  if (mesh.parts.empty())
+    s.partRanges.push_back({0u, s.renderIndexCount, 0u, static_cast<uint32_t>(mesh.lines.size())});
+  for (const MeshPart& part : mesh.parts)
+    s.partRanges.push_back(
+        {3 * part.firstTriangle, 3 * part.triangleCount, 2 * part.firstLine, 2 * part.lineCount});
+  s.lineIndices = mesh.lines.empty()
+                      ? Buffer()
+                      : uploadArray(ctx, mesh.lines, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+  s.lineColor = 0;
+  for (int c = 0; c < 4; ++c)
+    s.lineColor |= static_cast<uint32_t>(std::lround(
+                       std::clamp(mesh.lineColor[static_cast<size_t>(c)], 0.0f, 1.0f) * 255.0f))
+                   << (8 * c);
+  s.layerValid = false;
   if (!s.marked.buffer) s.marked = Buffer(ctx, 16, storage);
 
   if (!mesh.texture.empty()) {
@@ -710,8 +870,24 @@ void Renderer::setCagePositions(const std::vector<float>& cagePositions) {
   }
 }
 
+void Renderer::setVisibleParts(uint32_t mask) {
+  if (mask != m_impl->visibleParts) m_impl->layerValid = false;
+  m_impl->visibleParts = mask;
+}
+
+void Renderer::setFrozenParts(uint32_t mask) {
+  if (mask != m_impl->frozenParts) m_impl->layerValid = false;
+  m_impl->frozenParts = mask;
+}
+
+void Renderer::invalidateFrozenParts() {
+  m_impl->layerValid = false;
+}
+
 void Renderer::setMarkedVertices(const std::vector<uint32_t>& vertices) {
   Impl& s = *m_impl;
+  // Called every frame by the edit view; rebuilding the buffer means waiting for the device.
+  if (s.hasMesh && vertices == s.markedVertices && s.marked.buffer) return;
   for (uint32_t v : vertices)
     if (v >= s.vertexCount)
       throw std::invalid_argument("setMarkedVertices: vertex index out of range");
@@ -721,6 +897,7 @@ void Renderer::setMarkedVertices(const std::vector<uint32_t>& vertices) {
   s.marked.write(vertices.data(), vertices.size() * 4);
   s.markedCount =
       s.ctx->largePoints || vertices.empty() ? static_cast<uint32_t>(vertices.size()) : 0u;
+  s.markedVertices = vertices;
   if (s.hasMesh) s.updateDescriptors();
 }
 

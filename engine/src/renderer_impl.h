@@ -1,7 +1,10 @@
 #pragma once
 // Private: the renderer's state, shared with the window path (viewer.cpp), which draws with
 // the same passes and then blits the resolved image to the swapchain.
+#include <array>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include "engine/renderer.h"
 #include "gpu_layout.h"
@@ -23,7 +26,8 @@ struct Renderer::Impl {
   VkPipelineLayout deformLayout = VK_NULL_HANDLE, normalsLayout = VK_NULL_HANDLE,
                    faceLayout = VK_NULL_HANDLE, pointsLayout = VK_NULL_HANDLE;
   VkPipeline deformPipeline = VK_NULL_HANDLE, normalsPipeline = VK_NULL_HANDLE,
-             facePipeline = VK_NULL_HANDLE, pointsPipeline = VK_NULL_HANDLE;
+             facePipeline = VK_NULL_HANDLE, pointsPipeline = VK_NULL_HANDLE,
+             linesPipeline = VK_NULL_HANDLE;
   VkDescriptorPool descriptorPool = VK_NULL_HANDLE;
   VkDescriptorSet deformSet = VK_NULL_HANDLE, normalsSet = VK_NULL_HANDLE, faceSet = VK_NULL_HANDLE,
                   pointsSet = VK_NULL_HANDLE;
@@ -38,9 +42,28 @@ struct Renderer::Impl {
       positions, normals, adjOffsets, adjEdges, corners, renderIndices, marked;
   vk::Image texture;
 
+  // Parts: index ranges into renderIndices and lineIndices; which are drawn, and which come
+  // from the frozen layer (Renderer::setFrozenParts).
+  struct PartRange {
+    uint32_t firstIndex = 0, indexCount = 0, firstLineIndex = 0, lineIndexCount = 0;
+  };
+  std::vector<PartRange> partRanges;
+  vk::Buffer lineIndices;
+  uint32_t lineColor = 0xffffffffu;  // RGBA8, R in the low byte (unpackUnorm4x8)
+  uint32_t visibleParts = ~0u, frozenParts = 0u;
+  std::vector<uint32_t> markedVertices;  // what `marked` holds
+  uint32_t partMask() const {
+    return partRanges.size() >= 32 ? ~0u : (1u << partRanges.size()) - 1u;
+  }
+
   // Targets.
   int width = 0, height = 0;
   vk::Image msaaColor, depth, resolved;
+  // The frozen parts' colour + depth (same samples as the targets), valid for one camera.
+  vk::Image layerColor, layerDepth;
+  bool layerValid = false;
+  std::array<float, 16> layerViewProj{};
+  std::array<float, 3> layerPosition{};
   vk::Buffer readback;
   RgbaImage image;
 
@@ -63,6 +86,8 @@ struct Renderer::Impl {
   void recordDeform(VkCommandBuffer cmd);
   // Draws into the targets; leaves `resolved` in TRANSFER_SRC_OPTIMAL once `pending` is recorded.
   void recordDraw(VkCommandBuffer cmd, const Camera& camera);
+  // Inside a render pass: the given parts (bit p = part p) and, with withPoints, the overlay.
+  void drawParts(VkCommandBuffer cmd, const Camera& camera, uint32_t parts, bool withPoints);
   VkCommandBuffer beginFrame();
   void submitFrame(VkCommandBuffer cmd, const VkSemaphoreSubmitInfo* wait = nullptr,
                    const VkSemaphoreSubmitInfo* signal = nullptr);

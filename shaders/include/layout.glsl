@@ -33,7 +33,7 @@ struct RenderVertex {
 struct ShadePush {
   mat4 viewProj;
   vec4 cameraPos;    // xyz world position
-  vec4 cameraRight;  // xyz, w: unused
+  vec4 cameraRight;  // xyz, w: line colour, RGBA8 packed (lines pipeline)
   vec4 cameraUp;     // xyz, w: 1 when the mesh has a texture
 };
 

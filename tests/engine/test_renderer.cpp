@@ -18,11 +18,14 @@ using th::test::syntheticMesh;
 double maxError(const std::vector<float>& gpu, const std::vector<double>& cpu) {
   EXPECT_EQ(gpu.size(), cpu.size());
   double e = 0;
-  for (size_t i = 0; i < std::min(gpu.size(), cpu.size()); ++i) e = std::max(e, std::abs(gpu[i] - cpu[i]));
+  for (size_t i = 0; i < std::min(gpu.size(), cpu.size()); ++i)
+    e = std::max(e, std::abs(gpu[i] - cpu[i]));
   return e;
 }
 
-engine::Box sphereBox() { return {{-1, -1, -1}, {1, 1, 1}}; }
+engine::Box sphereBox() {
+  return {{-1, -1, -1}, {1, 1, 1}};
+}
 
 TEST(EngineRenderer, GpuDeformationMatchesTheContract) {
   TH_MAKE_RENDERER(r);
@@ -36,7 +39,8 @@ TEST(EngineRenderer, GpuDeformationMatchesTheContract) {
   // The frames really move vertices (otherwise the comparison above proves nothing).
   const auto moved = cpuDeform(mesh, syntheticFrame(1));
   double largest = 0;
-  for (size_t i = 0; i < moved.size(); ++i) largest = std::max(largest, std::abs(moved[i] - mesh.rest[i]));
+  for (size_t i = 0; i < moved.size(); ++i)
+    largest = std::max(largest, std::abs(moved[i] - mesh.rest[i]));
   EXPECT_GT(largest, 0.1);
   EXPECT_EQ(r->validationMessageCount(), 0);
 }
@@ -46,13 +50,16 @@ TEST(EngineRenderer, CalibrationMapReproducesRestAndFollowsTheCage) {
   engine::DeformableMesh mesh = syntheticMesh(8, 12);
   // Cage: the 8 corners of [-1,1]^3 with trilinear weights (linear precision).
   std::vector<float> cage;
-  for (int c = 0; c < 8; ++c) cage.insert(cage.end(), {c & 1 ? 1.f : -1.f, c & 2 ? 1.f : -1.f, c & 4 ? 1.f : -1.f});
+  for (int c = 0; c < 8; ++c)
+    cage.insert(cage.end(), {c & 1 ? 1.f : -1.f, c & 2 ? 1.f : -1.f, c & 4 ? 1.f : -1.f});
   mesh.cageCount = 8;
   mesh.calibration.offsets.push_back(0);
   for (int i = 0; i < mesh.vertexCount(); ++i) {
-    const float t[3] = {(mesh.rest[3 * i] + 1) / 2, (mesh.rest[3 * i + 1] + 1) / 2, (mesh.rest[3 * i + 2] + 1) / 2};
+    const float t[3] = {(mesh.rest[3 * i] + 1) / 2, (mesh.rest[3 * i + 1] + 1) / 2,
+                        (mesh.rest[3 * i + 2] + 1) / 2};
     for (uint32_t c = 0; c < 8; ++c) {
-      const float w = (c & 1 ? t[0] : 1 - t[0]) * (c & 2 ? t[1] : 1 - t[1]) * (c & 4 ? t[2] : 1 - t[2]);
+      const float w =
+          (c & 1 ? t[0] : 1 - t[0]) * (c & 2 ? t[1] : 1 - t[1]) * (c & 4 ? t[2] : 1 - t[2]);
       if (w == 0.0f) continue;
       mesh.calibration.columns.push_back(c);
       mesh.calibration.values.push_back(w);
@@ -68,7 +75,8 @@ TEST(EngineRenderer, CalibrationMapReproducesRestAndFollowsTheCage) {
   moved[0] -= 0.5f;
   moved[7 * 3 + 1] += 0.7f;
   r->setCagePositions(moved);
-  EXPECT_LT(maxError(r->deform(syntheticFrame(2)), cpuDeform(mesh, syntheticFrame(2), &moved)), 2e-5);
+  EXPECT_LT(maxError(r->deform(syntheticFrame(2)), cpuDeform(mesh, syntheticFrame(2), &moved)),
+            2e-5);
   EXPECT_THROW(r->setCagePositions({1.0f, 2.0f}), std::invalid_argument);
   EXPECT_EQ(r->validationMessageCount(), 0);
 }
@@ -98,7 +106,9 @@ TEST(EngineRenderer, RenderingIsDeterministicAndShowsTheMesh) {
   ASSERT_EQ(a.height, 96);
   EXPECT_EQ(a.pixels, b.pixels);
   // The corner is background, the centre is the lit mesh.
-  const auto px = [&](int x, int y, int c) { return int(a.pixels[(static_cast<size_t>(y) * 128 + x) * 4 + c]); };
+  const auto px = [&](int x, int y, int c) {
+    return int(a.pixels[(static_cast<size_t>(y) * 128 + x) * 4 + c]);
+  };
   EXPECT_NEAR(px(0, 0, 0), std::lround(0.16 * 255), 2);
   EXPECT_GT(px(64, 48, 0), px(0, 0, 0) + 40);
   const engine::RgbaImage c = r->render(syntheticFrame(2), cam);
@@ -117,11 +127,71 @@ TEST(EngineRenderer, ResizeChangesTheImage) {
   EXPECT_EQ(r->validationMessageCount(), 0);
 }
 
+// Parts: hiding draws only the rest; a frozen part's layer is reused (not redrawn) while the
+// camera stays, and the reused frame equals a full redraw when the promise holds.
+void checkPartsAndFrozenLayer(int samples) {
+  TH_MAKE_RENDERER(r, 96, 96, samples);
+  engine::DeformableMesh mesh = syntheticMesh();
+  const auto half = static_cast<uint32_t>(mesh.triangleCount() / 2);
+  mesh.parts = {{0, half}, {half, static_cast<uint32_t>(mesh.triangleCount()) - half}};
+  r->setMesh(mesh);
+  const engine::Camera cam = engine::orbitCamera(sphereBox(), 30, 10, 1.0f);
+  const engine::FrameInput still = syntheticFrame(0), moved = syntheticFrame(1);
+  const engine::RgbaImage full = r->render(still, cam), fullMoved = r->render(moved, cam);
+  ASSERT_GT(engine::compareImages(full, fullMoved, 8).fractionAbove, 0.01);  // the frames differ
+
+  r->setVisibleParts(0u);
+  const engine::RgbaImage none = r->render(still, cam);
+  EXPECT_EQ(engine::compareImages(none, r->render(still, cam), 0).maxChannelDiff, 0);
+  for (size_t i = 0; i < none.pixels.size(); i += 4)
+    ASSERT_NEAR(none.pixels[i], std::lround(0.16 * 255), 1)
+        << "pixel " << i / 4 << " is not background";
+  r->setVisibleParts(0b01u);
+  const engine::RgbaImage firstHalf = r->render(still, cam);
+  EXPECT_GT(engine::compareImages(firstHalf, full, 8).fractionAbove, 0.01);
+  EXPECT_GT(engine::compareImages(firstHalf, none, 8).fractionAbove, 0.01);
+  r->setVisibleParts(~0u);
+
+  r->setFrozenParts(0b10u);
+  const engine::RgbaImage captured = r->render(still, cam), reused = r->render(still, cam);
+  EXPECT_LE(engine::compareImages(captured, full, 2).fractionAbove, 0.001);
+  EXPECT_LE(engine::compareImages(reused, full, 2).fractionAbove, 0.001);
+  // Breaking the promise shows the layer is really reused: part 1 stays where it was.
+  const engine::RgbaImage stale = r->render(moved, cam);
+  EXPECT_GT(engine::compareImages(stale, fullMoved, 8).fractionAbove, 0.005);
+  r->invalidateFrozenParts();
+  EXPECT_LE(engine::compareImages(r->render(moved, cam), fullMoved, 2).fractionAbove, 0.001);
+  // Another camera redraws the layer.
+  const engine::Camera other = engine::orbitCamera(sphereBox(), -40, 0, 1.0f);
+  const engine::RgbaImage frozenOther = r->render(moved, other);
+  r->setFrozenParts(0u);
+  EXPECT_LE(engine::compareImages(frozenOther, r->render(moved, other), 2).fractionAbove, 0.001);
+  EXPECT_EQ(r->validationMessageCount(), 0);
+}
+
+TEST(EngineRenderer, PartsHideAndFrozenLayerMatchesAFullRedrawMsaa1) {
+  checkPartsAndFrozenLayer(1);
+}
+TEST(EngineRenderer, PartsHideAndFrozenLayerMatchesAFullRedrawMsaa4) {
+  checkPartsAndFrozenLayer(4);
+}
+
+TEST(EngineRenderer, RejectsOverlappingParts) {
+  TH_MAKE_RENDERER(r);
+  engine::DeformableMesh mesh = syntheticMesh(4, 6);
+  mesh.parts = {{0, 10}, {5, 3}};
+  EXPECT_THROW(r->setMesh(mesh), std::invalid_argument);
+  mesh.parts = {{0, static_cast<uint32_t>(mesh.triangleCount()) + 1}};
+  EXPECT_THROW(r->setMesh(mesh), std::invalid_argument);
+}
+
 TEST(EngineGolden, SyntheticNeutralFront) {
   TH_MAKE_RENDERER(r);
   r->setMesh(syntheticMesh());
-  th::test::expectMatchesGolden(r->render(syntheticFrame(0), engine::presetCamera(engine::CameraPreset::Front, sphereBox(), 1, 0, 1)),
-                                "synthetic_neutral_front");
+  th::test::expectMatchesGolden(
+      r->render(syntheticFrame(0),
+                engine::presetCamera(engine::CameraPreset::Front, sphereBox(), 1, 0, 1)),
+      "synthetic_neutral_front");
   EXPECT_EQ(r->validationMessageCount(), 0);
 }
 
@@ -129,10 +199,12 @@ TEST(EngineGolden, SyntheticFramesThreeQuarterAndProfile) {
   TH_MAKE_RENDERER(r);
   r->setMesh(syntheticMesh());
   th::test::expectMatchesGolden(
-      r->render(syntheticFrame(1), engine::presetCamera(engine::CameraPreset::ThreeQuarter, sphereBox(), 1, 0, 1)),
+      r->render(syntheticFrame(1),
+                engine::presetCamera(engine::CameraPreset::ThreeQuarter, sphereBox(), 1, 0, 1)),
       "synthetic_frame1_three_quarter");
   th::test::expectMatchesGolden(
-      r->render(syntheticFrame(2), engine::presetCamera(engine::CameraPreset::Profile, sphereBox(), 1, 0, 1)),
+      r->render(syntheticFrame(2),
+                engine::presetCamera(engine::CameraPreset::Profile, sphereBox(), 1, 0, 1)),
       "synthetic_frame2_profile");
   EXPECT_EQ(r->validationMessageCount(), 0);
 }
@@ -144,7 +216,8 @@ TEST(EngineImage, CompareFindsDifferencesAndSizeMismatch) {
   EXPECT_EQ(d.maxChannelDiff, 30);
   EXPECT_DOUBLE_EQ(d.fractionAbove, 1.0 / 8.0);
   EXPECT_EQ(d.diff.pixels[5], 120);
-  EXPECT_TRUE(engine::compareImages(a, engine::RgbaImage{2, 2, std::vector<uint8_t>(16, 0)}, 10).sizeMismatch);
+  EXPECT_TRUE(engine::compareImages(a, engine::RgbaImage{2, 2, std::vector<uint8_t>(16, 0)}, 10)
+                  .sizeMismatch);
 }
 
 TEST(EngineImage, PngRoundTripAndDownscale) {
@@ -174,7 +247,8 @@ TEST(EngineCamera, FramesTheBoxAndOrbits) {
   EXPECT_NEAR(profile.position[2], 0, 1e-4);
   // Every box corner projects inside the view.
   for (int c = 0; c < 8; ++c) {
-    const float p[4] = {box.min[0] + 2.0f * (c & 1), box.min[1] + 2.0f * ((c >> 1) & 1), box.min[2] + 2.0f * ((c >> 2) & 1), 1};
+    const float p[4] = {box.min[0] + 2.0f * (c & 1), box.min[1] + 2.0f * ((c >> 1) & 1),
+                        box.min[2] + 2.0f * ((c >> 2) & 1), 1};
     float clip[4] = {0, 0, 0, 0};
     for (int r = 0; r < 4; ++r)
       for (int k = 0; k < 4; ++k) clip[r] += front.viewProj[static_cast<size_t>(k * 4 + r)] * p[k];

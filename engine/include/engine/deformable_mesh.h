@@ -11,6 +11,7 @@
 // or the bones mean; the app fills them (e.g. from faps::FaceRig).
 //
 // All arrays are row-major, float, model units; vertex order is the caller's and is kept.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -29,16 +30,24 @@ struct SparseRows {
   std::vector<float> values;
 };
 
+// A run of triangles the renderer can show, hide or freeze as a unit (Renderer::setVisibleParts).
+struct MeshPart {
+  uint32_t firstTriangle = 0, triangleCount = 0;
+  uint32_t firstLine = 0, lineCount = 0;  // into DeformableMesh::lines
+};
+constexpr int kMaxParts = 32;
+
 struct DeformableMesh {
   std::vector<float> rest;          // #V×3
   std::vector<uint32_t> triangles;  // #F×3 vertex indices, counter-clockwise from outside
   // Texture coordinates per triangle corner (#F×3×2, v up as in OBJ); empty: no texture coords.
   std::vector<float> cornerUv;
-  std::vector<uint32_t> material;   // #V (Material), empty: all skin
+  std::vector<uint32_t> material;  // #V (Material), empty: all skin
 
   // Linear basis, dense column-major by coefficient: basis[(k·#V + i)·3 + c] is the
-  // displacement of vertex i, axis c, per unit of coefficient k. Size 3·#V·K (K = coefficientCount).
-  // Zero entries are dropped on upload, so the GPU pass costs what the basis actually moves.
+  // displacement of vertex i, axis c, per unit of coefficient k. Size 3·#V·K (K =
+  // coefficientCount). Zero entries are dropped on upload, so the GPU pass costs what the basis
+  // actually moves.
   std::vector<float> basis;
   int coefficientCount = 0;
 
@@ -54,6 +63,15 @@ struct DeformableMesh {
   // Optional RGBA8 texture, rows top to bottom.
   int textureWidth = 0, textureHeight = 0;
   std::vector<uint8_t> texture;
+
+  // Optional line overlay: #L×2 vertex indices, drawn 1 pixel wide in lineColor (RGBA, 0..1),
+  // depth-tested, unlit.
+  std::vector<uint32_t> lines;
+  std::array<float, 4> lineColor{1, 1, 1, 1};
+
+  // Parts in triangle (and line) order, non-overlapping, at most kMaxParts; empty: one part, all
+  // triangles.
+  std::vector<MeshPart> parts;
 
   int vertexCount() const { return static_cast<int>(rest.size() / 3); }
   int triangleCount() const { return static_cast<int>(triangles.size() / 3); }

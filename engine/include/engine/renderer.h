@@ -20,7 +20,7 @@ namespace engine {
 
 struct RendererOptions {
   int width = 512, height = 512;
-  int samples = 4;  // MSAA (1 or 4)
+  int samples = 4;  // MSAA (1 or 4; 0 = auto: 1 on a CPU device such as lavapipe, else 4)
   // Khronos validation layer with a counting debug messenger. Also on when the environment
   // variable TH_VK_VALIDATION=1 is set.
   bool validation = false;
@@ -52,6 +52,16 @@ class Renderer {
   void setCagePositions(const std::vector<float>& cage);
   // Vertices whose deformed positions the overlay marks (empty: no overlay).
   void setMarkedVertices(const std::vector<uint32_t>& vertices);
+
+  // Which parts (DeformableMesh::parts; bit p = part p) are drawn. Default: all.
+  void setVisibleParts(uint32_t mask);
+  // Parts drawn once into a cached colour + depth layer that later frames with the same camera
+  // start from, drawing only the other parts (the edit view's head while the fitted face and
+  // cage move). The caller promises the frozen parts' deformed geometry stays the same: the
+  // layer is redrawn after setMesh, resize, a change of camera, visible or frozen parts, or
+  // invalidateFrozenParts(). Default: none.
+  void setFrozenParts(uint32_t mask);
+  void invalidateFrozenParts();
 
   // Deforms and renders one frame, and reads the image back.
   const RgbaImage& render(const FrameInput& frame, const Camera& camera);

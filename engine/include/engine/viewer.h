@@ -17,7 +17,7 @@ struct ViewerOptions {
   int width = 960, height = 720;
   std::string title = "talkinghead";
   bool validation = false;  // see RendererOptions::validation
-  int samples = 4;
+  int samples = 4;  // see RendererOptions::samples (0 = auto)
 };
 
 enum class Key {
