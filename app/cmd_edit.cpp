@@ -39,7 +39,7 @@ struct EditArgs {
   std::string syntheticInput;  // tests: window events, one per frame, then quit
   bool headless = false, noCache = false, validation = false, keepGoing = false, quiet = false;
   int resolution = calibrate::HarmonicOptions{}.resolution;
-  int samples = 4;
+  int samples = 0;  // auto: 1 on lavapipe (interactive frame rate), 4 on a GPU
 };
 
 std::pair<int, int> parseEditSize(const std::string& spec) {
@@ -66,6 +66,8 @@ void upload(engine::Renderer& r, const EditScene& scene, const EditSession& sess
     r.setMesh(scene.mesh(session, view.scene));
     uploadedKey = key;
   }
+  r.setVisibleParts(EditScene::visibleParts(view.scene));
+  r.setFrozenParts(EditScene::kStaticParts);
   r.setMarkedVertices(scene.markedVertices(session, view.scene));
   r.setCagePositions(scene.cagePositions(session, view.scene, preview));
 }
@@ -359,8 +361,10 @@ void registerEditCommand(CLI::App& cli) {
   cmd->add_flag("--no-cache", a.noCache, "always recompute the generic's harmonic coordinates");
   cmd->add_option("--resolution", a.resolution, "harmonic grid cells along the cage's longest side")
       ->check(CLI::Range(8, 256));
-  cmd->add_option("--msaa", a.samples, "samples per pixel (1 or 4; 1 halves lavapipe's frame time)")
-      ->check(CLI::IsMember({1, 4}))
+  cmd->add_option("--msaa", a.samples,
+                  "samples per pixel: 1, 4 or 0 = auto (default: 1 on a CPU rasterizer such as "
+                  "lavapipe, where 4 halves the frame rate; 4 on a GPU)")
+      ->check(CLI::IsMember({0, 1, 4}))
       ->capture_default_str();
   cmd->add_flag("--keep-going", a.keepGoing, "script: go on after a failing action");
   cmd->add_flag("--validation", a.validation, "enable the Vulkan validation layer");

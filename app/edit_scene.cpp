@@ -32,12 +32,6 @@ std::vector<uint8_t> palette() {
   return p;
 }
 
-Eigen::Vector3d anyPerpendicular(const Eigen::Vector3d& d) {
-  const Eigen::Vector3d a =
-      std::abs(d.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  return d.cross(a).normalized();
-}
-
 }  // namespace
 
 EditScene::EditScene(const EditSession& session) {
@@ -54,7 +48,6 @@ EditScene::EditScene(const EditSession& session) {
   m_edges.assign(edges.begin(), edges.end());
   m_headBox = th::boundingBox(session.head().V);
   m_headHeight = m_headBox.extent().y();
-  m_lineHalfWidth = 0.0015 * m_headBox.extent().norm();
   m_guideShift = Eigen::Vector3d(1.1 * m_headBox.extent().x(), 0, 0);
 }
 
@@ -86,7 +79,7 @@ engine::DeformableMesh EditScene::mesh(const EditSession& session, const SceneVi
   const int G = m_genericVertices, Hn = m_headVertices, C = m_cageVertices;
   const int E = static_cast<int>(m_edges.size());
   const int L = calibrate::kLandmarkCount;
-  const int total = G + 8 * E + Hn + L;
+  const int total = G + C + Hn + L;
   m.rest.assign(3 * static_cast<size_t>(total), 0.0f);
   m.cageCount = columnCount();
   m.coefficientCount = 1;
@@ -113,20 +106,7 @@ engine::DeformableMesh EditScene::mesh(const EditSession& session, const SceneVi
         cal.values.push_back(static_cast<float>(w));
       }
   }
-  const th::MatX3d& cageRef = session.binding().cage.V;
-  for (const auto& [a, b] : m_edges) {
-    const Eigen::Vector3d d = (cageRef.row(b) - cageRef.row(a)).transpose();
-    const Eigen::Vector3d p = anyPerpendicular(d.normalized()), q = d.normalized().cross(p);
-    for (const Eigen::Vector3d& o : {p, q})
-      for (int s = 0; s < 4; ++s) {
-        const int v = static_cast<int>(cal.offsets.size());
-        single(C + ((s == 0 || s == 1) ? a : b));
-        const double sign = (s == 0 || s == 3) ? 1.0 : -1.0;
-        for (int c = 0; c < 3; ++c)
-          m.basis[3 * static_cast<size_t>(v) + static_cast<size_t>(c)] =
-              static_cast<float>(sign * m_lineHalfWidth * o(c));
-      }
-  }
+  for (int j = 0; j < C; ++j) single(C + j);  // the cage's vertices, ends of its wireframe lines
   for (int i = 0; i < Hn; ++i) single(2 * C + G + i);
   for (int l = 0; l < L; ++l) single(2 * C + G + Hn + l);
   cal.offsets.push_back(static_cast<uint32_t>(cal.columns.size()));
@@ -154,21 +134,20 @@ engine::DeformableMesh EditScene::mesh(const EditSession& session, const SceneVi
   for (Eigen::Index f = 0; f < GF.rows(); ++f)
     tri(GF(f, 0), GF(f, 1), GF(f, 2), uOfFitted(GF(f, 0)), uOfFitted(GF(f, 1)),
         uOfFitted(GF(f, 2)));
-  for (int e = 0; e < E; ++e)
-    for (int r = 0; r < 2; ++r) {
-      const int v0 = G + 8 * e + 4 * r;
-      tri(v0, v0 + 1, v0 + 2, kCageU, kCageU, kCageU);
-      tri(v0, v0 + 2, v0 + 3, kCageU, kCageU, kCageU);
-      tri(v0, v0 + 2, v0 + 1, kCageU, kCageU, kCageU);  // the back side
-      tri(v0, v0 + 3, v0 + 2, kCageU, kCageU, kCageU);
-    }
-  const int headFirst = G + 8 * E;
+  const int headFirst = G + C;
   const th::MatX3i& HF = session.head().F;
   for (Eigen::Index f = 0; f < HF.rows(); ++f)
     tri(headFirst + HF(f, 0), headFirst + HF(f, 1), headFirst + HF(f, 2), kHeadU, kHeadU, kHeadU);
   m.textureWidth = kPaletteWidth;
   m.textureHeight = 1;
   m.texture = palette();
+  for (const auto& [a, b] : m_edges)
+    m.lines.insert(m.lines.end(), {static_cast<uint32_t>(G + a), static_cast<uint32_t>(G + b)});
+  m.lineColor = {0.80f, 0.64f, 0.16f, 1.0f};  // a darker amber than the palette's cage entry: unlit lines read brighter
+  const auto fittedTriangles = static_cast<uint32_t>(GF.rows());
+  m.parts = {{0, fittedTriangles, 0, 0},
+             {fittedTriangles, 0, 0, static_cast<uint32_t>(E)},
+             {fittedTriangles, static_cast<uint32_t>(HF.rows()), 0, 0}};
   return m;
 }
 
@@ -232,7 +211,7 @@ engine::FrameInput EditScene::frame(const SceneView& view) const {
 std::vector<uint32_t> EditScene::markedVertices(const EditSession& session,
                                                 const SceneView& view) const {
   std::vector<uint32_t> out;
-  const int base = m_genericVertices + 8 * static_cast<int>(m_edges.size()) + m_headVertices;
+  const int base = m_genericVertices + m_cageVertices + m_headVertices;
   if (view.head) {
     const auto& marks = session.marks();
     for (int l = 0; l < calibrate::kLandmarkCount; ++l)

@@ -4,9 +4,7 @@
 //
 //   part            vertices              row of the map (columns of the "cage" vector)
 //   fitted generic  #G                    e(2C + i) + H_k(i, ·) on columns [0, C)
-//   cage wireframe  8 per cage edge       e(C + a) plus a basis offset (coefficient 0 = line
-//                                         half-width) opening each edge into two crossed,
-//                                         two-sided ribbons
+//   cage wireframe  #C                    e(C + j); its edges are the mesh's lines
 //   head            #V_head               e(2C + #G + i)
 //   landmark points 56                    e(2C + #G + #V_head + k) (point overlay)
 //
@@ -18,11 +16,13 @@
 // smallest weights; the release commits the exact H·D). A full dense H·C' per frame is
 // 13 M multiply-adds for the default face, too slow for lavapipe at 60 fps.
 //
-// A hidden part has its columns collapsed to one point (zero-area triangles draw nothing).
-// Colours come from a small palette texture addressed by corner UVs: a distance ramp for the
-// fitted face (its distance to the head, 0 … 5 % of the head height), and flat colours for the
-// head, the cage and the generic guide. Before the fit, the fitted part shows the generic
-// itself (scaled to the head, beside it) as a guide with the current point marked.
+// Parts (engine::MeshPart): fitted, cage (lines only), head. A hidden part is not drawn
+// (visibleParts) and its columns collapse to one point; the head is frozen: a drag reuses its
+// pixels instead of redrawing it (Renderer::setFrozenParts). Colours come from a small palette
+// texture addressed by corner UVs: a distance ramp for the fitted face (its distance to the head, 0
+// … 5 % of the head height), and flat colours for the head, the cage and the generic guide. Before
+// the fit, the fitted part shows the generic itself (scaled to the head, beside it) as a guide with
+// the current point marked.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -57,11 +57,18 @@ class EditScene {
   int columnCount() const;
   uint32_t fittedVertex(int i) const { return static_cast<uint32_t>(i); }
   static constexpr int kPreviewWeights = 48;
+  // mesh()'s parts (engine::MeshPart), in this order, and the bits that show them.
+  static constexpr uint32_t kFittedPart = 1u << 0, kCagePart = 1u << 1, kHeadPart = 1u << 2;
+  static uint32_t visibleParts(const SceneView& view) {
+    return (view.fitted ? kFittedPart : 0u) | (view.cage ? kCagePart : 0u) |
+           (view.head ? kHeadPart : 0u);
+  }
+  // Parts that drags never move: the renderer keeps their pixels (Renderer::setFrozenParts).
+  static constexpr uint32_t kStaticParts = kHeadPart;
 
  private:
   int m_genericVertices = 0, m_headVertices = 0, m_cageVertices = 0;
   std::vector<std::array<int, 2>> m_edges;
-  double m_lineHalfWidth = 0;
   double m_headHeight = 1;
   Eigen::Vector3d m_guideShift = Eigen::Vector3d::Zero();
   th::Aabb m_headBox;

@@ -1,5 +1,7 @@
 // bench_edit: `talkinghead edit` while dragging a cage vertex (not a test; prints figures).
-//   bench_edit [--frames N] [--size WxH] [--msaa 1|4]
+//   bench_edit [--frames N] [--size WxH] [--msaa 1|4] [--show head,fitted,cage] [--no-freeze]
+// --show: the parts drawn (default: fitted,cage — the head hidden, as while judging a drag).
+// --no-freeze: redraw the head every frame instead of reusing its layer (Renderer::setFrozenParts).
 // Each frame = the drag's new cage columns (EditScene::cagePositions with a DragPreview, the
 // CPU side of a mouse move) + setCagePositions + a full headless frame (deformation, normals,
 // MSAA render, resolve, readback). The window path blits instead of reading back.
@@ -32,13 +34,22 @@ double ms(Clock::time_point a, Clock::time_point b) {
 
 int main(int argc, char** argv) {
   int frames = 120, width = 1280, height = 720, samples = 4;
-  for (int i = 1; i + 1 < argc; ++i) {
+  std::string show = "fitted,cage";
+  bool freeze = true;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--no-freeze")) {
+      freeze = false;
+      continue;
+    }
+    if (i + 1 >= argc) break;
     if (!std::strcmp(argv[i], "--frames"))
       frames = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--size"))
       std::sscanf(argv[++i], "%dx%d", &width, &height);
     else if (!std::strcmp(argv[i], "--msaa"))
       samples = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--show"))
+      show = argv[++i];
   }
   app::EditConfig c;
   const fs::path seed = fs::path(TH_SOURCE_DIR) / "content/standardizeme/face.json";
@@ -71,7 +82,9 @@ int main(int argc, char** argv) {
   app::EditView view;
   view.width = width;
   view.height = height;
-  view.scene.head = false;
+  view.scene.head = show.find("head") != std::string::npos;
+  view.scene.fitted = show.find("fitted") != std::string::npos;
+  view.scene.cage = show.find("cage") != std::string::npos;
   engine::RendererOptions ro;
   ro.width = width;
   ro.height = height;
@@ -79,11 +92,13 @@ int main(int argc, char** argv) {
   engine::Renderer renderer(ro);
   auto t = Clock::now();
   renderer.setMesh(scene.mesh(session, view.scene));
+  renderer.setVisibleParts(app::EditScene::visibleParts(view.scene));
+  if (freeze) renderer.setFrozenParts(app::EditScene::kStaticParts);
   renderer.setCagePositions(scene.cagePositions(session, view.scene));
   const double uploadMs = ms(t, Clock::now());
-  std::printf("device %s (%s), %dx%d, MSAA %d; scene upload (on commit only) %.1f ms\n",
+  std::printf("device %s (%s), %dx%d, MSAA %d, showing %s; scene upload (on commit only) %.1f ms\n",
               renderer.device().name.c_str(), renderer.device().type.c_str(), width, height,
-              samples, uploadMs);
+              samples, show.c_str(), uploadMs);
 
   Eigen::Index j = 0;
   session.binding().H.colwise().maxCoeff().maxCoeff(&j);
