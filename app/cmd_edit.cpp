@@ -40,6 +40,7 @@ struct EditArgs {
   bool headless = false, noCache = false, validation = false, keepGoing = false, quiet = false;
   int resolution = calibrate::HarmonicOptions{}.resolution;
   int samples = 0;  // auto: 1 on lavapipe (interactive frame rate), 4 on a GPU
+  std::string method = "refined";
 };
 
 std::pair<int, int> parseEditSize(const std::string& spec) {
@@ -366,6 +367,12 @@ void registerEditCommand(CLI::App& cli) {
                   "lavapipe, where 4 halves the frame rate; 4 on a GPU)")
       ->check(CLI::IsMember({0, 1, 4}))
       ->capture_default_str();
+  cmd->add_option(
+         "--method", a.method,
+         "fit method once the 56 points are placed: refined (default, as `fit`; drags add S·H·D "
+         "to the refined face) or paper (drags act exactly as S·H·D on the paper's fit)")
+      ->check(CLI::IsMember({"paper", "refined"}))
+      ->capture_default_str();
   cmd->add_flag("--keep-going", a.keepGoing, "script: go on after a failing action");
   cmd->add_flag("--validation", a.validation, "enable the Vulkan validation layer");
   cmd->add_flag("--quiet", a.quiet, "no per-action lines, no progress bar");
@@ -387,6 +394,8 @@ void registerEditCommand(CLI::App& cli) {
     c.cacheDir =
         a.noCache ? fs::path() : (a.cacheDir.empty() ? defaultCacheDir() : fs::path(a.cacheDir));
     c.options.harmonic.resolution = a.resolution;
+    c.options.method =
+        a.method == "refined" ? calibrate::FitMethod::Refined : calibrate::FitMethod::Paper;
     c.progress = !a.quiet;
     EditSession session(c);
     int rc = 0;

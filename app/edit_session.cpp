@@ -55,8 +55,6 @@ struct EditSession::Impl {
 EditSession::EditSession(const EditConfig& config) : m_impl(std::make_unique<Impl>()) {
   Impl& s = *m_impl;
   s.config = config;
-  if (config.options.method != calibrate::FitMethod::Paper)
-    throw th::InputError(config.input.string(), 0, "edit supports the paper's fit method only");
   s.head = th::readObj(config.input);
   if (s.head.F.rows() == 0) throw th::InputError(config.input.string(), 0, "the head has no faces");
   s.bvh = std::make_unique<calibrate::TriangleBvh>(s.head.V, s.head.F);

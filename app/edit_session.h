@@ -36,7 +36,7 @@ struct EditConfig {
   std::filesystem::path out;                          // output folder (autosave goes here too)
   std::optional<std::filesystem::path> cageTopology;  // as `fit --cage-topology`
   std::filesystem::path cacheDir;                     // binding cache; empty: none
-  calibrate::FitOptions options;                      // method must be Paper
+  calibrate::FitOptions options;                      // library default: the paper method
   bool progress = false;                              // harmonic-solve progress on stderr
   bool autosave = true;
 };

@@ -64,31 +64,42 @@ std::string editCommand(const fs::path& head, const fs::path& out, const fs::pat
 const char* kFolderFiles[] = {"mesh.obj",         "face.fdp",       "landmarks.json",
                               "generic_cage.obj", "input_cage.obj", "face.json"};
 
-TEST(EditScript, ReplayOfSharedLandmarksEqualsFitByteForByte) {
-  TH_REQUIRE_SHARED(head, "heads/ict_neutral.obj");
-  TH_REQUIRE_SHARED(landmarks, "heads/ict_neutral.landmarks.json");
-  const fs::path tmp = th::test::freshTempDir("edit_replay");
+// Replays ict_neutral's landmarks as place actions and saves: the folder must equal `fit`'s with
+// the same method flag ("" = both commands' defaults, i.e. refined) byte for byte.
+void expectReplayEqualsFit(const fs::path& head, const fs::path& landmarks, const fs::path& tmp,
+                           const std::string& methodFlag) {
   // Both runs take the binding from the same cache: a freshly solved H (double) and the cached
   // one (float, binding_cache.h) differ by ~1e-7, so a warm-up fit fills the cache first.
-  const auto warm =
-      runCommand("timeout 300 " + kExe + " fit --method paper --quiet --no-measure --input '" +
-                 head.string() + "' --landmarks '" + landmarks.string() + "' --out '" +
-                 (tmp / "warm").string() + "' --cache-dir '" + cacheDir().string() + "'");
+  const std::string fitCommand = "timeout 300 " + kExe + " fit " + methodFlag +
+                                 " --quiet --no-measure --input '" + head.string() +
+                                 "' --landmarks '" + landmarks.string() + "' --cache-dir '" +
+                                 cacheDir().string() + "' --out ";
+  const auto warm = runCommand(fitCommand + "'" + (tmp / "warm").string() + "'");
   ASSERT_EQ(warm.status, 0) << warm.output;
-  const auto fit =
-      runCommand("timeout 300 " + kExe + " fit --method paper --quiet --no-measure --input '" +
-                 head.string() + "' --landmarks '" + landmarks.string() + "' --out '" +
-                 (tmp / "fit").string() + "' --cache-dir '" + cacheDir().string() + "'");
+  const auto fit = runCommand(fitCommand + "'" + (tmp / "fit").string() + "'");
   ASSERT_EQ(fit.status, 0) << fit.output;
   nlohmann::json actions = placeActions(landmarks);
   actions.push_back({{"action", "save"}});
   writeScript(tmp / "replay.json", actions);
-  const auto r = runCommand(editCommand(head, tmp / "edit", tmp / "replay.json"));
+  const auto r = runCommand(editCommand(head, tmp / "edit", tmp / "replay.json", methodFlag));
   ASSERT_EQ(r.status, 0) << r.output;
   for (const char* f : kFolderFiles) {
     ASSERT_TRUE(fs::exists(tmp / "edit" / f)) << f;
     EXPECT_TRUE(slurp(tmp / "fit" / f) == slurp(tmp / "edit" / f)) << f << " differs from fit's";
   }
+}
+
+TEST(EditScript, ReplayWithTheDefaultRefinedMethodEqualsFitByteForByte) {
+  TH_REQUIRE_SHARED(head, "heads/ict_neutral.obj");
+  TH_REQUIRE_SHARED(landmarks, "heads/ict_neutral.landmarks.json");
+  expectReplayEqualsFit(head, landmarks, th::test::freshTempDir("edit_replay_refined"), "");
+}
+
+TEST(EditScript, ReplayOfSharedLandmarksEqualsFitByteForByte) {
+  TH_REQUIRE_SHARED(head, "heads/ict_neutral.obj");
+  TH_REQUIRE_SHARED(landmarks, "heads/ict_neutral.landmarks.json");
+  const fs::path tmp = th::test::freshTempDir("edit_replay");
+  expectReplayEqualsFit(head, landmarks, tmp, "--method paper");
   // The marks saved are the file's (same vertices, same positions).
   const th::Mesh mesh = th::readObj(head);
   const calibrate::Landmarks a = calibrate::readLandmarks(landmarks, mesh);
@@ -112,6 +123,7 @@ TEST(EditScript, TwoDragsAndAnUndoLeaveFitPlusTheRemainingDrag) {
   config.generic = app::defaultFacePath();
   config.out = tmp / "session";
   config.cacheDir = cacheDir();
+  config.options.method = calibrate::FitMethod::Paper;  // drags then act exactly as S·H·D
   app::EditSession session(config);
   ASSERT_TRUE(session.hasFit());
   const th::MatX3d fitV = session.fitted();
@@ -135,7 +147,7 @@ TEST(EditScript, TwoDragsAndAnUndoLeaveFitPlusTheRemainingDrag) {
   actions.push_back({{"action", "undo"}});
   actions.push_back({{"action", "save"}});
   writeScript(tmp / "drags.json", actions);
-  const auto r = runCommand(editCommand(head, tmp / "edit", tmp / "drags.json"));
+  const auto r = runCommand(editCommand(head, tmp / "edit", tmp / "drags.json", "--method paper"));
   ASSERT_EQ(r.status, 0) << r.output;
 
   // Landmarks identical to the file's.
@@ -251,8 +263,9 @@ TEST(EditSession, ResumesPartialMarksUndoRedoAndRejectsBadDrags) {
   const DefaultHead d;
   const fs::path tmp = th::test::freshTempDir("edit_session");
   // A partial file: all but 3.5.
-  const auto dropped = th::test::writeLandmarkSubset(d.landmarks, tmp / "partial.json",
-                                                     [](const nlohmann::json& l, size_t) { return l["name"] != "3.5"; });
+  const auto dropped = th::test::writeLandmarkSubset(
+      d.landmarks, tmp / "partial.json",
+      [](const nlohmann::json& l, size_t) { return l["name"] != "3.5"; });
   ASSERT_EQ(dropped.size(), 1u);
   const int missingVertex = dropped[0]["vertex"].get<int>();
   app::EditConfig config;
