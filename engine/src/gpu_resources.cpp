@@ -111,33 +111,16 @@ void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect,
                   VkImageLayout to, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
                   VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess, uint32_t baseMip,
                   uint32_t mipCount) {
-  VkImageMemoryBarrier2 b{.sType = VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2,
-                          .srcStageMask = srcStage,
-                          .srcAccessMask = srcAccess,
-                          .dstStageMask = dstStage,
-                          .dstAccessMask = dstAccess,
-                          .oldLayout = from,
-                          .newLayout = to,
-                          .srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
-                          .dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
-                          .image = image,
-                          .subresourceRange = {aspect, baseMip, mipCount, 0, 1}};
-  VkDependencyInfo di{.sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO,
-                      .imageMemoryBarrierCount = 1,
-                      .pImageMemoryBarriers = &b};
-  vkCmdPipelineBarrier2(cmd, &di);
+  BarrierBatch one;
+  one.image(image, aspect, from, to, srcStage, srcAccess, dstStage, dstAccess, baseMip, mipCount);
+  one.record(cmd);
 }
 
 void memoryBarrier(VkCommandBuffer cmd, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
                    VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
-  VkMemoryBarrier2 b{.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER_2,
-                     .srcStageMask = srcStage,
-                     .srcAccessMask = srcAccess,
-                     .dstStageMask = dstStage,
-                     .dstAccessMask = dstAccess};
-  VkDependencyInfo di{
-      .sType = VK_STRUCTURE_TYPE_DEPENDENCY_INFO, .memoryBarrierCount = 1, .pMemoryBarriers = &b};
-  vkCmdPipelineBarrier2(cmd, &di);
+  BarrierBatch one;
+  one.memory(srcStage, srcAccess, dstStage, dstAccess);
+  one.record(cmd);
 }
 
 void BarrierBatch::memory(VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
@@ -151,7 +134,8 @@ void BarrierBatch::memory(VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAcce
 
 void BarrierBatch::image(VkImage image, VkImageAspectFlags aspect, VkImageLayout from,
                          VkImageLayout to, VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
-                         VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
+                         VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess, uint32_t baseMip,
+                         uint32_t mipCount) {
   m_images.push_back({.sType = VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2,
                       .srcStageMask = srcStage,
                       .srcAccessMask = srcAccess,
@@ -162,7 +146,7 @@ void BarrierBatch::image(VkImage image, VkImageAspectFlags aspect, VkImageLayout
                       .srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
                       .dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED,
                       .image = image,
-                      .subresourceRange = {aspect, 0, VK_REMAINING_MIP_LEVELS, 0, 1}});
+                      .subresourceRange = {aspect, baseMip, mipCount, 0, 1}});
 }
 
 void BarrierBatch::record(VkCommandBuffer cmd) {

@@ -67,7 +67,8 @@ class BarrierBatch {
               VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess);
   void image(VkImage image, VkImageAspectFlags aspect, VkImageLayout from, VkImageLayout to,
              VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess,
-             VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess);
+             VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess, uint32_t baseMip = 0,
+             uint32_t mipCount = VK_REMAINING_MIP_LEVELS);
   // Records everything collected (nothing when empty) and starts over.
   void record(VkCommandBuffer cmd);
 
