@@ -92,19 +92,27 @@ engine::DeformableMesh EditScene::mesh(const EditSession& session, const SceneVi
     cal.values.push_back(1.0f);
   };
   // Fitted generic: its committed position plus the largest weights of its row of H.
-  const auto& H = session.binding().H;
-  std::vector<int> order(static_cast<size_t>(C));
-  const int k = std::min(kPreviewWeights, C);
+  if (m_previewRows.size() != static_cast<size_t>(G)) {
+    const auto& H = session.binding().H;
+    std::vector<int> order(static_cast<size_t>(C));
+    const int k = std::min(kPreviewWeights, C);
+    m_previewRows.assign(static_cast<size_t>(G), {});
+    for (int i = 0; i < G; ++i) {
+      for (int j = 0; j < C; ++j) order[static_cast<size_t>(j)] = j;
+      std::partial_sort(order.begin(), order.begin() + k, order.end(),
+                        [&](int a, int b) { return std::abs(H(i, a)) > std::abs(H(i, b)); });
+      for (int t = 0; t < k; ++t)
+        if (const double w = H(i, order[static_cast<size_t>(t)]); w != 0.0)
+          m_previewRows[static_cast<size_t>(i)].emplace_back(
+              static_cast<uint32_t>(order[static_cast<size_t>(t)]), static_cast<float>(w));
+    }
+  }
   for (int i = 0; i < G; ++i) {
     single(2 * C + i);
-    for (int j = 0; j < C; ++j) order[static_cast<size_t>(j)] = j;
-    std::partial_sort(order.begin(), order.begin() + k, order.end(),
-                      [&](int a, int b) { return std::abs(H(i, a)) > std::abs(H(i, b)); });
-    for (int t = 0; t < k; ++t)
-      if (const double w = H(i, order[static_cast<size_t>(t)]); w != 0.0) {
-        cal.columns.push_back(static_cast<uint32_t>(order[static_cast<size_t>(t)]));
-        cal.values.push_back(static_cast<float>(w));
-      }
+    for (const auto& [column, weight] : m_previewRows[static_cast<size_t>(i)]) {
+      cal.columns.push_back(column);
+      cal.values.push_back(weight);
+    }
   }
   for (int j = 0; j < C; ++j) single(C + j);  // the cage's vertices, ends of its wireframe lines
   for (int i = 0; i < Hn; ++i) single(2 * C + G + i);
@@ -143,7 +151,8 @@ engine::DeformableMesh EditScene::mesh(const EditSession& session, const SceneVi
   m.texture = palette();
   for (const auto& [a, b] : m_edges)
     m.lines.insert(m.lines.end(), {static_cast<uint32_t>(G + a), static_cast<uint32_t>(G + b)});
-  m.lineColor = {0.80f, 0.64f, 0.16f, 1.0f};  // a darker amber than the palette's cage entry: unlit lines read brighter
+  m.lineColor = {0.80f, 0.64f, 0.16f,
+                 1.0f};  // a darker amber than the palette's cage entry: unlit lines read brighter
   const auto fittedTriangles = static_cast<uint32_t>(GF.rows());
   m.parts = {{0, fittedTriangles, 0, 0},
              {fittedTriangles, 0, 0, static_cast<uint32_t>(E)},

@@ -25,6 +25,7 @@
 // the current point marked.
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "edit_session.h"
@@ -76,6 +77,9 @@ class EditScene {
   mutable int m_fittedVersion = -1;
   mutable th::MatX3d m_fitted;
   const th::MatX3d& fitted(const EditSession& session) const;
+  // H_k's rows (the session's H never changes), built on the first mesh(): the partial sorts
+  // were half of every colour refresh.
+  mutable std::vector<std::vector<std::pair<uint32_t, float>>> m_previewRows;
 };
 
 }  // namespace app

@@ -3,10 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <map>
 #include <stdexcept>
 #include <string>
-#include <tuple>
 
 #include "common/error.h"
 #include "deform_comp.h"
@@ -811,14 +809,22 @@ void Renderer::setMesh(const DeformableMesh& mesh) {
     for (uint32_t i = 0; i < V; ++i) corners[i] = {i, materialOf(i), {0.0f, 0.0f}};
     indices = mesh.triangles;
   } else {
-    std::map<std::tuple<uint32_t, float, float>, uint32_t> seen;
+    // Each vertex chains its render corners (most have one or two): no map, first-seen order.
+    constexpr uint32_t kNone = ~0u;
+    std::vector<uint32_t> firstOf(V, kNone), nextOf;
     for (size_t c = 0; c < indices.size(); ++c) {
       const uint32_t v = mesh.triangles[c];
       // OBJ's v runs up; Vulkan samples with rows top to bottom.
       const float u = mesh.cornerUv[2 * c], t = 1.0f - mesh.cornerUv[2 * c + 1];
-      auto [it, added] = seen.try_emplace({v, u, t}, static_cast<uint32_t>(corners.size()));
-      if (added) corners.push_back({v, materialOf(v), {u, t}});
-      indices[c] = it->second;
+      uint32_t at = firstOf[v];
+      while (at != kNone && !(corners[at].uv[0] == u && corners[at].uv[1] == t)) at = nextOf[at];
+      if (at == kNone) {
+        at = static_cast<uint32_t>(corners.size());
+        corners.push_back({v, materialOf(v), {u, t}});
+        nextOf.push_back(firstOf[v]);
+        firstOf[v] = at;
+      }
+      indices[c] = at;
     }
   }
   s.corners = uploadArray(ctx, corners, storage);

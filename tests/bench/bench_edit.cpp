@@ -90,15 +90,18 @@ int main(int argc, char** argv) {
   ro.height = height;
   ro.samples = samples;
   engine::Renderer renderer(ro);
+  (void)scene.mesh(session, view.scene);  // the first call also builds the session's H_k rows
   auto t = Clock::now();
-  renderer.setMesh(scene.mesh(session, view.scene));
+  const engine::DeformableMesh sceneMesh = scene.mesh(session, view.scene);
+  const double buildMs = ms(t, Clock::now());
+  renderer.setMesh(sceneMesh);
   renderer.setVisibleParts(app::EditScene::visibleParts(view.scene));
   if (freeze) renderer.setFrozenParts(app::EditScene::kStaticParts);
   renderer.setCagePositions(scene.cagePositions(session, view.scene));
   const double uploadMs = ms(t, Clock::now());
-  std::printf("device %s (%s), %dx%d, MSAA %d, showing %s; scene upload (on commit only) %.1f ms\n",
+  std::printf("device %s (%s), %dx%d, MSAA %d, showing %s; colour refresh after a commit %.1f ms (building the mesh %.1f ms, the rest setMesh)\n",
               renderer.device().name.c_str(), renderer.device().type.c_str(), width, height,
-              samples, show.c_str(), uploadMs);
+              samples, show.c_str(), uploadMs, buildMs);
 
   Eigen::Index j = 0;
   session.binding().H.colwise().maxCoeff().maxCoeff(&j);
