@@ -88,7 +88,7 @@ int runScript(EditSession& session, const EditArgs& a, const std::vector<nlohman
     char name[32];
     std::snprintf(name, sizeof name, "step_%03d.png", step);
     engine::writePng(fs::path(a.render) / name,
-                     renderer->render(scene.frame(view.scene), editCamera(scene, session, view)));
+                     renderer->render(engine::FrameInput{}, editCamera(scene, session, view)));
   };
   if (!a.render.empty()) {
     engine::RendererOptions ro;
@@ -332,7 +332,7 @@ int runWindow(EditSession& session, const EditArgs& a) {
                   session.placedCount(), current.c_str(), describe(current).c_str(),
                   mirror ? " [mirror]" : "", message.c_str());
     viewer.setTitle(title);
-    viewer.present(scene.frame(view.scene), editCamera(scene, session, view));
+    viewer.present(engine::FrameInput{}, editCamera(scene, session, view));
   }
   if (a.validation)
     std::cerr << "edit: " << viewer.renderer().validationMessageCount()

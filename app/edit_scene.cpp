@@ -82,8 +82,6 @@ engine::DeformableMesh EditScene::mesh(const EditSession& session, const SceneVi
   const int total = G + C + Hn + L;
   m.rest.assign(3 * static_cast<size_t>(total), 0.0f);
   m.cageCount = columnCount();
-  m.coefficientCount = 1;
-  m.basis.assign(3 * static_cast<size_t>(total), 0.0f);
   engine::SparseRows& cal = m.calibration;
   cal.offsets.reserve(static_cast<size_t>(total) + 1);
   auto single = [&](int column) {
@@ -209,12 +207,6 @@ long EditScene::colourKey(const EditSession& session, const SceneView& view) con
   if (!session.hasFit()) return -1;
   if (!view.distanceColours) return -2;
   return session.version();
-}
-
-engine::FrameInput EditScene::frame(const SceneView& view) const {
-  engine::FrameInput f;
-  f.coefficients = {view.cage ? 1.0f : 0.0f};
-  return f;
 }
 
 std::vector<uint32_t> EditScene::markedVertices(const EditSession& session,

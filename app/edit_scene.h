@@ -49,7 +49,6 @@ class EditScene {
   engine::DeformableMesh mesh(const EditSession& session, const SceneView& view) const;
   std::vector<float> cagePositions(const EditSession& session, const SceneView& view,
                                    const DragPreview& preview = {}) const;
-  engine::FrameInput frame(const SceneView& view) const;
   // Changes exactly when mesh() would return other colours (the rest is the same mesh).
   long colourKey(const EditSession& session, const SceneView& view) const;
   std::vector<uint32_t> markedVertices(const EditSession& session, const SceneView& view) const;

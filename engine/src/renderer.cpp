@@ -508,7 +508,7 @@ void Renderer::Impl::recordDraw(VkCommandBuffer cmd, const Camera& camera) {
     vkCmdCopyImage(cmd, from, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, to,
                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
   };
-  auto pass = [&](bool clear, bool resolve, uint32_t parts) {
+  auto pass = [&](bool clear, bool finalPass, uint32_t parts) {
     VkClearValue clearColor{};
     clearColor.color = {
         {options.background[0], options.background[1], options.background[2], 1.0f}};
@@ -518,11 +518,13 @@ void Renderer::Impl::recordDraw(VkCommandBuffer cmd, const Camera& camera) {
         .sType = VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO,
         .imageView = msaa ? msaaColor.view : resolved.view,
         .imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-        .resolveMode = resolve && msaa ? VK_RESOLVE_MODE_AVERAGE_BIT : VK_RESOLVE_MODE_NONE,
-        .resolveImageView = resolve && msaa ? resolved.view : VK_NULL_HANDLE,
+        .resolveMode = finalPass && msaa ? VK_RESOLVE_MODE_AVERAGE_BIT : VK_RESOLVE_MODE_NONE,
+        .resolveImageView = finalPass && msaa ? resolved.view : VK_NULL_HANDLE,
         .resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
         .loadOp = load,
-        .storeOp = VK_ATTACHMENT_STORE_OP_STORE,
+        // The capture pass keeps its samples for the layer; the final pass only its resolve.
+        .storeOp =
+            msaa && finalPass ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE,
         .clearValue = clearColor};
     VkClearValue clearDepth{};
     clearDepth.depthStencil = {1.0f, 0};
@@ -531,7 +533,7 @@ void Renderer::Impl::recordDraw(VkCommandBuffer cmd, const Camera& camera) {
         .imageView = depth.view,
         .imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
         .loadOp = load,
-        .storeOp = frozen ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE,
+        .storeOp = finalPass ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE,
         .clearValue = clearDepth};
     const VkExtent2D extent{static_cast<uint32_t>(width), static_cast<uint32_t>(height)};
     VkRenderingInfo ri{.sType = VK_STRUCTURE_TYPE_RENDERING_INFO,
@@ -541,7 +543,7 @@ void Renderer::Impl::recordDraw(VkCommandBuffer cmd, const Camera& camera) {
                        .pColorAttachments = &colorAtt,
                        .pDepthAttachment = &depthAtt};
     vkCmdBeginRendering(cmd, &ri);
-    if (hasMesh) drawParts(cmd, camera, parts, resolve);
+    if (hasMesh) drawParts(cmd, camera, parts, finalPass);
     vkCmdEndRendering(cmd);
   };
 
@@ -892,11 +894,11 @@ void Renderer::invalidateFrozenParts() {
 
 void Renderer::setMarkedVertices(const std::vector<uint32_t>& vertices) {
   Impl& s = *m_impl;
-  // Called every frame by the edit view; rebuilding the buffer means waiting for the device.
-  if (s.hasMesh && vertices == s.markedVertices && s.marked.buffer) return;
   for (uint32_t v : vertices)
     if (v >= s.vertexCount)
       throw std::invalid_argument("setMarkedVertices: vertex index out of range");
+  // Called every frame by the edit view; rebuilding the buffer means waiting for the device.
+  if (s.hasMesh && vertices == s.markedVertices && s.marked.buffer) return;
   vkDeviceWaitIdle(s.ctx->device);
   s.marked =
       Buffer(*s.ctx, std::max<size_t>(vertices.size(), 1) * 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);

@@ -52,7 +52,7 @@ const engine::RgbaImage& draw(engine::Renderer& r, const app::EditScene& scene,
   r.setMesh(scene.mesh(s, v.scene));
   r.setMarkedVertices(scene.markedVertices(s, v.scene));
   r.setCagePositions(scene.cagePositions(s, v.scene, preview));
-  return r.render(scene.frame(v.scene), app::editCamera(scene, s, v));
+  return r.render(engine::FrameInput{}, app::editCamera(scene, s, v));
 }
 
 TEST(EngineGoldenEdit, MarkingFittedAndDraggedFrames) {
@@ -79,7 +79,7 @@ TEST(EngineGoldenEdit, MarkingFittedAndDraggedFrames) {
   th::test::expectMatchesGolden(draw(*renderer, scene, s, view), "edit_fitted");
 
   // GPU == CPU: the fitted part of the combined mesh is EditSession::fitted().
-  const std::vector<float> gpu = renderer->deform(scene.frame(view.scene));
+  const std::vector<float> gpu = renderer->deform(engine::FrameInput{});
   const th::MatX3d cpu = s.fitted();
   double worst = 0;
   for (Eigen::Index i = 0; i < cpu.rows(); ++i)
@@ -129,11 +129,13 @@ TEST(EditWindow, SyntheticClicksPlaceDragAndSaveUnderXvfb) {
   const DefaultHead d;
   const fs::path tmp = th::test::freshTempDir("edit_window");
   // All points but the chin 2.1.
-  const auto dropped = th::test::writeLandmarkSubset(d.landmarks, tmp / "partial.json",
-                                                     [](const nlohmann::json& l, size_t) { return l["name"] != "2.1"; });
+  const auto dropped = th::test::writeLandmarkSubset(
+      d.landmarks, tmp / "partial.json",
+      [](const nlohmann::json& l, size_t) { return l["name"] != "2.1"; });
   ASSERT_EQ(dropped.size(), 1u);
   Eigen::Vector3d chin = Eigen::Vector3d::Zero();
-  for (int c = 0; c < 3; ++c) chin[c] = dropped[0]["position"][static_cast<size_t>(c)].get<double>();
+  for (int c = 0; c < 3; ++c)
+    chin[c] = dropped[0]["position"][static_cast<size_t>(c)].get<double>();
 
   // Where the chin and the dragged cage vertex appear in the 640×480 window (as the command
   // computes its camera: the scene before the fit frames the head and the guide).

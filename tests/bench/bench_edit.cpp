@@ -99,14 +99,16 @@ int main(int argc, char** argv) {
   if (freeze) renderer.setFrozenParts(app::EditScene::kStaticParts);
   renderer.setCagePositions(scene.cagePositions(session, view.scene));
   const double uploadMs = ms(t, Clock::now());
-  std::printf("device %s (%s), %dx%d, MSAA %d, showing %s; colour refresh after a commit %.1f ms (building the mesh %.1f ms, the rest setMesh)\n",
-              renderer.device().name.c_str(), renderer.device().type.c_str(), width, height,
-              samples, show.c_str(), uploadMs, buildMs);
+  std::printf(
+      "device %s (%s), %dx%d, MSAA %d, showing %s; colour refresh after a commit %.1f ms (building "
+      "the mesh %.1f ms, the rest setMesh)\n",
+      renderer.device().name.c_str(), renderer.device().type.c_str(), width, height, samples,
+      show.c_str(), uploadMs, buildMs);
 
   Eigen::Index j = 0;
   session.binding().H.colwise().maxCoeff().maxCoeff(&j);
   const engine::Camera camera = app::editCamera(scene, session, view);
-  const engine::FrameInput frame = scene.frame(view.scene);
+  const engine::FrameInput frame;  // the edit scene has no basis: the cage columns carry it all
   std::vector<double> cpu, total;
   for (int f = 0; f < frames + 5; ++f) {
     const double phase = 2 * 3.14159265358979 * f / 60.0;
