@@ -265,6 +265,16 @@ nlohmann::json fitFace(const FitRequest& req) {
                                          {"inverted_after", fit.foldRepair.inverted},
                                          {"toward", fit.repairedTowardCage ? "refined cage"
                                                                            : "paper"}};
+    if (req.options.slideToLandmarks) {
+      const std::vector<double>& share = fit.slide.share;
+      report["refine"]["landmark_slide"] = {
+          {"attempts", fit.slide.attempts},
+          {"untangle_rounds", fit.slide.untangleRounds},
+          {"min_share", share.empty() ? 1.0 : *std::min_element(share.begin(), share.end())},
+          {"max_landmark_error_before", fit.slide.maxErrorBefore},
+          {"max_landmark_error_after", fit.slide.maxErrorAfter},
+          {"parts_placed", fit.partsPlaced}};
+    }
   }
   report["rescale_factor"] = {fit.rescaleFactor.x(), fit.rescaleFactor.y(), fit.rescaleFactor.z()};
   report["fapu"] = {{"IRISD0", fapu.IRISD0}, {"ES0", fapu.ES0}, {"ENS0", fapu.ENS0},

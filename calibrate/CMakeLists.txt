@@ -16,6 +16,7 @@ add_library(th_calibrate STATIC
   src/harmonic.cpp
   src/hole_caps.cpp
   src/cage_refine.cpp
+  src/landmark_slide.cpp
   src/landmarks.cpp
   src/layer_potentials.cpp
   src/mean_value.cpp

@@ -175,6 +175,32 @@ int followCageRigidly(th::MatX3d& V, const th::MatX3d& rest, const std::vector<i
   return moved;
 }
 
+int placePartsOnLandmarks(th::MatX3d& V, const std::vector<int>& label,
+                          const std::vector<LandmarkConstraint>& landmarks) {
+  assert(static_cast<Eigen::Index>(label.size()) == V.rows());
+  std::map<int, std::pair<Eigen::Vector3d, int>> error;  // part → (Σ error, count)
+  for (const LandmarkConstraint& l : landmarks) {
+    const int part = label[static_cast<size_t>(l.vertex)];
+    if (part == 0) continue;
+    auto& [sum, count] = error.try_emplace(part, Eigen::Vector3d::Zero(), 0).first->second;
+    sum += l.target - V.row(l.vertex).transpose();
+    ++count;
+  }
+  int moved = 0;
+  for (const auto& [part, e] : error) {
+    const Eigen::RowVector3d t = (e.first / e.second).transpose();
+    Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(HUGE_VAL), hi = -lo;
+    for (Eigen::Index i = 0; i < V.rows(); ++i)
+      if (label[static_cast<size_t>(i)] == part)
+        lo = lo.cwiseMin(V.row(i)), hi = hi.cwiseMax(V.row(i));
+    if (t.norm() > 0.25 * (hi - lo).norm()) continue;
+    for (Eigen::Index i = 0; i < V.rows(); ++i)
+      if (label[static_cast<size_t>(i)] == part) V.row(i) += t;
+    ++moved;
+  }
+  return moved;
+}
+
 SparseWeights truncateWeights(
     const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>&
         H,

@@ -165,6 +165,12 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
       }
       out.foldRepair.V.resize(0, 3);
     }
+    if (options.slideToLandmarks) {
+      out.slide = slideToLandmarks(out.V, generic.F, generic.V, skin, heldSkin, bvh, options.slide);
+      out.V = out.slide.V;
+      out.slide.V.resize(0, 3);
+      out.partsPlaced = placePartsOnLandmarks(out.V, label, held);
+    }
     out.deformed = out.V;
     out.rescaleFactor = Eigen::Vector3d::Ones();
     out.refineSeconds = th::secondsSince(t0);

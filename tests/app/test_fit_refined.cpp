@@ -29,14 +29,15 @@ TEST(FitRefined, BeatsThePaperOnASharedHead) {
             paper["a_to_b"]["percent_of_height"]["max"].get<double>());
   EXPECT_LE(q["b_to_a"]["percent_of_height"]["mean"].get<double>(),
             paper["b_to_a"]["percent_of_height"]["mean"].get<double>());
-  // The seed generic's marked points and its surface disagree by a few % of the head height at
-  // the mouth corners and ears; an exact hold there would fold the skin (see ProjectOptions).
-  EXPECT_LT(q["landmark_max_percent_of_height"].get<double>(),
-            paper["landmark_max_percent_of_height"].get<double>());
-  // Repairing the folds toward the refined cage's face instead of the paper's keeps the
-  // feature points far nearer their landmarks than the paper does (7.7 % → 1.7 % here).
-  EXPECT_LT(q["landmark_max_percent_of_height"].get<double>(),
-            0.5 * paper["landmark_max_percent_of_height"].get<double>());
+  // The landmark slide puts the feature points on their landmarks (issue 7: within 0.5 % of the
+  // head height; the paper's fit is 7.5 % off here), reducing a landmark's share only where a
+  // full slide would fold the skin (this head's closed eyes and ears).
+  EXPECT_LT(q["landmark_max_percent_of_height"].get<double>(), 0.5);
+  EXPECT_GT(paper["landmark_max_percent_of_height"].get<double>(), 5.0);
+  const auto& slide = rep["refine"]["landmark_slide"];
+  EXPECT_GT(slide["max_landmark_error_before"].get<double>(),
+            slide["max_landmark_error_after"].get<double>());
+  EXPECT_GT(slide["min_share"].get<double>(), 0.0);
   EXPECT_LT(refinedMean, 0.25) << "issue 7's target, % of head height";
   EXPECT_LE(q["inverted_triangles"].get<int>(), paper["inverted_triangles"].get<int>());
   EXPECT_EQ(q["inverted_triangles"].get<int>(), 0);
@@ -105,7 +106,8 @@ TEST(FitRefined, RecoversAKnownWarpOfTheDefaultFace) {
   EXPECT_LT(100 * sum / count / height, 0.5) << "mean error, % of head height";
   EXPECT_LT(rep["quality"]["a_to_b"]["percent_of_height"]["mean"].get<double>(), 0.1);
   EXPECT_LT(rep["quality"]["a_to_b"]["percent_of_height"]["max"].get<double>(), 1.0);
-  EXPECT_LT(rep["quality"]["landmark_max_percent_of_height"].get<double>(), 0.5);
+  // The landmark slide holds them exactly where nothing would fold (the known warp is smooth).
+  EXPECT_LT(rep["quality"]["landmark_max_percent_of_height"].get<double>(), 0.05);
   EXPECT_LE(rep["quality"]["inverted_triangles"].get<int>(),
             rep["quality_paper"]["inverted_triangles"].get<int>());
   const std::vector<bool> inverted =

@@ -178,6 +178,8 @@ void setOption(calibrate::FitOptions& o, const std::string& key, double v) {
       {"project.minNormalDot", &o.project.minNormalDot},
       {"project.landmarkWeight", &o.project.landmarkWeight},
       {"project.holdWeight", &o.project.holdWeight},
+      {"slide.radius", &o.slide.radius},
+      {"slide.onSurface", &o.slide.onSurface},
   };
   if (key == "refine.iterations") {
     o.refine.iterations = static_cast<int>(v);
@@ -191,6 +193,8 @@ void setOption(calibrate::FitOptions& o, const std::string& key, double v) {
     o.repairFolds = v != 0;
   } else if (key == "repairTowardCage") {
     o.repairTowardCage = v != 0;
+  } else if (key == "slide") {
+    o.slideToLandmarks = v != 0;
   } else if (key == "projection") {
     o.projectToSurface = v != 0;
   } else if (auto it = d.find(key); it != d.end() && it->second) {
@@ -296,6 +300,10 @@ int main(int argc, char** argv) {
                         rep["refine"]["fold_repair"]["new_inversions_before"].get<int>(),
                         rep["refine"]["fold_repair"]["toward"].get<std::string>().c_str(),
                         rep["refine"]["fold_repair"]["vertices_pulled"].get<int>());
+          if (rep["refine"].contains("landmark_slide"))
+            std::printf(", slide: %d attempts, min share %.2f",
+                        rep["refine"]["landmark_slide"]["attempts"].get<int>(),
+                        rep["refine"]["landmark_slide"]["min_share"].get<double>());
           std::printf(")");
         }
         if (check) {

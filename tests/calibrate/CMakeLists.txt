@@ -3,6 +3,7 @@ add_executable(test_calibrate
   test_cage.cpp
   test_fit.cpp
   test_harmonic.cpp
+  test_landmark_slide.cpp
   test_measure.cpp
 )
 target_link_libraries(test_calibrate PRIVATE th_calibrate th_app th_test_support th_warnings)

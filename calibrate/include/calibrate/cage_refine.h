@@ -144,6 +144,13 @@ FoldRepairResult repairFolds(const th::MatX3d& V, const th::MatX3d& reference,
 // as a whole and stays in its socket. Returns the number of parts moved.
 int followCageRigidly(th::MatX3d& V, const th::MatX3d& rest, const std::vector<int>& label);
 
+// Parts (label ≠ 0) that carry feature points (the pupils 3.5/3.6 on the eyeballs) are translated
+// by the mean of their points' errors ℓ − V, so the points land on their landmarks while the part
+// keeps its shape; a translation longer than a quarter of the part's bounding-box diagonal is
+// not applied (a landmark that far off is not this part's). Returns the parts moved.
+int placePartsOnLandmarks(th::MatX3d& V, const std::vector<int>& label,
+                          const std::vector<LandmarkConstraint>& landmarks);
+
 // Keeps the k largest weights of each row of a dense H (#V×#C), drops weights below `floor`,
 // and renormalises each row to sum 1 (partition of unity). maxRowError (optional) receives the
 // largest L1 mass removed from a row before renormalisation.

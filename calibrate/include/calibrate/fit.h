@@ -14,6 +14,7 @@
 #include "calibrate/cage.h"
 #include "calibrate/cage_refine.h"
 #include "calibrate/harmonic.h"
+#include "calibrate/landmark_slide.h"
 #include "calibrate/landmarks.h"
 #include "common/mesh.h"
 
@@ -50,6 +51,11 @@ struct FitOptions {
   // its own few folds then toward the paper's) and keep it when it has no more inversions and
   // is nearer the landmarks than the repair toward the paper's fit.
   bool repairTowardCage = true;
+  // refined, last: slide the skin along the input so the feature points land exactly on their
+  // landmarks, shares reduced only where that would fold (landmark_slide.h); eyeballs and other
+  // parts carrying a feature point are translated onto it.
+  bool slideToLandmarks = true;
+  SlideOptions slide;
   CageOptions cage;
   HarmonicOptions harmonic;
   Rescale rescale = Rescale::PerAxis;
@@ -86,6 +92,8 @@ struct FitResult {
   FoldRepairResult foldRepair;    // its V left empty
   bool repairedTowardCage = false;  // the fold repair kept toward the refined cage's face
   int rigidParts = 0;           // parts that are not skin, moved by one similarity each
+  SlideResult slide;            // its V left empty
+  int partsPlaced = 0;          // parts translated onto their feature point
   double refineSeconds = 0;
 };
 
