@@ -159,27 +159,35 @@ SlideResult slideToLandmarks(const th::MatX3d& V, const th::MatX3i& F, const th:
     th::MatX3d slid = V;
     for (int c = 0; c < nc; ++c) slid.row(constrainedVertex[static_cast<size_t>(c)]) += sd.row(c);
     for (int i = 0; i < nf; ++i) slid.row(freeVertex[static_cast<size_t>(i)]) += D.row(i);
-    // Back onto the input, except where that folds (the closest point jumps across thin places):
-    // the corners of such folds and their rings keep the plain slide.
+    // Back onto the input, except where that folds (the closest point jumps across thin places,
+    // e.g. between lips that touch): there the projection is faded, halved per round on the
+    // corners of the folds and their rings, and gone after four rounds.
     Attempt a{slid, {}, 0};
+    th::MatX3d projected = slid;
     for (int v : freeVertex)
-      if (hugs[static_cast<size_t>(v)]) a.X.row(v) = onInput(v, slid.row(v));
+      if (hugs[static_cast<size_t>(v)]) projected.row(v) = onInput(v, slid.row(v));
+    a.X = projected;
     a.inverted = invertedTriangles(rest, F, a.X);
     a.folds = countNew(a.inverted, before);
+    Eigen::VectorXd fade = Eigen::VectorXd::Ones(n);
     for (int round = 0; round < options.untangleRounds && a.folds > 0; ++round) {
-      int reverted = 0;
+      std::vector<char> hit(static_cast<size_t>(n), 0);
       for (Eigen::Index f = 0; f < F.rows(); ++f) {
         if (!a.inverted[static_cast<size_t>(f)] || before[static_cast<size_t>(f)]) continue;
         for (int k = 0; k < 3; ++k) {
           const int v = F(f, k);
-          for (int w : ring[static_cast<size_t>(v)])
-            if (index[static_cast<size_t>(w)] >= 0 && a.X.row(w) != slid.row(w))
-              a.X.row(w) = slid.row(w), ++reverted;
-          if (index[static_cast<size_t>(v)] >= 0 && a.X.row(v) != slid.row(v))
-            a.X.row(v) = slid.row(v), ++reverted;
+          hit[static_cast<size_t>(v)] = 1;
+          for (int w : ring[static_cast<size_t>(v)]) hit[static_cast<size_t>(w)] = 1;
         }
       }
-      if (reverted == 0) break;
+      int changed = 0;
+      for (int v : freeVertex) {
+        if (!hit[static_cast<size_t>(v)] || fade(v) == 0 || !hugs[static_cast<size_t>(v)]) continue;
+        fade(v) = fade(v) > 0.1 ? 0.5 * fade(v) : 0.0;
+        a.X.row(v) = slid.row(v) + fade(v) * (projected.row(v) - slid.row(v));
+        ++changed;
+      }
+      if (changed == 0) break;
       a.inverted = invertedTriangles(rest, F, a.X);
       a.folds = countNew(a.inverted, before);
     }

@@ -15,6 +15,7 @@
 // landmark and any choice of shares is a sum. Vertices that lay on the input before the slide are
 // projected back onto it (the field is tangential only to first order).
 //
+// The projection is faded (halved per round) where it folds, e.g. across touching lips.
 // Folds: after the slide, triangles it newly inverts (against the generic's rest normals) are
 // untangled by umbrella relaxation of their free corners (feature points stay), re-projected
 // onto the input; where that does not clear them, the shares of the landmarks that drive the
