@@ -55,6 +55,7 @@ TEST(FitRefined, BeatsThePaperOnASharedHead) {
 #include "calibrate/cage_refine.h"
 #include "common/obj_io.h"
 #include "face_folder.h"
+#include "faps/fap_table.h"
 #include "synthetic_head.h"
 
 namespace {
@@ -137,6 +138,39 @@ TEST(FitRefined, RecoversAKnownWarpOfTheDefaultFace) {
   }
   EXPECT_GE(parts, 5) << "eyes, teeth and tongue";
   EXPECT_EQ(rep["refine"]["rigid_parts"].get<int>(), parts);
+
+  // FAP playback on the refined fit: FAPU measured on the fitted geometry (the warp changes
+  // them), and each FAP moves its own feature point by value × FAPU along the standard's
+  // direction, exactly as on the generic.
+  const app::Face fittedFace = app::loadFace(r.out);
+  EXPECT_GT(std::abs(fittedFace.fapu.MNS0 - generic.fapu.MNS0), 1e-3 * generic.fapu.MNS0);
+  const faps::FaceRig rig = app::buildRig(fittedFace);
+  struct Case {
+    int fap;
+    const char* fp;
+  };
+  const Case cases[] = {{3, "2.1"},  {5, "2.3"},  {6, "2.4"},  {7, "2.5"},  {19, "3.1"},
+                        {20, "3.2"}, {31, "4.1"}, {32, "4.2"}, {35, "4.5"}, {36, "4.6"},
+                        {53, "8.3"}, {54, "8.4"}, {51, "8.1"}, {52, "8.2"}};
+  int checked = 0;
+  for (const Case& c : cases) {
+    const faps::FdpItem* item = fittedFace.fdp.find(c.fp);
+    if (!item) continue;
+    std::array<double, faps::kFapCount> value{};
+    value[static_cast<size_t>(c.fap - 1)] = 200;
+    th::MatX3d out;
+    rig.deform(value, out);
+    const faps::FapInfo& info = faps::fapInfo(c.fap);
+    const Eigen::Vector3d d =
+        (out.row(item->controlVertex) - fittedFace.mesh.V.row(item->controlVertex)).transpose();
+    const double expected = 200 * fittedFace.fapu.unitValue(info.unit);
+    EXPECT_NEAR(d.dot(info.direction), expected, 1e-6 * std::abs(expected))
+        << "FAP " << c.fap << " at " << c.fp;
+    EXPECT_LT((d - d.dot(info.direction) * info.direction).norm(), 1e-6 * std::abs(expected))
+        << "FAP " << c.fap;
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
   RecordProperty("max_vertex_error_percent", std::to_string(100 * worst / height));
 }
 
