@@ -13,6 +13,7 @@ add_library(th_calibrate STATIC
   src/cage.cpp
   src/cholmod_factor.cpp
   src/fit.cpp
+  src/fold_untangle.cpp
   src/harmonic.cpp
   src/hole_caps.cpp
   src/cage_refine.cpp

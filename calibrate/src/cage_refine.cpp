@@ -1,5 +1,7 @@
 #include "calibrate/cage_refine.h"
 
+#include "calibrate/fold_untangle.h"
+
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
 #include <map>
@@ -398,6 +400,33 @@ th::MatX3d projectToSurface(const th::MatX3d& V, const th::MatX3i& F,
     P += D;
   }
   return P;
+}
+
+th::MatX3d tightenToSurface(const th::MatX3d& V, const th::MatX3i& F, const th::MatX3d& rest,
+                            const std::vector<bool>& movable, const TriangleBvh& input,
+                            const th::MatX3d& inputNormals,
+                            const std::vector<LandmarkConstraint>& landmarks,
+                            const TightenOptions& options, TightenResult* result) {
+  TightenResult local;
+  TightenResult& r = result ? *result : local;
+  const auto countInverted = [&](const th::MatX3d& X) {
+    const std::vector<bool> inv = invertedTriangles(rest, F, X);
+    return static_cast<int>(std::count(inv.begin(), inv.end(), true));
+  };
+  const int allowed = countInverted(V);
+  th::MatX3d X = V;
+  for (int round = 0; round < options.rounds; ++round) {
+    th::MatX3d Y =
+        projectToSurface(X, F, movable, input, inputNormals, landmarks, options.project, &rest);
+    const UntangleResult u = untangleFolds(Y, rest, X, F, movable, options.untangleSweeps);
+    FoldRepairResult repaired = repairFolds(Y, X, rest, F, movable);
+    if (repaired.inverted > allowed) break;
+    X = std::move(repaired.V);
+    ++r.rounds;
+    r.untangleMoves += u.moves;
+    r.repairPulled += repaired.verticesPulled;
+  }
+  return X;
 }
 
 }  // namespace calibrate

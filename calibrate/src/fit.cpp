@@ -116,6 +116,8 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
     if (options.projectToSurface)
       out.V = projectToSurface(out.V, generic.F, skin, bvh, inputNormals, heldSkin,
                                options.project, &generic.V);
+    if (options.untangleFolds)
+      out.untangle = untangleFolds(out.V, generic.V, out.deformed, generic.F, skin);
     if (options.repairFolds) {
       const std::vector<bool>& movable = skin;
       // Two candidates, both folding nothing the paper's fit does not:
@@ -165,6 +167,9 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
       }
       out.foldRepair.V.resize(0, 3);
     }
+    if (options.tighten.rounds > 0)
+      out.V = tightenToSurface(out.V, generic.F, generic.V, skin, bvh, inputNormals, heldSkin,
+                               options.tighten, &out.tighten);
     out.deformed = out.V;
     out.rescaleFactor = Eigen::Vector3d::Ones();
     out.refineSeconds = th::secondsSince(t0);

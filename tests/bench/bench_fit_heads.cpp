@@ -191,6 +191,14 @@ void setOption(calibrate::FitOptions& o, const std::string& key, double v) {
     o.repairFolds = v != 0;
   } else if (key == "repairTowardCage") {
     o.repairTowardCage = v != 0;
+  } else if (key == "untangle") {
+    o.untangleFolds = v != 0;
+  } else if (key == "tighten.rounds") {
+    o.tighten.rounds = static_cast<int>(v);
+  } else if (key == "tighten.passes") {
+    o.tighten.project.passes = static_cast<int>(v);
+  } else if (key == "tighten.stiffness") {
+    o.tighten.project.stiffness = v;
   } else if (key == "projection") {
     o.projectToSurface = v != 0;
   } else if (auto it = d.find(key); it != d.end() && it->second) {

@@ -20,9 +20,10 @@
 // H is sparse (rows: fitted vertices, columns: cage vertices); shapes are checked with assert.
 //
 // fit's refined pipeline (calibrate/fit.cpp): refineCage → followCageRigidly (parts that are not
-// skin) → projectToSurface (skin, fold-guarded) → repairFolds, toward the refined cage's face
+// skin) → projectToSurface (skin, fold-guarded) → untangleFolds (fold_untangle.h: the projection's
+// few slivers, locally) → repairFolds (what is left), toward the refined cage's face
 // (its own few folds then toward the paper's H·C₀) or toward the paper's, whichever keeps no
-// more inversions and the landmarks nearer (FitOptions::repairTowardCage).
+// more inversions and the landmarks nearer (FitOptions::repairTowardCage) → tightenToSurface.
 // Landmarks are held moderately (RefineOptions/ProjectOptions::landmarkWeight): on the seed's
 // generic an exact hold costs hundreds of folds (eyelids, ear lobes, mouth corners), which
 // repairFolds then undoes around them.
@@ -136,6 +137,32 @@ struct FoldRepairResult {
 FoldRepairResult repairFolds(const th::MatX3d& V, const th::MatX3d& reference,
                              const th::MatX3d& rest, const th::MatX3i& F,
                              const std::vector<bool>& movable, int maxRounds = 40);
+
+// The last stage of the refined fit, after repairFolds (issue 7: the fit→input max): a few rounds
+// of  projectToSurface (fold-guarded) → untangleFolds (fold_untangle.h) → repairFolds toward the
+// previous round's result, so every round starts from a face that inverts no more triangles
+// than V and a fold only undoes that round's step locally instead of reverting to the paper's
+// fit. A round that would invert more than V is dropped and the loop stops. Vertex order and F
+// unchanged; only `movable` vertices move (the skin; parts stay rigid).
+struct TightenOptions {
+  int rounds = 3;  // 0: off
+  ProjectOptions project = [] {
+    ProjectOptions o;
+    o.passes = 2;
+    return o;
+  }();
+  int untangleSweeps = 50;
+};
+struct TightenResult {
+  int rounds = 0;          // rounds kept
+  int untangleMoves = 0;   // summed over the rounds
+  int repairPulled = 0;    // vertices repairFolds pulled back, summed
+};
+th::MatX3d tightenToSurface(const th::MatX3d& V, const th::MatX3i& F, const th::MatX3d& rest,
+                            const std::vector<bool>& movable, const TriangleBvh& input,
+                            const th::MatX3d& inputNormals,
+                            const std::vector<LandmarkConstraint>& landmarks,
+                            const TightenOptions& options = {}, TightenResult* result = nullptr);
 
 // Parts that are not skin (eyeballs, teeth, tongue: every vertex with label ≠ 0, one part per
 // label) keep their modelled shape: each part's rows of V are replaced by the similarity

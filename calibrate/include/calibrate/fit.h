@@ -13,6 +13,7 @@
 #include "calibrate/binding_cache.h"
 #include "calibrate/cage.h"
 #include "calibrate/cage_refine.h"
+#include "calibrate/fold_untangle.h"
 #include "calibrate/harmonic.h"
 #include "calibrate/landmarks.h"
 #include "common/mesh.h"
@@ -50,6 +51,12 @@ struct FitOptions {
   // its own few folds then toward the paper's) and keep it when it has no more inversions and
   // is nearer the landmarks than the repair toward the paper's fit.
   bool repairTowardCage = true;
+  // refined: untangle the projection's inverted slivers locally (fold_untangle.h) before
+  // repairFolds, which would otherwise pull their whole neighbourhood back.
+  bool untangleFolds = true;
+  // refined, last: project → untangle → repair rounds, each toward the previous fold-free
+  // result (cage_refine.h: tightenToSurface); rounds = 0 turns it off.
+  TightenOptions tighten;
   CageOptions cage;
   HarmonicOptions harmonic;
   Rescale rescale = Rescale::PerAxis;
@@ -86,6 +93,8 @@ struct FitResult {
   FoldRepairResult foldRepair;    // its V left empty
   bool repairedTowardCage = false;  // the fold repair kept toward the refined cage's face
   int rigidParts = 0;           // parts that are not skin, moved by one similarity each
+  UntangleResult untangle;       // after the projection, before repairFolds
+  TightenResult tighten;
   double refineSeconds = 0;
 };
 
