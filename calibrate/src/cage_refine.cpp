@@ -417,7 +417,8 @@ th::MatX3d tightenToSurface(const th::MatX3d& V, const th::MatX3i& F, const th::
   th::MatX3d X = V;
   for (int round = 0; round < options.rounds; ++round) {
     th::MatX3d Y =
-        projectToSurface(X, F, movable, input, inputNormals, landmarks, options.project, &rest);
+        projectToSurface(X, F, movable, input, inputNormals, landmarks, options.project,
+                         options.foldGuard ? &rest : nullptr);
     const UntangleResult u = untangleFolds(Y, rest, X, F, movable, options.untangleSweeps);
     FoldRepairResult repaired = repairFolds(Y, X, rest, F, movable);
     if (repaired.inverted > allowed) break;

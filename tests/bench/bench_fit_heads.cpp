@@ -197,6 +197,10 @@ void setOption(calibrate::FitOptions& o, const std::string& key, double v) {
     o.tighten.rounds = static_cast<int>(v);
   } else if (key == "tighten.passes") {
     o.tighten.project.passes = static_cast<int>(v);
+  } else if (key == "tighten.guard") {
+    o.tighten.foldGuard = v != 0;
+  } else if (key == "tighten.landmarkWeight") {
+    o.tighten.project.landmarkWeight = v;
   } else if (key == "tighten.stiffness") {
     o.tighten.project.stiffness = v;
   } else if (key == "projection") {

@@ -152,6 +152,11 @@ struct TightenOptions {
     return o;
   }();
   int untangleSweeps = 50;
+  // projectToSurface's guard (with rest). Off by default: the guard freezes whole ear rims that
+  // the closest-point pull would fold (default_warp_1.6: the max stays at 3.5 %), while
+  // untangleFolds + repairFolds toward the previous round undo only the folding vertices' step.
+  // Costs the mouth corners a little on the unseen warps (8.3: 1.7 → 2.6 %).
+  bool foldGuard = false;
 };
 struct TightenResult {
   int rounds = 0;          // rounds kept
