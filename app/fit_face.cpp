@@ -256,6 +256,12 @@ nlohmann::json fitFace(const FitRequest& req) {
                         {"weights_per_vertex", req.options.refineWeightsPerVertex},
                         {"truncated_mass_max", fit.truncatedMass},
                         {"rigid_parts", fit.rigidParts}};
+    report["refine"]["untangle"] = {{"inverted_before", fit.untangle.before},
+                                    {"moves", fit.untangle.moves},
+                                    {"inverted_after", fit.untangle.remaining}};
+    report["refine"]["tighten"] = {{"rounds", fit.tighten.rounds},
+                                   {"untangle_moves", fit.tighten.untangleMoves},
+                                   {"repair_vertices_pulled", fit.tighten.repairPulled}};
     if (req.options.repairFolds)
       report["refine"]["fold_repair"] = {{"new_inversions_before", fit.foldRepair.newInversions},
                                          {"rounds", fit.foldRepair.rounds},

@@ -2,6 +2,7 @@ add_executable(test_calibrate
   test_binding_cache.cpp
   test_cage.cpp
   test_fit.cpp
+  test_fold_untangle.cpp
   test_harmonic.cpp
   test_measure.cpp
 )
