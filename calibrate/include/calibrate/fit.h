@@ -13,6 +13,7 @@
 #include "calibrate/binding_cache.h"
 #include "calibrate/cage.h"
 #include "calibrate/cage_refine.h"
+#include "calibrate/fold_untangle.h"
 #include "calibrate/harmonic.h"
 #include "calibrate/landmark_slide.h"
 #include "calibrate/landmarks.h"
@@ -51,6 +52,12 @@ struct FitOptions {
   // its own few folds then toward the paper's) and keep it when it has no more inversions and
   // is nearer the landmarks than the repair toward the paper's fit.
   bool repairTowardCage = true;
+  // refined: untangle the projection's inverted slivers locally (fold_untangle.h) before
+  // repairFolds, which would otherwise pull their whole neighbourhood back.
+  bool untangleFolds = true;
+  // refined, last: project → untangle → repair rounds, each toward the previous fold-free
+  // result (cage_refine.h: tightenToSurface); rounds = 0 turns it off.
+  TightenOptions tighten;
   // refined, last: slide the skin along the input so the feature points land exactly on their
   // landmarks, shares reduced only where that would fold (landmark_slide.h); eyeballs and other
   // parts carrying a feature point are translated onto it.
@@ -92,6 +99,8 @@ struct FitResult {
   FoldRepairResult foldRepair;    // its V left empty
   bool repairedTowardCage = false;  // the fold repair kept toward the refined cage's face
   int rigidParts = 0;           // parts that are not skin, moved by one similarity each
+  UntangleResult untangle;       // after the projection, before repairFolds
+  TightenResult tighten;
   SlideResult slide;            // its V left empty
   int partsPlaced = 0;          // parts translated onto their feature point
   double refineSeconds = 0;
