@@ -279,7 +279,11 @@ nlohmann::json fitFace(const FitRequest& req) {
           {"min_share", share.empty() ? 1.0 : *std::min_element(share.begin(), share.end())},
           {"max_landmark_error_before", fit.slide.maxErrorBefore},
           {"max_landmark_error_after", fit.slide.maxErrorAfter},
-          {"parts_placed", fit.partsPlaced}};
+          {"parts_placed", fit.partsPlaced},
+          {"seconds", fit.slide.seconds},
+          {"tighten_rounds", fit.slideTighten.rounds},
+          {"tighten_untangle_moves", fit.slideTighten.untangleMoves},
+          {"tighten_repair_vertices_pulled", fit.slideTighten.repairPulled}};
     }
   }
   report["rescale_factor"] = {fit.rescaleFactor.x(), fit.rescaleFactor.y(), fit.rescaleFactor.z()};

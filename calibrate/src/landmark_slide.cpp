@@ -1,5 +1,8 @@
 #include "calibrate/landmark_slide.h"
 
+#include "calibrate/fold_untangle.h"
+#include "common/stopwatch.h"
+
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
@@ -26,6 +29,7 @@ SlideResult slideToLandmarks(const th::MatX3d& V, const th::MatX3i& F, const th:
                              const std::vector<LandmarkConstraint>& landmarks,
                              const TriangleBvh& input, const SlideOptions& options) {
   assert(V.rows() == rest.rows() && static_cast<Eigen::Index>(movable.size()) == V.rows());
+  const auto start = th::Clock::now();
   const Eigen::Index n = V.rows();
   SlideResult r;
   r.V = V;
@@ -152,6 +156,10 @@ SlideResult slideToLandmarks(const th::MatX3d& V, const th::MatX3i& F, const th:
     std::vector<bool> inverted;
     long folds = 0;
   };
+  std::vector<bool> freeMask(static_cast<size_t>(n), false);
+  for (int v : freeVertex) freeMask[static_cast<size_t>(v)] = true;
+  const double still = 1e-4 * diagonal;
+  th::MatX3d lastSlid = V, lastProjected = V;  // projection cache across attempts
   const auto slide = [&](const Eigen::VectorXd& share) {
     ++r.attempts;
     const Eigen::MatrixXd sd = share.asDiagonal() * delta;
@@ -164,8 +172,19 @@ SlideResult slideToLandmarks(const th::MatX3d& V, const th::MatX3i& F, const th:
     // corners of the folds and their rings, and gone after four rounds.
     Attempt a{slid, {}, 0};
     th::MatX3d projected = slid;
-    for (int v : freeVertex)
-      if (hugs[static_cast<size_t>(v)]) projected.row(v) = onInput(v, slid.row(v));
+    // A vertex the field barely moves (less than `still`) keeps its place, and one that moves as
+    // in the previous attempt keeps that attempt's projection: attempts differ in a few shares.
+    for (int i = 0; i < nf; ++i) {
+      const int v = freeVertex[static_cast<size_t>(i)];
+      if (!hugs[static_cast<size_t>(v)] || (slid.row(v) - V.row(v)).norm() <= still) continue;
+      if ((slid.row(v) - lastSlid.row(v)).norm() <= still) {
+        projected.row(v) = lastProjected.row(v) + (slid.row(v) - lastSlid.row(v));
+      } else {
+        projected.row(v) = onInput(v, slid.row(v));
+        lastSlid.row(v) = slid.row(v);
+        lastProjected.row(v) = projected.row(v);
+      }
+    }
     a.X = projected;
     a.inverted = invertedTriangles(rest, F, a.X);
     a.folds = countNew(a.inverted, before);
@@ -241,6 +260,13 @@ SlideResult slideToLandmarks(const th::MatX3d& V, const th::MatX3i& F, const th:
       a.folds = nextCount;
       ++r.untangleRounds;
     }
+    // Then single-vertex moves within their rings (fold_untangle.h), the pre-slide face as the
+    // shape reference; feature points stay.
+    if (a.folds > 0) {
+      untangleFolds(a.X, rest, V, F, freeMask);
+      a.inverted = invertedTriangles(rest, F, a.X);
+      a.folds = countNew(a.inverted, before);
+    }
     return a;
   };
 
@@ -314,6 +340,7 @@ SlideResult slideToLandmarks(const th::MatX3d& V, const th::MatX3i& F, const th:
     r.maxErrorAfter = std::max(r.maxErrorAfter, (r.V.row(l.vertex).transpose() - l.target).norm());
   const std::vector<bool> after = invertedTriangles(rest, F, r.V);
   r.inverted = static_cast<int>(std::count(after.begin(), after.end(), true));
+  r.seconds = th::secondsSince(start);
   return r;
 }
 

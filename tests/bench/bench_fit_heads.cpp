@@ -180,6 +180,7 @@ void setOption(calibrate::FitOptions& o, const std::string& key, double v) {
       {"project.holdWeight", &o.project.holdWeight},
       {"slide.radius", &o.slide.radius},
       {"slide.onSurface", &o.slide.onSurface},
+      {"slide.shareStep", &o.slide.shareStep},
   };
   if (key == "refine.iterations") {
     o.refine.iterations = static_cast<int>(v);
@@ -193,6 +194,12 @@ void setOption(calibrate::FitOptions& o, const std::string& key, double v) {
     o.repairFolds = v != 0;
   } else if (key == "repairTowardCage") {
     o.repairTowardCage = v != 0;
+  } else if (key == "slide.raiseSteps") {
+    o.slide.raiseSteps = static_cast<int>(v);
+  } else if (key == "slide.shareRounds") {
+    o.slide.shareRounds = static_cast<int>(v);
+  } else if (key == "slide.tighten") {
+    o.slideTighten.rounds = static_cast<int>(v);
   } else if (key == "slide") {
     o.slideToLandmarks = v != 0;
   } else if (key == "untangle") {
@@ -313,7 +320,8 @@ int main(int argc, char** argv) {
                         rep["refine"]["fold_repair"]["toward"].get<std::string>().c_str(),
                         rep["refine"]["fold_repair"]["vertices_pulled"].get<int>());
           if (rep["refine"].contains("landmark_slide"))
-            std::printf(", slide: %d attempts, min share %.2f",
+            std::printf(", slide: %.2fs, %d attempts, min share %.2f",
+                        rep["refine"]["landmark_slide"]["seconds"].get<double>(),
                         rep["refine"]["landmark_slide"]["attempts"].get<int>(),
                         rep["refine"]["landmark_slide"]["min_share"].get<double>());
           std::printf(")");

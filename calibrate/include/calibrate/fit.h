@@ -63,6 +63,14 @@ struct FitOptions {
   // parts carrying a feature point are translated onto it.
   bool slideToLandmarks = true;
   SlideOptions slide;
+  // refined, after the slide: tightening rounds as above with the feature points held firmly
+  // (landmark weight 1000 against 1 per data vertex), which brings the skin the slide's faded
+  // re-projection left off back onto the input (rounds = 0 turns it off).
+  TightenOptions slideTighten = [] {
+    TightenOptions o;
+    o.project.landmarkWeight = 1000;
+    return o;
+  }();
   CageOptions cage;
   HarmonicOptions harmonic;
   Rescale rescale = Rescale::PerAxis;
@@ -101,6 +109,7 @@ struct FitResult {
   int rigidParts = 0;           // parts that are not skin, moved by one similarity each
   UntangleResult untangle;       // after the projection, before repairFolds
   TightenResult tighten;
+  TightenResult slideTighten;
   SlideResult slide;            // its V left empty
   int partsPlaced = 0;          // parts translated onto their feature point
   double refineSeconds = 0;

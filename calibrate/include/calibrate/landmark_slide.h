@@ -51,6 +51,7 @@ struct SlideResult {
   int untangleRounds = 0;  // relaxation rounds kept, over all attempts
   int attempts = 0;        // slides computed (1 when nothing had to be reduced)
   int inverted = 0;        // inverted triangles of the result (w.r.t. rest)
+  double seconds = 0;      // wall time of the call
 };
 
 // V: #V×3 the fitted face; F its triangles; rest: #V×3 the generic as modelled (fold reference);
