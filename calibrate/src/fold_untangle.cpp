@@ -66,8 +66,9 @@ UntangleResult untangleFolds(th::MatX3d& V, const th::MatX3d& rest, const th::Ma
         for (int w : nb) mean += V.row(w), refMean += reference.row(w);
         mean /= static_cast<double>(nb.size());
         refMean /= static_cast<double>(nb.size());
-        const std::array<Eigen::RowVector3d, 2> goals = {
-            mean, Eigen::RowVector3d(mean + reference.row(v) - refMean)};
+        const std::array<Eigen::RowVector3d, 3> goals = {
+            mean, Eigen::RowVector3d(mean + reference.row(v) - refMean),
+            Eigen::RowVector3d(2 * mean - keep)};
         Score best = current;
         Eigen::RowVector3d bestPosition = keep;
         for (const Eigen::RowVector3d& goal : goals)

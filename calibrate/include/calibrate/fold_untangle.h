@@ -11,11 +11,14 @@
 //
 // A triangle is inverted as in invertedTriangles: its normal in V against its normal in `rest`.
 // Greedy, one vertex at a time, each a corner of an inverted triangle: candidate positions
-// x + t·(g − x), t ∈ {¼, ½, ¾, 1}, for two goals g — the mean of its 1-ring (umbrella) and that
-// mean plus the vertex's uniform differential coordinate in `reference` (δ = r_v − mean of r's
+// x + t·(g − x), t ∈ {¼, ½, ¾, 1}, for three goals g — the mean m of its 1-ring (umbrella);
+// m plus the vertex's uniform differential coordinate in `reference` (δ = r_v − mean of r's
 // ring), which restores the reference's local shape where the umbrella would flatten a curl
-// (ear rims). The best candidate is kept when the vertex's star then inverts fewer triangles, or
-// as many with less than 90 % of the inverted area; sweeps repeat while something moves.
+// (ear rims); and the mirror image 2m − x, which flips back a corner pulled through its ring
+// (the large folds under the ICT heads' ears, 10× their rest area: ict_identity_s1 f1622). The
+// best candidate is kept when the vertex's star then inverts fewer triangles, or as many with
+// less than 90 % of the inverted area; sweeps repeat while something moves. (Moving a corner
+// together with its 1-ring when no single corner helps was tried: no fold fewer on any head.)
 // Vertex order and F unchanged; only `movable` vertices move.
 #include <vector>
 
