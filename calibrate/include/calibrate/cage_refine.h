@@ -138,14 +138,14 @@ FoldRepairResult repairFolds(const th::MatX3d& V, const th::MatX3d& reference,
                              const th::MatX3d& rest, const th::MatX3i& F,
                              const std::vector<bool>& movable, int maxRounds = 40);
 
-// The last stage of the refined fit, after repairFolds (issue 7: the fit→input max): a few rounds
-// of  projectToSurface (fold-guarded) → untangleFolds (fold_untangle.h) → repairFolds toward the
+// The last stage of the refined fit, after repairFolds (issue 7: the fit→input max): five rounds
+// of  projectToSurface (foldGuard below) → untangleFolds (fold_untangle.h) → repairFolds toward the
 // previous round's result, so every round starts from a face that inverts no more triangles
 // than V and a fold only undoes that round's step locally instead of reverting to the paper's
 // fit. A round that would invert more than V is dropped and the loop stops. Vertex order and F
 // unchanged; only `movable` vertices move (the skin; parts stay rigid).
 struct TightenOptions {
-  int rounds = 3;  // 0: off
+  int rounds = 5;  // 0: off. 3 → 5: fit→input mean −0.01–0.02 %, feature points nearer
   ProjectOptions project = [] {
     ProjectOptions o;
     o.passes = 2;
@@ -154,8 +154,8 @@ struct TightenOptions {
   int untangleSweeps = 50;
   // projectToSurface's guard (with rest). Off by default: the guard freezes whole ear rims that
   // the closest-point pull would fold (default_warp_1.6: the max stays at 3.5 %), while
-  // untangleFolds + repairFolds toward the previous round undo only the folding vertices' step.
-  // Costs the mouth corners a little on the unseen warps (8.3: 1.7 → 2.6 %).
+  // untangleFolds + repairFolds toward the previous round undo only the folding vertices' step
+  // (measured before untangleFolds had its mirror goal, calibrate/README.md).
   bool foldGuard = false;
 };
 struct TightenResult {
