@@ -153,9 +153,9 @@ struct TightenOptions {
   }();
   int untangleSweeps = 50;
   // projectToSurface's guard (with rest). Off by default: the guard freezes whole ear rims that
-  // the closest-point pull would fold (default_warp_1.6: the max stays at 3.5 %), while
-  // untangleFolds + repairFolds toward the previous round undo only the folding vertices' step
-  // (measured before untangleFolds had its mirror goal, calibrate/README.md).
+  // the closest-point pull would fold (default_warp_1.6: max 2.76 % with it, 2.00 % without),
+  // while untangleFolds + repairFolds toward the previous round undo only the folding vertices'
+  // step (calibrate/README.md).
   bool foldGuard = false;
 };
 struct TightenResult {
