@@ -8,8 +8,7 @@
 namespace calibrate {
 
 UntangleResult untangleFolds(th::MatX3d& V, const th::MatX3d& rest, const th::MatX3d& reference,
-                             const th::MatX3i& F, const std::vector<bool>& movable,
-                             int maxSweeps) {
+                             const th::MatX3i& F, const std::vector<bool>& movable, int maxSweeps) {
   assert(V.rows() == rest.rows() && V.rows() == reference.rows());
   assert(static_cast<Eigen::Index>(movable.size()) == V.rows());
   const Eigen::Index n = V.rows();

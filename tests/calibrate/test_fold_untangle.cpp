@@ -43,8 +43,7 @@ TEST(UntangleFolds, PutsAFlippedVertexBackWithoutMovingItsNeighbours) {
   ASSERT_GT(before, 0);
   const std::vector<bool> movable(static_cast<size_t>(V.rows()), true);
   const th::MatX3d folded = V;
-  const calibrate::UntangleResult r =
-      calibrate::untangleFolds(V, rest.V, rest.V, rest.F, movable);
+  const calibrate::UntangleResult r = calibrate::untangleFolds(V, rest.V, rest.V, rest.F, movable);
   EXPECT_EQ(r.before, before);
   EXPECT_EQ(r.remaining, 0);
   EXPECT_EQ(inverted(rest.V, rest.F, V), 0);
@@ -73,8 +72,7 @@ TEST(UntangleFolds, LeavesVerticesThatMayNotMoveAlone) {
   V.row(2 * 5 + 2) += Eigen::RowVector3d(1.6, 0.7, 0.0);
   const th::MatX3d folded = V;
   const std::vector<bool> movable(static_cast<size_t>(V.rows()), false);
-  const calibrate::UntangleResult r =
-      calibrate::untangleFolds(V, rest.V, rest.V, rest.F, movable);
+  const calibrate::UntangleResult r = calibrate::untangleFolds(V, rest.V, rest.V, rest.F, movable);
   EXPECT_EQ(V, folded);
   EXPECT_EQ(r.moves, 0);
   EXPECT_EQ(r.remaining, r.before);
@@ -91,8 +89,7 @@ TEST(UntangleFolds, UndoesAFoldOnACurvedRest) {
   V(centre, 2) = -2.0;
   ASSERT_GT(inverted(rest.V, rest.F, V), 0);
   const std::vector<bool> movable(static_cast<size_t>(V.rows()), true);
-  const calibrate::UntangleResult r =
-      calibrate::untangleFolds(V, rest.V, rest.V, rest.F, movable);
+  const calibrate::UntangleResult r = calibrate::untangleFolds(V, rest.V, rest.V, rest.F, movable);
   EXPECT_EQ(r.remaining, 0);
   EXPECT_EQ(inverted(rest.V, rest.F, V), 0);
   EXPECT_GT(V(centre, 2), -2.0);
@@ -114,8 +111,8 @@ TEST(TightenToSurface, PullsAnOffsetSurfaceOntoTheInputWithoutFolds) {
   ASSERT_GT(before, 0.02);
   const std::vector<bool> movable(static_cast<size_t>(V.rows()), true);
   calibrate::TightenResult r;
-  const th::MatX3d X = calibrate::tightenToSurface(V, coarse.F, coarse.V, movable, input,
-                                                   inputNormals, {}, {}, &r);
+  const th::MatX3d X =
+      calibrate::tightenToSurface(V, coarse.F, coarse.V, movable, input, inputNormals, {}, {}, &r);
   EXPECT_GE(r.rounds, 1);
   EXPECT_LT(maxDistance(X), 0.2 * before);  // 0.05 → 0.007 here
   EXPECT_EQ(inverted(coarse.V, coarse.F, X), 0);
