@@ -33,7 +33,7 @@ TEST(FitRefined, BeatsThePaperOnASharedHead) {
   // the mouth corners and ears; an exact hold there would fold the skin (see ProjectOptions).
   EXPECT_LT(q["landmark_max_percent_of_height"].get<double>(),
             paper["landmark_max_percent_of_height"].get<double>());
-  // The feature points end far nearer their landmarks than the paper's (7.7 % → 0.9 % here).
+  // The feature points end far nearer their landmarks than the paper's (7.7 % → 0.8 % here).
   EXPECT_LT(q["landmark_max_percent_of_height"].get<double>(),
             0.5 * paper["landmark_max_percent_of_height"].get<double>());
   EXPECT_LT(refinedMean, 0.25) << "issue 7's target, % of head height";
