@@ -2,7 +2,7 @@
 // the project has not seen (the default face warped by other strengths, re-triangulated).
 // Not a test: prints a table, run by hand on a quiet machine.
 //
-//   bench_fit_heads [--generic FACE] [--heads a,b,...] [--no-check] [--no-unseen] [--out DIR]
+//   bench_fit_heads [--generic FACE] [--heads a,b,...] [--no-check] [--no-unseen] [--unseen S,...] [--out DIR]
 //                   [--worst-landmarks N] [name=value ...]
 //                   (refined options, e.g. refine.smoothness=1e-2)
 //
@@ -250,6 +250,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> names = {"lee_perry_smith", "makehuman_base",  "ict_neutral",
                                       "ict_identity_s1", "ict_identity_s7", "standardizeme_example"};
     bool check = true, unseen = true;
+    std::vector<double> strengths = {0.6, 1.6};
     int worstLandmarks = 0;
     fs::path out = fs::temp_directory_path() / "bench_fit_heads";
     calibrate::FitOptions refined;
@@ -266,6 +267,10 @@ int main(int argc, char** argv) {
         check = false;
       } else if (a == "--worst-landmarks" && i + 1 < argc) {
         worstLandmarks = std::atoi(argv[++i]);
+      } else if (a == "--unseen" && i + 1 < argc) {
+        strengths.clear();
+        std::stringstream ss(argv[++i]);
+        for (std::string n; std::getline(ss, n, ',');) strengths.push_back(std::stod(n));
       } else if (a == "--no-unseen") {
         unseen = false;
       } else if (a == "--out" && i + 1 < argc) {
@@ -283,7 +288,7 @@ int main(int argc, char** argv) {
       heads.push_back({n, kShared / "data/heads" / (n + ".obj"),
                        kShared / "data/heads" / (n + ".landmarks.json")});
     if (unseen && !app::defaultFacePath().empty() && fs::exists(app::defaultFacePath()))
-      for (double s : {0.6, 1.6}) heads.push_back(unseenHead(out, s));
+      for (double s : strengths) heads.push_back(unseenHead(out, s));
     std::printf("generic %s; %% of head height (top of head to 2.1); times: fit with a warm cache\n",
                 generic.string().c_str());
     std::printf("%-22s %-7s %14s %14s %6s %7s %5s %6s", "head", "method", "fit→in mean/max",

@@ -55,17 +55,23 @@ struct FitOptions {
   // refined: untangle the projection's inverted slivers locally (fold_untangle.h) before
   // repairFolds, which would otherwise pull their whole neighbourhood back.
   bool untangleFolds = true;
-  // refined, last: project → untangle → repair rounds, each toward the previous fold-free
-  // result (cage_refine.h: tightenToSurface); rounds = 0 turns it off.
-  TightenOptions tighten;
+  // refined: project → untangle → repair rounds, each toward the previous fold-free result
+  // (cage_refine.h: tightenToSurface); rounds = 0 turns it off. One round before the landmark
+  // slide and five after it (slideTighten) beat five before and three after on every head, on
+  // held-out warps too (calibrate/README.md), at about the same cost.
+  TightenOptions tighten = [] {
+    TightenOptions o;
+    o.rounds = 1;
+    return o;
+  }();
   // refined, last: slide the skin along the input so the feature points land exactly on their
   // landmarks, shares reduced only where that would fold (landmark_slide.h); eyeballs and other
   // parts carrying a feature point are translated onto it.
   bool slideToLandmarks = true;
   SlideOptions slide;
-  // refined, after the slide: tightening rounds as above with the feature points held firmly
-  // (landmark weight 1000 against 1 per data vertex), which brings the skin the slide's faded
-  // re-projection left off back onto the input (rounds = 0 turns it off).
+  // refined, last, after the slide: tightening rounds (TightenOptions' default 5) with the
+  // feature points held firmly (landmark weight 1000 against 1 per data vertex), which brings
+  // the skin the slide's faded re-projection left off back onto the input (rounds = 0: off).
   TightenOptions slideTighten = [] {
     TightenOptions o;
     o.project.landmarkWeight = 1000;
