@@ -23,10 +23,12 @@
 // skin) → projectToSurface (skin, fold-guarded) → untangleFolds (fold_untangle.h: the projection's
 // few slivers, locally) → repairFolds (what is left), toward the refined cage's face
 // (its own few folds then toward the paper's H·C₀) or toward the paper's, whichever keeps no
-// more inversions and the landmarks nearer (FitOptions::repairTowardCage) → tightenToSurface.
-// Landmarks are held moderately (RefineOptions/ProjectOptions::landmarkWeight): on the seed's
-// generic an exact hold costs hundreds of folds (eyelids, ear lobes, mouth corners), which
-// repairFolds then undoes around them.
+// more inversions and the landmarks nearer (FitOptions::repairTowardCage) → tightenToSurface
+// (one round) → slideToLandmarks (landmark_slide.h) and placePartsOnLandmarks → tightenToSurface
+// (five rounds, feature points held firmly).
+// Until the slide, landmarks are held moderately (RefineOptions/ProjectOptions::landmarkWeight):
+// on the seed's generic an exact hold there costs hundreds of folds (eyelids, ear lobes, mouth
+// corners); the slide then moves them onto their landmarks where that folds nothing.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <vector>
