@@ -8,26 +8,13 @@
 #include "calibrate/cage_refine.h"
 #include "calibrate/fold_untangle.h"
 #include "calibrate/triangle_bvh.h"
+#include "grid_mesh.h"
 #include "synthetic_cage.h"
 
 namespace {
 
 // A flat (n+1)×(n+1) grid in the xy plane, unit cells, triangles facing +z.
-th::Mesh grid(int n) {
-  th::Mesh m;
-  m.V.resize((n + 1) * (n + 1), 3);
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) m.V.row(j * (n + 1) + i) << i, j, 0;
-  m.F.resize(2 * n * n, 3);
-  int f = 0;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const int a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
-      m.F.row(f++) << a, b, d;
-      m.F.row(f++) << a, d, c;
-    }
-  return m;
-}
+th::Mesh grid(int n) { return th::test::gridMesh(n, n); }
 
 int inverted(const th::MatX3d& rest, const th::MatX3i& F, const th::MatX3d& V) {
   const std::vector<bool> inv = calibrate::invertedTriangles(rest, F, V);

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "calibrate/landmark_slide.h"
+#include "grid_mesh.h"
 
 namespace {
 
@@ -17,21 +18,11 @@ double height(double x, double y) {
 // An n×n grid over [−2, 2]², lifted onto the height field; `shift` offsets the grid so two grids
 // of the same field have different vertices.
 th::Mesh gridSurface(int n, double shift = 0) {
-  th::Mesh m;
-  m.V.resize(n * n, 3);
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const double x = -2 + 4.0 * i / (n - 1) + shift, y = -2 + 4.0 * j / (n - 1) + shift;
-      m.V.row(j * n + i) << x, y, height(x, y);
-    }
-  m.F.resize(2 * (n - 1) * (n - 1), 3);
-  int f = 0;
-  for (int j = 0; j + 1 < n; ++j)
-    for (int i = 0; i + 1 < n; ++i) {
-      const int a = j * n + i, b = a + 1, c = a + n, d = c + 1;
-      m.F.row(f++) << a, b, d;
-      m.F.row(f++) << a, d, c;
-    }
+  th::Mesh m = th::test::gridMesh(n - 1, 4.0);
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
+    const double x = m.V(v, 0) - 2 + shift, y = m.V(v, 1) - 2 + shift;
+    m.V.row(v) << x, y, height(x, y);
+  }
   return m;
 }
 

@@ -2,25 +2,12 @@
 #include <gtest/gtest.h>
 
 #include "calibrate/measure.h"
+#include "grid_mesh.h"
 
 namespace {
 using namespace calibrate;
 
-th::Mesh grid(int n, double z) {
-  th::Mesh m;
-  m.V.resize((n + 1) * (n + 1), 3);
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) m.V.row(j * (n + 1) + i) << double(i) / n, double(j) / n, z;
-  m.F.resize(2 * n * n, 3);
-  int f = 0;
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      const int a = j * (n + 1) + i, b = a + 1, c = a + n + 1, d = c + 1;
-      m.F.row(f++) << a, b, d;
-      m.F.row(f++) << a, d, c;
-    }
-  return m;
-}
+th::Mesh grid(int n, double z) { return th::test::gridMesh(n, 1.0, z); }
 
 TEST(Measure, ParallelSquaresAreTheirGapApart) {
   const th::Mesh a = grid(6, 0), b = grid(11, 0.25);  // different triangulations
