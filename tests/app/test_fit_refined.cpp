@@ -8,17 +8,27 @@
 
 namespace {
 
+// A refined fit that also reports the paper's figures (report.json "quality_paper").
+app::FitRequest refinedRequest(const std::filesystem::path& generic,
+                               const std::filesystem::path& input,
+                               const std::filesystem::path& landmarks,
+                               const std::filesystem::path& out) {
+  app::FitRequest r;
+  r.generic = generic;
+  r.input = input;
+  r.landmarks = landmarks;
+  r.out = out;
+  r.options.method = calibrate::FitMethod::Refined;
+  r.compare = true;
+  return r;
+}
+
 TEST(FitRefined, BeatsThePaperOnASharedHead) {
   TH_REQUIRE_SHARED(head, "heads/lee_perry_smith.obj");
   TH_REQUIRE_SHARED(marks, "heads/lee_perry_smith.landmarks.json");
   TH_REQUIRE_SHARED(generic, "standardizeme/generic_model.obj");
-  app::FitRequest r;
-  r.generic = th::test::sourceDir() / "content/standardizeme";
-  r.input = head;
-  r.landmarks = marks;
-  r.out = th::test::freshTempDir("fit_refined") / "face";
-  r.options.method = calibrate::FitMethod::Refined;
-  r.compare = true;
+  const app::FitRequest r = refinedRequest(th::test::sourceDir() / "content/standardizeme", head,
+                                           marks, th::test::freshTempDir("fit_refined") / "face");
   const nlohmann::json rep = app::fitFace(r);
   const auto& q = rep["quality"];
   const auto& paper = rep["quality_paper"];
@@ -87,13 +97,8 @@ TEST(FitRefined, RecoversAKnownWarpOfTheDefaultFace) {
     l.vertex = -1;
   }
   calibrate::writeLandmarks(dir / "head.landmarks.json", marks, "head.obj");
-  app::FitRequest r;
-  r.generic = face;
-  r.input = dir / "head.obj";
-  r.landmarks = dir / "head.landmarks.json";
-  r.out = dir / "fitted";
-  r.options.method = calibrate::FitMethod::Refined;
-  r.compare = true;
+  const app::FitRequest r =
+      refinedRequest(face, dir / "head.obj", dir / "head.landmarks.json", dir / "fitted");
   const nlohmann::json rep = app::fitFace(r);
   const th::Mesh fitted = th::readObj(r.out / "mesh.obj");
   ASSERT_EQ(fitted.vertexCount(), generic.mesh.vertexCount());
@@ -200,13 +205,9 @@ TEST(FitRefined, HugsAnUnseenHeadWhoseEarsDifferFromTheGenerics) {
     l.vertex = -1;
   }
   calibrate::writeLandmarks(dir / "head.landmarks.json", marks, "head.obj");
-  app::FitRequest r;
-  r.generic = th::test::sourceDir() / "content/standardizeme";
-  r.input = dir / "head.obj";
-  r.landmarks = dir / "head.landmarks.json";
-  r.out = dir / "fitted";
-  r.options.method = calibrate::FitMethod::Refined;
-  r.compare = true;
+  const app::FitRequest r =
+      refinedRequest(th::test::sourceDir() / "content/standardizeme", dir / "head.obj",
+                     dir / "head.landmarks.json", dir / "fitted");
   const nlohmann::json rep = app::fitFace(r);
   const auto& q = rep["quality"];
   const auto& paper = rep["quality_paper"];
