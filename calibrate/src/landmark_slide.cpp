@@ -40,6 +40,7 @@ SlideResult slideToLandmarks(const th::MatX3d& V, const th::MatX3i& F, const th:
   const std::vector<bool> before = invertedTriangles(rest, F, V);
   r.inverted = static_cast<int>(std::count(before.begin(), before.end(), true));
   if (landmarks.empty() || r.maxErrorBefore == 0) return r;
+  r.share.assign(landmarks.size(), 0.0);  // until a slide is made: nothing moved
 
   // The skin triangles (all corners movable) and their vertices.
   std::vector<Eigen::Index> skinFaces;

@@ -98,6 +98,8 @@ TEST(LandmarkSlide, LeavesPartsAndFacesWithoutLandmarksAlone) {
   const calibrate::SlideResult notSkin =
       calibrate::slideToLandmarks(s.face.V, s.face.F, s.face.V, none, marks, s.bvh);
   EXPECT_EQ(notSkin.V, s.face.V);
+  ASSERT_EQ(notSkin.share.size(), 1u);
+  EXPECT_EQ(notSkin.share[0], 0.0) << "nothing slid";
   const calibrate::SlideResult empty =
       calibrate::slideToLandmarks(s.face.V, s.face.F, s.face.V, s.skin, {}, s.bvh);
   EXPECT_EQ(empty.V, s.face.V);
