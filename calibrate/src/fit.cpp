@@ -175,7 +175,7 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
       out.V = out.slide.V;
       out.slide.V.resize(0, 3);
       // The slide leaves the skin where its faded re-projection could put it: tighten it
-      // again, the feature points now held firmly where the slide put them.
+      // again, the feature points now held firmly on their landmarks.
       if (options.slideTighten.rounds > 0)
         out.V = tightenToSurface(out.V, generic.F, generic.V, skin, bvh, inputNormals, heldSkin,
                                  options.slideTighten, &out.slideTighten);

@@ -170,7 +170,7 @@ SlideResult slideToLandmarks(const th::MatX3d& V, const th::MatX3i& F, const th:
     for (int i = 0; i < nf; ++i) slid.row(freeVertex[static_cast<size_t>(i)]) += D.row(i);
     // Back onto the input, except where that folds (the closest point jumps across thin places,
     // e.g. between lips that touch): there the projection is faded, halved per round on the
-    // corners of the folds and their rings, and gone after four rounds.
+    // corners of the folds and their rings, and gone after five rounds.
     Attempt a{slid, {}, 0};
     th::MatX3d projected = slid;
     // A vertex the field barely moves (less than `still`) keeps its place, and one that moves as

@@ -1,7 +1,7 @@
 #pragma once
-// Landmark slide: the last step of the refined fit (fit.cpp), which puts the feature points of
-// the fitted face exactly on the input's landmarks (issue 7: ≤ 0.5 % of the head height) without
-// folding the skin around them.
+// Landmark slide: a late step of the refined fit (fit.cpp; tightening rounds follow it), which
+// puts the feature points of the fitted face exactly on the input's landmarks (issue 7: ≤ 0.5 %
+// of the head height) without folding the skin around them.
 //
 // The earlier stages hold the landmarks only moderately, because an exact hold inside the cage
 // or projection solves folds the skin wherever the generic's and the input's features disagree
@@ -17,11 +17,12 @@
 //
 // The projection is faded (halved per round) where it folds, e.g. across touching lips.
 // Folds: after the slide, triangles it newly inverts (against the generic's rest normals) are
-// untangled by umbrella relaxation of their free corners (feature points stay), re-projected
-// onto the input; where that does not clear them, the shares of the landmarks that drive the
-// remaining folds most are reduced and the slide redone, down to 0 (the input face itself). So the
-// result never inverts a triangle the input face did not, and every landmark moves by
-// s_l of its error.
+// untangled with the feature points fixed: each free corner (and its ring) goes where the
+// similarity of its ring's rest shape onto the current ring puts it (umbrella averaging as the
+// fallback), then fold_untangle.h's single-vertex moves. Where folds remain, the shares of the
+// landmarks that drive them most are reduced and the slide redone, down to 0 (the input face
+// itself); each reduced share is then raised back by bisection while nothing folds. So the result
+// never inverts a triangle the input face did not, and every landmark moves by s_l of its error.
 #include <Eigen/Core>
 #include <vector>
 
