@@ -256,6 +256,9 @@ nlohmann::json fitFace(const FitRequest& req) {
                         {"weights_per_vertex", req.options.refineWeightsPerVertex},
                         {"truncated_mass_max", fit.truncatedMass},
                         {"rigid_parts", fit.rigidParts}};
+    nlohmann::json stages = nlohmann::json::object();
+    for (const auto& [name, seconds] : fit.refineStages) stages[name] = seconds;
+    report["refine"]["stage_seconds"] = stages;
     report["refine"]["untangle"] = {{"inverted_before", fit.untangle.before},
                                     {"moves", fit.untangle.moves},
                                     {"inverted_after", fit.untangle.remaining}};

@@ -1,6 +1,7 @@
 #include "calibrate/cage_refine.h"
 
 #include "calibrate/fold_untangle.h"
+#include "calibrate/parallel.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
@@ -288,6 +289,7 @@ RefineResult refineCage(const th::MatX3d& P0, const SparseWeights& H, const th::
   const SpMat Hc(H);  // column-major copy for Hᵀ·W·H
   const Eigen::MatrixXd HcC0 = Hc * Eigen::MatrixXd(cage0);  // constant across iterations
   th::MatX3d P(nv, 3);
+  std::vector<int> hint(static_cast<size_t>(nv), -1);  // last closest face, a query bound
   for (int iter = 0; iter < options.iterations; ++iter) {
     P = P0 + H * (result.cage - cage0);
     const th::MatX3d fittedNormals = th::vertexNormals(P, genericF);
@@ -295,25 +297,29 @@ RefineResult refineCage(const th::MatX3d& P0, const SparseWeights& H, const th::
     th::MatX3d targets = P;
     RefineIteration stats;
     double sumDistance = 0;
-    for (Eigen::Index i = 0; i < nv; ++i) {
-      if (!dataMask[static_cast<size_t>(i)]) continue;
+    // Closest points in parallel (the BVH is read-only); the statistics are summed after.
+    Eigen::VectorXd pairDistance = Eigen::VectorXd::Constant(nv, -1.0);
+    parallelFor(nv, [&](long long i) {
+      if (!dataMask[static_cast<size_t>(i)]) return;
       const Eigen::Vector3d p = P.row(i).transpose();
-      const SurfacePoint sp = input.closest(p);
-      if (sp.face < 0 || sp.distance > maxDistance) continue;
+      const SurfacePoint sp = input.closest(p, hint[static_cast<size_t>(i)]);
+      hint[static_cast<size_t>(i)] = sp.face;
+      if (sp.face < 0 || sp.distance > maxDistance) return;
       Eigen::Vector3d n = Eigen::Vector3d::Zero();
       for (int k = 0; k < 3; ++k)
         n += sp.barycentric[k] * inputNormals.row(input.faces()(sp.face, k)).transpose();
-      if (n.norm() == 0) continue;
+      if (n.norm() == 0) return;
       n.normalize();
-      if (fittedNormals.row(i).dot(n) < options.minNormalDot) continue;
+      if (fittedNormals.row(i).dot(n) < options.minNormalDot) return;
       const Eigen::Vector3d d = sp.point - p;
       const double sigma = 0.5 * maxDistance;
       w(i) = std::exp(-(sp.distance * sp.distance) / (sigma * sigma));  // robust (Welsch) weight
       targets.row(i) =
           (p + options.pointToPoint * d + (1 - options.pointToPoint) * n * n.dot(d)).transpose();
-      ++stats.pairs;
-      sumDistance += sp.distance;
-    }
+      pairDistance(i) = sp.distance;
+    });
+    for (Eigen::Index i = 0; i < nv; ++i)
+      if (pairDistance(i) >= 0) ++stats.pairs, sumDistance += pairDistance(i);
     stats.meanDistance = stats.pairs ? sumDistance / stats.pairs : 0;
     if (stats.pairs == 0) {
       result.iterations.push_back(stats);
@@ -363,22 +369,86 @@ th::MatX3d projectToSurface(const th::MatX3d& V, const th::MatX3i& F,
   th::MatX3d P = V;
   // Vertices whose pull folded a triangle: no data term, held where the pass found them.
   std::vector<char> frozen(static_cast<size_t>(n), 0);
+  // Face samples (options.faceSampleWeight > 0): the centroid of every face whose corners are
+  // all data vertices. Its row Σ_k ⅓·D_k ≈ q − s pulls the triangle's inside too: on the
+  // curved or creased parts of a head (ear rims, the nose's sides) a triangle whose corners
+  // touch the input can stay a whole sagitta off it, and that is where the fit→input max lies.
+  // Faces within the 1-ring of a held landmark are not sampled: there the landmark decides,
+  // and a sample pulling its triangle elsewhere (eye corners, eyelids over the eyeball) only
+  // folds the skin around it.
+  std::vector<int> sampled;
+  if (options.faceSampleWeight > 0) {
+    std::vector<char> nearLandmark(static_cast<size_t>(n), 0);
+    for (const LandmarkConstraint& l : landmarks) {
+      nearLandmark[static_cast<size_t>(l.vertex)] = 1;
+      for (int u : nb[static_cast<size_t>(l.vertex)]) nearLandmark[static_cast<size_t>(u)] = 1;
+    }
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+      bool take = true;
+      for (int k = 0; k < 3; ++k) {
+        const size_t v = static_cast<size_t>(F(f, k));
+        take = take && dataMask[v] && !nearLandmark[v];
+      }
+      if (take) sampled.push_back(static_cast<int>(f));
+    }
+  }
+  // The samples' normal-matrix blocks lie inside LᵀL's pattern (corners of a face are
+  // neighbours), so the symbolic factorisation stays valid.
+  const auto interpolatedNormal = [&](const SurfacePoint& sp) {
+    Eigen::Vector3d nin = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k)
+      nin += sp.barycentric[k] * inputNormals.row(input.faces()(sp.face, k)).transpose();
+    return nin;
+  };
+  std::vector<int> hint(static_cast<size_t>(n), -1), sampleHint(sampled.size(), -1);
   for (int pass = 0; pass < options.passes; ++pass) {
     const th::MatX3d normals = th::vertexNormals(P, F);
     // Per vertex: weight and residual d = q − p (point-to-point).
     Eigen::VectorXd w = Eigen::VectorXd::Zero(n);
     Eigen::MatrixXd residual = Eigen::MatrixXd::Zero(n, 3);
-    for (int i = 0; i < n; ++i) {
-      if (!dataMask[static_cast<size_t>(i)]) continue;
+    parallelFor(n, [&](long long i) {
+      if (!dataMask[static_cast<size_t>(i)]) return;
       const Eigen::Vector3d p = P.row(i).transpose();
-      const SurfacePoint sp = input.closest(p);
-      if (sp.face < 0 || sp.distance > maxDistance) continue;
-      Eigen::Vector3d nin = Eigen::Vector3d::Zero();
-      for (int k = 0; k < 3; ++k)
-        nin += sp.barycentric[k] * inputNormals.row(input.faces()(sp.face, k)).transpose();
-      if (nin.norm() == 0 || normals.row(i).dot(nin.normalized()) < options.minNormalDot) continue;
+      const SurfacePoint sp = input.closest(p, hint[static_cast<size_t>(i)]);
+      hint[static_cast<size_t>(i)] = sp.face;
+      if (sp.face < 0 || sp.distance > maxDistance) return;
+      const Eigen::Vector3d nin = interpolatedNormal(sp);
+      if (nin.norm() == 0 || normals.row(i).dot(nin.normalized()) < options.minNormalDot) return;
       w(i) = 1.0;
       residual.row(i) = (sp.point - p).transpose();
+    });
+    // Per face sample: weight (0: rejected) and residual.
+    const long long nSamples = static_cast<long long>(sampled.size());
+    Eigen::VectorXd sampleW = Eigen::VectorXd::Zero(nSamples);
+    Eigen::MatrixXd sampleResidual = Eigen::MatrixXd::Zero(nSamples, 3);
+    parallelFor(nSamples, [&](long long s) {
+      const int f = sampled[static_cast<size_t>(s)];
+      const Eigen::Vector3d a = P.row(F(f, 0)), b = P.row(F(f, 1)), c = P.row(F(f, 2));
+      const Eigen::Vector3d nf = (b - a).cross(c - a);
+      if (nf.norm() == 0) return;
+      const Eigen::Vector3d centroid = (a + b + c) / 3;
+      const SurfacePoint sp = input.closest(centroid, sampleHint[static_cast<size_t>(s)]);
+      sampleHint[static_cast<size_t>(s)] = sp.face;
+      if (sp.face < 0 || sp.distance > maxDistance) return;
+      const Eigen::Vector3d nin = interpolatedNormal(sp);
+      if (nin.norm() == 0 || nf.normalized().dot(nin.normalized()) < options.minNormalDot) return;
+      sampleW(s) = options.faceSampleWeight;
+      sampleResidual.row(s) = (sp.point - centroid).transpose();
+    });
+    SpMat S(n, n);
+    Eigen::MatrixXd sampleRhs = Eigen::MatrixXd::Zero(n, 3);
+    if (nSamples > 0) {
+      std::vector<Triplet> t;
+      t.reserve(static_cast<size_t>(9 * nSamples));
+      for (long long s = 0; s < nSamples; ++s) {
+        const int f = sampled[static_cast<size_t>(s)];
+        const double ws = sampleW(s);
+        for (int j = 0; j < 3; ++j) {
+          for (int k = 0; k < 3; ++k) t.emplace_back(F(f, j), F(f, k), ws / 9);
+          sampleRhs.row(F(f, j)) += (ws / 3) * sampleResidual.row(s);
+        }
+      }
+      S.setFromTriplets(t.begin(), t.end());
     }
     for (const LandmarkConstraint& l : landmarks) {
       w(l.vertex) = options.landmarkWeight;
@@ -396,8 +466,33 @@ th::MatX3d projectToSurface(const th::MatX3d& V, const th::MatX3i& F,
         else
           rhs.row(i) = wi(i) * residual.row(i);
       }
+      // Samples on faces with a frozen corner would pull it after all: left out then.
       SpMat A = SpMat(wi.asDiagonal()) + options.stiffness * LtL +
                 1e-6 * SpMat(Eigen::VectorXd::Ones(n).asDiagonal());
+      if (nSamples > 0) {
+        if (std::none_of(frozen.begin(), frozen.end(), [](char c) { return c != 0; })) {
+          A += S;
+          rhs += sampleRhs;
+        } else {
+          std::vector<Triplet> t;
+          Eigen::MatrixXd r = Eigen::MatrixXd::Zero(n, 3);
+          for (long long s = 0; s < nSamples; ++s) {
+            const int f = sampled[static_cast<size_t>(s)];
+            const bool keep = !frozen[static_cast<size_t>(F(f, 0))] &&
+                              !frozen[static_cast<size_t>(F(f, 1))] &&
+                              !frozen[static_cast<size_t>(F(f, 2))];
+            const double ws = keep ? sampleW(s) : 0.0;  // explicit zeros keep the pattern
+            for (int j = 0; j < 3; ++j) {
+              for (int k = 0; k < 3; ++k) t.emplace_back(F(f, j), F(f, k), ws / 9);
+              r.row(F(f, j)) += (ws / 3) * sampleResidual.row(s);
+            }
+          }
+          SpMat Sk(n, n);
+          Sk.setFromTriplets(t.begin(), t.end());
+          A += Sk;
+          rhs += r;
+        }
+      }
       if (!analysed) {
         solver.analyzePattern(A);
         analysed = true;
@@ -440,12 +535,15 @@ th::MatX3d tightenToSurface(const th::MatX3d& V, const th::MatX3i& F, const th::
     return static_cast<int>(std::count(inv.begin(), inv.end(), true));
   };
   const int allowed = countInverted(V);
+  std::vector<bool> untangleMask = movable;
+  if (options.holdLandmarks)
+    for (const LandmarkConstraint& l : landmarks) untangleMask[static_cast<size_t>(l.vertex)] = false;
   th::MatX3d X = V;
   for (int round = 0; round < options.rounds; ++round) {
     th::MatX3d Y =
         projectToSurface(X, F, movable, input, inputNormals, landmarks, options.project,
                          options.foldGuard ? &rest : nullptr);
-    const UntangleResult u = untangleFolds(Y, rest, X, F, movable, options.untangleSweeps);
+    const UntangleResult u = untangleFolds(Y, rest, X, F, untangleMask, options.untangleSweeps);
     FoldRepairResult repaired = repairFolds(Y, X, rest, F, movable);
     if (repaired.inverted > allowed) break;
     X = std::move(repaired.V);

@@ -103,6 +103,13 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
     const th::MatX3d inputNormals = th::vertexNormals(input.V, input.F);
     RefineResult refined = refineCage(out.deformed, Hs, out.inputCage.V, out.inputCage.F, generic.F,
                                       skin, bvh, inputNormals, held, options.refine);
+    Clock::time_point lap = t0;
+    const auto stage = [&](const char* name) {
+      const Clock::time_point now = Clock::now();
+      out.refineStages.emplace_back(name, std::chrono::duration<double>(now - lap).count());
+      lap = now;
+    };
+    stage("cage");
     out.refineIterations = refined.iterations;
     out.inputCage.V = refined.cage;
     out.V = refined.V;
@@ -116,6 +123,7 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
     if (options.projectToSurface)
       out.V = projectToSurface(out.V, generic.F, skin, bvh, inputNormals, heldSkin,
                                options.project, &generic.V);
+    stage("project");
     if (options.untangleFolds)
       out.untangle = untangleFolds(out.V, generic.V, out.deformed, generic.F, skin);
     if (options.repairFolds) {
@@ -167,20 +175,29 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
       }
       out.foldRepair.V.resize(0, 3);
     }
+    stage("repair");
     if (options.tighten.rounds > 0)
       out.V = tightenToSurface(out.V, generic.F, generic.V, skin, bvh, inputNormals, heldSkin,
                                options.tighten, &out.tighten);
+    stage("tighten");
     if (options.slideToLandmarks) {
       out.slide = slideToLandmarks(out.V, generic.F, generic.V, skin, heldSkin, bvh, options.slide);
       out.V = out.slide.V;
       out.slide.V.resize(0, 3);
+      stage("slide");
       // The slide leaves the skin where its faded re-projection could put it: tighten it
       // again, the feature points now held firmly on their landmarks.
       if (options.slideTighten.rounds > 0)
         out.V = tightenToSurface(out.V, generic.F, generic.V, skin, bvh, inputNormals, heldSkin,
                                  options.slideTighten, &out.slideTighten);
-      out.partsPlaced = placePartsOnLandmarks(out.V, label, held);
+      stage("slide_tighten");
     }
+    if (options.sampleTighten.rounds > 0) {
+      out.V = tightenToSurface(out.V, generic.F, generic.V, skin, bvh, inputNormals, heldSkin,
+                               options.sampleTighten, &out.sampleTighten);
+      stage("sample_tighten");
+    }
+    if (options.slideToLandmarks) out.partsPlaced = placePartsOnLandmarks(out.V, label, held);
     out.deformed = out.V;
     out.rescaleFactor = Eigen::Vector3d::Ones();
     out.refineSeconds = th::secondsSince(t0);

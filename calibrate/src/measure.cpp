@@ -31,21 +31,23 @@ std::vector<Eigen::Vector3d> samplePoints(const th::Mesh& A, const SamplingOptio
         const int a = A.F(f, k), b = A.F(f, (k + 1) % 3);
         edges.insert({std::min(a, b), std::max(a, b)});
       }
-    double total = 0;
-    for (const auto& [a, b] : edges) total += (A.V.row(a) - A.V.row(b)).norm();
-    const double step = total / static_cast<double>(n);
-    // Uniform spacing along the concatenated edges, the remainder carried from edge to edge.
-    double carry = 0;
+    // MeshLab's EdgeUniform: the budget is spread by length, each edge taking as many whole
+    // sample lengths as it (plus the remainder carried from the edges before it) holds, and
+    // placing them evenly inside itself at j/(k+1), never on a vertex. Single precision, as
+    // MeshLab computes it, so both place the same samples on the same edges (a continuous
+    // arclength spacing instead moved the fit→input mean by 5 % and missed a max on an edge).
+    float total = 0;
+    for (const auto& [a, b] : edges) total += static_cast<float>((A.V.row(a) - A.V.row(b)).norm());
+    const float step = total / static_cast<float>(n);
+    float carry = 0;
     if (step > 0)
       for (const auto& [a, b] : edges) {
         const Eigen::Vector3d p = A.V.row(a).transpose(), q = A.V.row(b).transpose();
-        const double len = (q - p).norm();
-        double s = step - carry;
-        while (s <= len) {
-          pts.push_back(p + (q - p) * (s / len));
-          s += step;
-        }
-        carry = len - (s - step);
+        const float len = static_cast<float>((q - p).norm());
+        const float k = std::floor((len + carry) / step);
+        carry = (len + carry) - k * step;
+        for (int j = 1; j <= static_cast<int>(k); ++j)
+          pts.push_back(p + (q - p) * (static_cast<double>(j) / (k + 1)));
       }
   }
   if (o.faces && n > 0 && A.F.rows() > 0) {

@@ -2,6 +2,8 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
+#include <cassert>
 #include <cmath>
 #include <limits>
 
@@ -96,43 +98,49 @@ int TriangleBvh::build(int first, int count) {
   return index;
 }
 
-SurfacePoint TriangleBvh::closest(const Eigen::Vector3d& q) const {
+SurfacePoint TriangleBvh::closest(const Eigen::Vector3d& q, int hintFace) const {
   SurfacePoint best;
   double best2 = std::numeric_limits<double>::infinity();
   if (m_nodes.empty()) {
     best.distance = best2;
     return best;
   }
-  std::vector<int> stack{0};
-  stack.reserve(64);
-  while (!stack.empty()) {
-    const Node& node = m_nodes[static_cast<size_t>(stack.back())];
-    stack.pop_back();
+  const auto consider = [&](int f) {
+    Eigen::Vector3d c;
+    const double d2 = pointTriangleDistanceSquared(q, m_V.row(m_F(f, 0)), m_V.row(m_F(f, 1)),
+                                                   m_V.row(m_F(f, 2)), &c);
+    if (d2 < best2) {
+      best2 = d2;
+      best.face = f;
+      best.point = c;
+    }
+  };
+  // The hint's distance bounds the search from the start, so most boxes are skipped.
+  if (hintFace >= 0 && hintFace < m_F.rows()) consider(hintFace);
+  // Median splits keep the depth ≤ 31 (counts are int), and a pop pushes at most two: a fixed
+  // stack suffices and a query allocates nothing.
+  std::array<int, 80> stack;
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = m_nodes[static_cast<size_t>(stack[static_cast<size_t>(--top)])];
     if (boxDistanceSquared(q, node.lo, node.hi) >= best2) continue;
     if (node.left < 0) {
-      for (int i = node.first; i < node.first + node.count; ++i) {
-        const int f = m_order[static_cast<size_t>(i)];
-        Eigen::Vector3d c;
-        const double d2 = pointTriangleDistanceSquared(q, m_V.row(m_F(f, 0)), m_V.row(m_F(f, 1)),
-                                                       m_V.row(m_F(f, 2)), &c);
-        if (d2 < best2) {
-          best2 = d2;
-          best.face = f;
-          best.point = c;
-        }
-      }
+      for (int i = node.first; i < node.first + node.count; ++i)
+        consider(m_order[static_cast<size_t>(i)]);
       continue;
     }
     const Node& l = m_nodes[static_cast<size_t>(node.left)];
     const Node& r = m_nodes[static_cast<size_t>(node.right)];
     const double dl = boxDistanceSquared(q, l.lo, l.hi), dr = boxDistanceSquared(q, r.lo, r.hi);
     // Visit the nearer child first (pushed last).
+    assert(top + 2 <= static_cast<int>(stack.size()));
     if (dl < dr) {
-      stack.push_back(node.right);
-      stack.push_back(node.left);
+      stack[static_cast<size_t>(top++)] = node.right;
+      stack[static_cast<size_t>(top++)] = node.left;
     } else {
-      stack.push_back(node.left);
-      stack.push_back(node.right);
+      stack[static_cast<size_t>(top++)] = node.left;
+      stack[static_cast<size_t>(top++)] = node.right;
     }
   }
   best.distance = std::sqrt(best2);

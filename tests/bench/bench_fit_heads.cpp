@@ -214,6 +214,24 @@ void setOption(calibrate::FitOptions& o, const std::string& key, double v) {
     o.tighten.project.landmarkWeight = v;
   } else if (key == "tighten.stiffness") {
     o.tighten.project.stiffness = v;
+  } else if (key == "tighten.faceSamples") {
+    o.tighten.project.faceSampleWeight = v;
+  } else if (key == "slide.tighten.faceSamples") {
+    o.slideTighten.project.faceSampleWeight = v;
+  } else if (key == "sample.rounds") {
+    o.sampleTighten.rounds = static_cast<int>(v);
+  } else if (key == "sample.weight") {
+    o.sampleTighten.project.faceSampleWeight = v;
+  } else if (key == "sample.passes") {
+    o.sampleTighten.project.passes = static_cast<int>(v);
+  } else if (key == "sample.hold") {
+    o.sampleTighten.holdLandmarks = v != 0;
+  } else if (key == "slide.tighten.hold") {
+    o.slideTighten.holdLandmarks = v != 0;
+  } else if (key == "slide.tighten.stiffness") {
+    o.slideTighten.project.stiffness = v;
+  } else if (key == "slide.tighten.passes") {
+    o.slideTighten.project.passes = static_cast<int>(v);
   } else if (key == "projection") {
     o.projectToSurface = v != 0;
   } else if (auto it = d.find(key); it != d.end() && it->second) {
@@ -319,6 +337,11 @@ int main(int argc, char** argv) {
                     row.seconds);
         if (isRefined) {
           std::printf(" (refine %.2fs", rep["timings_s"]["refine"].get<double>());
+          if (rep["refine"].contains("stage_seconds")) {
+            std::printf(" =");
+            for (const auto& [name, sec] : rep["refine"]["stage_seconds"].items())
+              std::printf(" %s %.2f", name.c_str(), sec.get<double>());
+          }
           if (rep["refine"].contains("fold_repair"))
             std::printf(", %d new folds repaired toward %s, %d vertices pulled",
                         rep["refine"]["fold_repair"]["new_inversions_before"].get<int>(),

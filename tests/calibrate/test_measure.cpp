@@ -34,6 +34,33 @@ TEST(Measure, SampleCountsFollowMeshLab) {
   EXPECT_NEAR(oneSidedDistance(a, b, o).max, 0, 1e-12);  // coplanar
 }
 
+// MeshLab's EdgeUniform places an edge's k samples evenly inside it, at j/(k+1), never on a
+// vertex. A 3-4-5 triangle with 12 edge samples (one per unit of length) against the plane
+// y = −1, where a sample's distance is its y + 1, tells where they went: vertices y + 1 = 1, 1,
+// 5; edge (0,1) three at y = 0; edge (0,2) four at y = 0.8 … 3.2; edge (1,2) five at
+// y = 4j/6. Sum 37 over 15 samples. (An arclength spacing carried across the edges puts the
+// last sample of edges (0,2) and (1,2) on a vertex: sum 41.)
+TEST(Measure, EdgeSamplesSitInsideEachEdgeAsMeshLabPlacesThem) {
+  th::Mesh a;
+  a.V.resize(3, 3);
+  a.V << 0, 0, 0, 3, 0, 0, 0, 4, 0;
+  a.F.resize(1, 3);
+  a.F << 0, 1, 2;
+  th::Mesh plane;
+  plane.V.resize(3, 3);
+  plane.V << -10, -1, -10, 30, -1, -10, -10, -1, 30;
+  plane.F.resize(1, 3);
+  plane.F << 0, 1, 2;
+  SamplingOptions o;
+  o.samples = 12;
+  o.faces = false;
+  const OneSidedDistance d = oneSidedDistance(a, plane, o);
+  EXPECT_EQ(d.samples, 15);
+  EXPECT_NEAR(d.mean, 37.0 / 15, 1e-6);
+  EXPECT_NEAR(d.min, 1, 1e-12);
+  EXPECT_NEAR(d.max, 5, 1e-12);
+}
+
 TEST(Measure, OneSidedDistancesDifferForAPartialOverlap) {
   // A is the left half of B: every point of A is on B, but B's right half is far from A.
   th::Mesh b = grid(8, 0);

@@ -104,6 +104,11 @@ struct ProjectOptions {
   // foldRetries re-solves per pass.
   int foldRetries = 8;
   double holdWeight = 10.0;
+  // Weight of one face-centroid sample (faces whose corners are all data vertices), relative
+  // to one data vertex; 0: vertices only. The centroid's closest point pulls the triangle's
+  // inside toward the input as well, where a vertex-only fit leaves chords across curved and
+  // creased skin (issue 7's fit→input max lies inside such triangles).
+  double faceSampleWeight = 0;
 };
 // rest (optional, #V×3): the generic as modelled, for the fold guard (invertedTriangles).
 th::MatX3d projectToSurface(const th::MatX3d& V, const th::MatX3i& F,
@@ -159,6 +164,10 @@ struct TightenOptions {
   // while untangleFolds + repairFolds toward the previous round undo only the folding vertices'
   // step (calibrate/README.md).
   bool foldGuard = false;
+  // untangleFolds leaves the landmark vertices where the projection put them (on their
+  // landmarks, when they are held firmly): a fold next to one is then undone by moving its
+  // other corners, or by repairFolds toward the previous round.
+  bool holdLandmarks = false;
 };
 struct TightenResult {
   int rounds = 0;          // rounds kept

@@ -69,12 +69,28 @@ struct FitOptions {
   // parts carrying a feature point are translated onto it.
   bool slideToLandmarks = true;
   SlideOptions slide;
-  // refined, last, after the slide: tightening rounds (TightenOptions' default 5) with the
-  // feature points held firmly (landmark weight 1000 against 1 per data vertex), which brings
-  // the skin the slide's faded re-projection left off back onto the input (rounds = 0: off).
+  // refined, after the slide: three tightening rounds with the feature points held firmly
+  // (landmark weight 1000 against 1 per data vertex), which bring the skin the slide's faded
+  // re-projection left off back onto the input (rounds = 0: off). Their untangling may still
+  // move a feature point a little where it folds; the sampled rounds below may not.
   TightenOptions slideTighten = [] {
     TightenOptions o;
+    o.rounds = 3;
     o.project.landmarkWeight = 1000;
+    return o;
+  }();
+  // refined, last: tightening rounds whose data term also samples every skin face's centroid
+  // (ProjectOptions::faceSampleWeight), which pulls triangle interiors onto curved and creased
+  // skin where vertex-only rounds leave chords (the fit→input max), with the feature points
+  // held: not moved by the untangling, so the rounds keep every landmark where the slide and
+  // the rounds before put it (rounds = 0: off). Four rounds at weight 12 (calibrate/README.md,
+  // "Face samples"): fit→input max ≤ 1.98 % on the six shared heads and six unseen warps.
+  TightenOptions sampleTighten = [] {
+    TightenOptions o;
+    o.rounds = 4;
+    o.project.landmarkWeight = 1000;
+    o.project.faceSampleWeight = 12;
+    o.holdLandmarks = true;
     return o;
   }();
   CageOptions cage;
@@ -116,9 +132,13 @@ struct FitResult {
   UntangleResult untangle;       // after the projection, before repairFolds
   TightenResult tighten;
   TightenResult slideTighten;
+  TightenResult sampleTighten;
   SlideResult slide;            // its V left empty
   int partsPlaced = 0;          // parts translated onto their feature point
   double refineSeconds = 0;
+  // Refined only: wall seconds of each stage, in the order they ran (report.json's
+  // refine.stage_seconds), so a slow head shows where its time went.
+  std::vector<std::pair<std::string, double>> refineStages;
 };
 
 FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,

@@ -33,7 +33,9 @@ class TriangleBvh {
   TriangleBvh(const th::MatX3d& V, const th::MatX3i& F);
 
   // Closest surface point to q. Exact (Ericson's point–triangle test), no distance cap.
-  SurfacePoint closest(const Eigen::Vector3d& q) const;
+  // hintFace (optional): a face likely to be near q (e.g. the previous closest face of a
+  // point that moved a little); it only speeds the search up; the distance found is the same.
+  SurfacePoint closest(const Eigen::Vector3d& q, int hintFace = -1) const;
 
   // Every intersection with t in [tMin, tMax], sorted by t. `direction` need not be unit length.
   // edgeTolerance > 0 widens each triangle by that much in barycentric terms, so a ray through
