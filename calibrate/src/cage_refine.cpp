@@ -351,21 +351,37 @@ RefineResult refineCage(const th::MatX3d& P0, const SparseWeights& H, const th::
   return result;
 }
 
-th::MatX3d projectToSurface(const th::MatX3d& V, const th::MatX3i& F,
-                            const std::vector<bool>& dataMask, const TriangleBvh& input,
-                            const th::MatX3d& inputNormals,
-                            const std::vector<LandmarkConstraint>& landmarks,
-                            const ProjectOptions& options, const th::MatX3d* rest) {
+namespace {
+
+// What projectToSurface needs of the face's connectivity, built once per face and shared by
+// every round of tightenToSurface: LᵀL of the uniform graph Laplacian, the 1-rings, and the
+// solver with the symbolic factorisation of W + λLᵀL + εI (+ the face samples' blocks), whose
+// pattern is LᵀL's whatever the weights.
+struct ProjectionSystem {
+  ProjectionSystem(const th::MatX3i& F, int n) : nb(vertexNeighbours(F, n)) {
+    const SpMat L = graphLaplacian(F, n);
+    LtL = SpMat(L.transpose()) * L;
+  }
+  SpMat LtL;
+  std::vector<std::vector<int>> nb;
+  Eigen::SimplicialLDLT<SpMat> solver;
+  bool analysed = false;
+};
+
+th::MatX3d projectWith(ProjectionSystem& system, const th::MatX3d& V, const th::MatX3i& F,
+                       const std::vector<bool>& dataMask, const TriangleBvh& input,
+                       const th::MatX3d& inputNormals,
+                       const std::vector<LandmarkConstraint>& landmarks,
+                       const ProjectOptions& options, const th::MatX3d* rest) {
   const int n = static_cast<int>(V.rows());
   const double diagonal = th::boundingBox(input.vertices()).extent().norm();
   const double maxDistance = options.maxDistance > 0 ? options.maxDistance : 0.03 * diagonal;
-  const SpMat L = graphLaplacian(F, n);  // the same uniform graph Laplacian, on the face
-  const SpMat LtL = SpMat(L.transpose()) * L;
-  const std::vector<std::vector<int>> nb = vertexNeighbours(F, n);
+  const SpMat& LtL = system.LtL;
+  const std::vector<std::vector<int>>& nb = system.nb;
   std::vector<char> isLandmark(static_cast<size_t>(n), 0);
   for (const LandmarkConstraint& l : landmarks) isLandmark[static_cast<size_t>(l.vertex)] = 1;
-  Eigen::SimplicialLDLT<SpMat> solver;
-  bool analysed = false;
+  Eigen::SimplicialLDLT<SpMat>& solver = system.solver;
+  bool& analysed = system.analysed;
   th::MatX3d P = V;
   // Vertices whose pull folded a triangle: no data term, held where the pass found them.
   std::vector<char> frozen(static_cast<size_t>(n), 0);
@@ -523,6 +539,17 @@ th::MatX3d projectToSurface(const th::MatX3d& V, const th::MatX3i& F,
   return P;
 }
 
+}  // namespace
+
+th::MatX3d projectToSurface(const th::MatX3d& V, const th::MatX3i& F,
+                            const std::vector<bool>& dataMask, const TriangleBvh& input,
+                            const th::MatX3d& inputNormals,
+                            const std::vector<LandmarkConstraint>& landmarks,
+                            const ProjectOptions& options, const th::MatX3d* rest) {
+  ProjectionSystem system(F, static_cast<int>(V.rows()));
+  return projectWith(system, V, F, dataMask, input, inputNormals, landmarks, options, rest);
+}
+
 th::MatX3d tightenToSurface(const th::MatX3d& V, const th::MatX3i& F, const th::MatX3d& rest,
                             const std::vector<bool>& movable, const TriangleBvh& input,
                             const th::MatX3d& inputNormals,
@@ -539,10 +566,10 @@ th::MatX3d tightenToSurface(const th::MatX3d& V, const th::MatX3i& F, const th::
   if (options.holdLandmarks)
     for (const LandmarkConstraint& l : landmarks) untangleMask[static_cast<size_t>(l.vertex)] = false;
   th::MatX3d X = V;
+  ProjectionSystem system(F, static_cast<int>(V.rows()));  // shared by the rounds
   for (int round = 0; round < options.rounds; ++round) {
-    th::MatX3d Y =
-        projectToSurface(X, F, movable, input, inputNormals, landmarks, options.project,
-                         options.foldGuard ? &rest : nullptr);
+    th::MatX3d Y = projectWith(system, X, F, movable, input, inputNormals, landmarks,
+                               options.project, options.foldGuard ? &rest : nullptr);
     const UntangleResult u = untangleFolds(Y, rest, X, F, untangleMask, options.untangleSweeps);
     FoldRepairResult repaired = repairFolds(Y, X, rest, F, movable);
     if (repaired.inverted > allowed) break;

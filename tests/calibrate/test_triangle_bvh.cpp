@@ -25,8 +25,9 @@ TEST(TriangleBvh, ClosestMatchesBruteForceWithAnyHint) {
     double brute = INFINITY;
     for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
       Eigen::Vector3d c;
-      brute = std::min(brute, std::sqrt(pointTriangleDistanceSquared(
-                                  q, m.V.row(m.F(f, 0)), m.V.row(m.F(f, 1)), m.V.row(m.F(f, 2)), &c)));
+      brute =
+          std::min(brute, std::sqrt(pointTriangleDistanceSquared(
+                              q, m.V.row(m.F(f, 0)), m.V.row(m.F(f, 1)), m.V.row(m.F(f, 2)), &c)));
     }
     const SurfacePoint plain = bvh.closest(q);
     EXPECT_NEAR(plain.distance, brute, 1e-12);
@@ -34,7 +35,7 @@ TEST(TriangleBvh, ClosestMatchesBruteForceWithAnyHint) {
     EXPECT_NEAR(hinted.distance, brute, 1e-12);
     EXPECT_NEAR((hinted.point - q).norm(), hinted.distance, 1e-12);
     EXPECT_NEAR(bvh.closest(q, plain.face).distance, brute, 1e-12);  // the right face
-    EXPECT_NEAR(bvh.closest(q, -5).distance, brute, 1e-12);           // no hint
+    EXPECT_NEAR(bvh.closest(q, -5).distance, brute, 1e-12);          // no hint
   }
 }
 
