@@ -176,6 +176,7 @@ def main():
         ap.error("nothing to measure")
     worst = {s[0]: [0.0, 0.0] for s in SAMPLINGS}
     self_noise = [0.0, 0.0]  # MeshLab default vs MeshLab default on the reversed face lists
+    failures = []
     print(f"{'pair':34} {'dir':4} {'sampling':15} {'samples':>9} {'MeshLab max':>12} {'ours':>12}"
           f" {'Δmax':>7} {'MeshLab mean':>12} {'ours':>12} {'Δmean':>7}")
     with tempfile.TemporaryDirectory() as tmp:
@@ -191,7 +192,13 @@ def main():
                 max(c) - min(c) for m in meshes for c in zip(*m[0])
             ) * 10  # far beyond any distance between the two: no cap
             for sampling in SAMPLINGS:
-                ml = meshlab(*plys, counts, sampling, diag)
+                try:
+                    ml = meshlab(*plys, counts, sampling, diag)
+                except (RuntimeError, subprocess.TimeoutExpired) as e:
+                    # MeshLab 2020.09 aborts on some meshes (an assertion in its face grid).
+                    print(f"{name:34} {sampling[0]:15} MeshLab failed: {str(e).strip().splitlines()[-2:]}")
+                    failures.append(name)
+                    break
                 us = ours(a.talkinghead, obj_a, obj_b, sampling)
                 for d, (m, u) in enumerate(zip(ml, us)):
                     dmax = (u["max"] - m["max"]) / m["max"] if m["max"] else 0.0
@@ -203,7 +210,10 @@ def main():
                           f" {m['mean']:12.6f} {u['mean']:12.6f} {100 * dmean:6.2f}%"
                           + ("" if m["samples"] == u["samples"] else f"  (ours: {u['samples']} samples)"))
                 if sampling[0] == "default":
-                    again = meshlab(*reversed_plys, counts, sampling, diag)
+                    try:
+                        again = meshlab(*reversed_plys, counts, sampling, diag)
+                    except (RuntimeError, subprocess.TimeoutExpired):
+                        again = []
                     for m, r in zip(ml, again):
                         self_noise[0] = max(self_noise[0], abs(r["max"] - m["max"]) / m["max"])
                         self_noise[1] = max(self_noise[1], abs(r["mean"] - m["mean"]) / m["mean"])
@@ -213,6 +223,8 @@ def main():
         print(f"  {s[0]:15} max {100 * worst[s[0]][0]:.3f}%   mean {100 * worst[s[0]][1]:.3f}%")
     print(f"  MeshLab default against itself (faces reversed): max {100 * self_noise[0]:.3f}%"
           f"   mean {100 * self_noise[1]:.3f}%")
+    if failures:
+        print(f"  MeshLab failed on: {', '.join(sorted(set(failures)))}")
 
 
 if __name__ == "__main__":

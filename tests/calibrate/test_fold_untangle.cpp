@@ -105,4 +105,49 @@ TEST(TightenToSurface, PullsAnOffsetSurfaceOntoTheInputWithoutFolds) {
   EXPECT_EQ(inverted(coarse.V, coarse.F, X), 0);
 }
 
+// Face samples (ProjectOptions::faceSampleWeight): on a curved input, a coarse surface whose
+// vertices lie on it keeps its triangles' insides a sagitta off; sampling the centroids lets the
+// triangles straddle the input, so their insides come nearer on average, without folding
+// anything, and a held landmark stays put. (On this evenly curved sphere the largest distance
+// does not drop, the corners going out as far as the centres come in; on the heads, where the
+// worst triangles bridge a crease, it does: calibrate/README.md.)
+TEST(TightenToSurface, FaceSamplesPullTriangleInsidesOntoACurvedInput) {
+  const th::test::SyntheticCage coarse = th::test::wobblyCage(2);
+  const th::test::SyntheticCage fine = th::test::wobblyCage(5);
+  const calibrate::TriangleBvh input(fine.V, fine.F);
+  const th::MatX3d inputNormals = th::vertexNormals(fine.V, fine.F);
+  // Mean distance over each triangle's inside (a 6×6 barycentric lattice).
+  const auto insideMean = [&](const th::MatX3d& X) {
+    double sum = 0;
+    int count = 0;
+    for (Eigen::Index f = 0; f < coarse.F.rows(); ++f)
+      for (int i = 0; i <= 6; ++i)
+        for (int j = 0; i + j <= 6; ++j) {
+          const double a = i / 6.0, b = j / 6.0;
+          const Eigen::Vector3d p = a * X.row(coarse.F(f, 0)) + b * X.row(coarse.F(f, 1)) +
+                                    (1 - a - b) * X.row(coarse.F(f, 2));
+          sum += input.closest(p.transpose()).distance;
+          ++count;
+        }
+    return sum / count;
+  };
+  const std::vector<bool> movable(static_cast<size_t>(coarse.V.rows()), true);
+  const int held = 7;
+  const std::vector<calibrate::LandmarkConstraint> landmarks = {
+      {held, input.closest(coarse.V.row(held).transpose()).point}};
+  calibrate::TightenOptions vertexOnly;
+  vertexOnly.project.landmarkWeight = 1000;
+  vertexOnly.holdLandmarks = true;
+  calibrate::TightenOptions sampled = vertexOnly;
+  sampled.project.faceSampleWeight = 12;
+  const th::MatX3d A = calibrate::tightenToSurface(coarse.V, coarse.F, coarse.V, movable, input,
+                                                   inputNormals, landmarks, vertexOnly);
+  const th::MatX3d B = calibrate::tightenToSurface(coarse.V, coarse.F, coarse.V, movable, input,
+                                                   inputNormals, landmarks, sampled);
+  ASSERT_GT(insideMean(A), 0.005);
+  EXPECT_LT(insideMean(B), 0.85 * insideMean(A));  // 0.031 → 0.025 here
+  EXPECT_EQ(inverted(coarse.V, coarse.F, B), 0);
+  EXPECT_LT((B.row(held).transpose() - landmarks[0].target).norm(), 1e-3);
+}
+
 }  // namespace
