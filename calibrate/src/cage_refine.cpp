@@ -408,8 +408,6 @@ th::MatX3d projectWith(ProjectionSystem& system, const th::MatX3d& V, const th::
       if (take) sampled.push_back(static_cast<int>(f));
     }
   }
-  // The samples' normal-matrix blocks lie inside LᵀL's pattern (corners of a face are
-  // neighbours), so the symbolic factorisation stays valid.
   const auto interpolatedNormal = [&](const SurfacePoint& sp) {
     Eigen::Vector3d nin = Eigen::Vector3d::Zero();
     for (int k = 0; k < 3; ++k)
@@ -451,21 +449,29 @@ th::MatX3d projectWith(ProjectionSystem& system, const th::MatX3d& V, const th::
       sampleW(s) = options.faceSampleWeight;
       sampleResidual.row(s) = (sp.point - centroid).transpose();
     });
-    SpMat S(n, n);
-    Eigen::MatrixXd sampleRhs = Eigen::MatrixXd::Zero(n, 3);
-    if (nSamples > 0) {
+    // The samples' rows as normal-matrix blocks (inside LᵀL's pattern: a face's corners are
+    // neighbours) and right-hand sides. A sample on a face with a frozen corner would pull that
+    // corner after all: weight 0 then (an explicit zero, so the pattern, and with it the
+    // symbolic factorisation, stays the same).
+    const auto addSamples = [&](SpMat& A, Eigen::MatrixXd& rhs) {
+      if (nSamples == 0) return;
       std::vector<Triplet> t;
       t.reserve(static_cast<size_t>(9 * nSamples));
       for (long long s = 0; s < nSamples; ++s) {
         const int f = sampled[static_cast<size_t>(s)];
-        const double ws = sampleW(s);
+        const bool keep = !frozen[static_cast<size_t>(F(f, 0))] &&
+                          !frozen[static_cast<size_t>(F(f, 1))] &&
+                          !frozen[static_cast<size_t>(F(f, 2))];
+        const double ws = keep ? sampleW(s) : 0.0;
         for (int j = 0; j < 3; ++j) {
           for (int k = 0; k < 3; ++k) t.emplace_back(F(f, j), F(f, k), ws / 9);
-          sampleRhs.row(F(f, j)) += (ws / 3) * sampleResidual.row(s);
+          rhs.row(F(f, j)) += (ws / 3) * sampleResidual.row(s);
         }
       }
+      SpMat S(n, n);
       S.setFromTriplets(t.begin(), t.end());
-    }
+      A += S;
+    };
     for (const LandmarkConstraint& l : landmarks) {
       w(l.vertex) = options.landmarkWeight;
       residual.row(l.vertex) = (l.target - P.row(l.vertex).transpose()).transpose();
@@ -482,33 +488,9 @@ th::MatX3d projectWith(ProjectionSystem& system, const th::MatX3d& V, const th::
         else
           rhs.row(i) = wi(i) * residual.row(i);
       }
-      // Samples on faces with a frozen corner would pull it after all: left out then.
       SpMat A = SpMat(wi.asDiagonal()) + options.stiffness * LtL +
                 1e-6 * SpMat(Eigen::VectorXd::Ones(n).asDiagonal());
-      if (nSamples > 0) {
-        if (std::none_of(frozen.begin(), frozen.end(), [](char c) { return c != 0; })) {
-          A += S;
-          rhs += sampleRhs;
-        } else {
-          std::vector<Triplet> t;
-          Eigen::MatrixXd r = Eigen::MatrixXd::Zero(n, 3);
-          for (long long s = 0; s < nSamples; ++s) {
-            const int f = sampled[static_cast<size_t>(s)];
-            const bool keep = !frozen[static_cast<size_t>(F(f, 0))] &&
-                              !frozen[static_cast<size_t>(F(f, 1))] &&
-                              !frozen[static_cast<size_t>(F(f, 2))];
-            const double ws = keep ? sampleW(s) : 0.0;  // explicit zeros keep the pattern
-            for (int j = 0; j < 3; ++j) {
-              for (int k = 0; k < 3; ++k) t.emplace_back(F(f, j), F(f, k), ws / 9);
-              r.row(F(f, j)) += (ws / 3) * sampleResidual.row(s);
-            }
-          }
-          SpMat Sk(n, n);
-          Sk.setFromTriplets(t.begin(), t.end());
-          A += Sk;
-          rhs += r;
-        }
-      }
+      addSamples(A, rhs);
       if (!analysed) {
         solver.analyzePattern(A);
         analysed = true;
