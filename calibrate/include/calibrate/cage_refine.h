@@ -24,8 +24,10 @@
 // few slivers, locally) → repairFolds (what is left), toward the refined cage's face
 // (its own few folds then toward the paper's H·C₀) or toward the paper's, whichever keeps no
 // more inversions and the landmarks nearer (FitOptions::repairTowardCage) → tightenToSurface
-// (one round) → slideToLandmarks (landmark_slide.h) and placePartsOnLandmarks → tightenToSurface
-// (five rounds, feature points held firmly).
+// (one round) → slideToLandmarks (landmark_slide.h) → tightenToSurface (three rounds, feature
+// points held firmly) → tightenToSurface with face samples (four rounds, feature points left
+// where they are: ProjectOptions::faceSampleWeight, TightenOptions::holdLandmarks) →
+// placePartsOnLandmarks.
 // Until the slide, landmarks are held moderately (RefineOptions/ProjectOptions::landmarkWeight):
 // on the seed's generic an exact hold there costs hundreds of folds (eyelids, ear lobes, mouth
 // corners); the slide then moves them onto their landmarks where that folds nothing.

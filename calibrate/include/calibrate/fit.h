@@ -57,8 +57,8 @@ struct FitOptions {
   bool untangleFolds = true;
   // refined: project → untangle → repair rounds, each toward the previous fold-free result
   // (cage_refine.h: tightenToSurface); rounds = 0 turns it off. One round before the landmark
-  // slide and five after it (slideTighten) beat five before and three after on every head, on
-  // held-out warps too (calibrate/README.md), at about the same cost.
+  // slide, then three held (slideTighten) and four sampled rounds (sampleTighten) after it; five
+  // before and three after left ear lobes 1 % off their landmarks (calibrate/README.md).
   TightenOptions tighten = [] {
     TightenOptions o;
     o.rounds = 1;
