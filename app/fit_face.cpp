@@ -262,9 +262,13 @@ nlohmann::json fitFace(const FitRequest& req) {
     report["refine"]["untangle"] = {{"inverted_before", fit.untangle.before},
                                     {"moves", fit.untangle.moves},
                                     {"inverted_after", fit.untangle.remaining}};
-    report["refine"]["tighten"] = {{"rounds", fit.tighten.rounds},
-                                   {"untangle_moves", fit.tighten.untangleMoves},
-                                   {"repair_vertices_pulled", fit.tighten.repairPulled}};
+    const auto tightenJson = [](const calibrate::TightenResult& r) {
+      return nlohmann::json{{"rounds", r.rounds},
+                            {"untangle_moves", r.untangleMoves},
+                            {"repair_vertices_pulled", r.repairPulled}};
+    };
+    report["refine"]["tighten"] = tightenJson(fit.tighten);
+    report["refine"]["sample_tighten"] = tightenJson(fit.sampleTighten);
     if (req.options.repairFolds)
       report["refine"]["fold_repair"] = {{"new_inversions_before", fit.foldRepair.newInversions},
                                          {"rounds", fit.foldRepair.rounds},

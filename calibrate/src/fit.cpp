@@ -176,10 +176,14 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
       out.foldRepair.V.resize(0, 3);
     }
     stage("repair");
-    if (options.tighten.rounds > 0)
-      out.V = tightenToSurface(out.V, generic.F, generic.V, skin, bvh, inputNormals, heldSkin,
-                               options.tighten, &out.tighten);
-    stage("tighten");
+    // Tightening rounds on the skin (cage_refine.h: tightenToSurface); rounds = 0: none.
+    const auto tighten = [&](const TightenOptions& o, TightenResult* result, const char* name) {
+      if (o.rounds > 0)
+        out.V = tightenToSurface(out.V, generic.F, generic.V, skin, bvh, inputNormals, heldSkin, o,
+                                 result);
+      stage(name);
+    };
+    tighten(options.tighten, &out.tighten, "tighten");
     if (options.slideToLandmarks) {
       out.slide = slideToLandmarks(out.V, generic.F, generic.V, skin, heldSkin, bvh, options.slide);
       out.V = out.slide.V;
@@ -187,16 +191,9 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
       stage("slide");
       // The slide leaves the skin where its faded re-projection could put it: tighten it
       // again, the feature points now held firmly on their landmarks.
-      if (options.slideTighten.rounds > 0)
-        out.V = tightenToSurface(out.V, generic.F, generic.V, skin, bvh, inputNormals, heldSkin,
-                                 options.slideTighten, &out.slideTighten);
-      stage("slide_tighten");
+      tighten(options.slideTighten, &out.slideTighten, "slide_tighten");
     }
-    if (options.sampleTighten.rounds > 0) {
-      out.V = tightenToSurface(out.V, generic.F, generic.V, skin, bvh, inputNormals, heldSkin,
-                               options.sampleTighten, &out.sampleTighten);
-      stage("sample_tighten");
-    }
+    tighten(options.sampleTighten, &out.sampleTighten, "sample_tighten");
     if (options.slideToLandmarks) out.partsPlaced = placePartsOnLandmarks(out.V, label, held);
     out.deformed = out.V;
     out.rescaleFactor = Eigen::Vector3d::Ones();
