@@ -84,7 +84,8 @@ struct FitOptions {
   // skin where vertex-only rounds leave chords (the fit→input max), with the feature points
   // held: not moved by the untangling, so the rounds keep every landmark where the slide and
   // the rounds before put it (rounds = 0: off). Four rounds at weight 12 (calibrate/README.md,
-  // "Face samples"): fit→input max ≤ 1.98 % on the six shared heads and six unseen warps.
+  // "Face samples"): fit→input max ≤ 1.98 % on the six shared heads and six unseen warps at
+  // MeshLab's default sampling (2.19 % on ict_identity_s7's ear when sampled densely).
   TightenOptions sampleTighten = [] {
     TightenOptions o;
     o.rounds = 4;
