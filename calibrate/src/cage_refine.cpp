@@ -72,13 +72,15 @@ std::vector<bool> invertedTriangles(const th::MatX3d& rest, const th::MatX3i& F,
 
 FoldRepairResult repairFolds(const th::MatX3d& V, const th::MatX3d& reference,
                              const th::MatX3d& rest, const th::MatX3i& F,
-                             const std::vector<bool>& movable, int maxRounds) {
+                             const std::vector<bool>& movable, int maxRounds,
+                             RepairReach reach) {
   assert(static_cast<Eigen::Index>(movable.size()) == V.rows());
   assert(V.rows() == reference.rows() && V.rows() == rest.rows());
   const Eigen::Index n = V.rows();
   const std::vector<bool> allowed = invertedTriangles(rest, F, reference);
   const std::vector<std::vector<int>> nb = vertexNeighbours(F, n);
   const th::MatX3d D = V - reference;
+  const bool cornersOnly = reach == RepairReach::Corners;
   Eigen::VectorXd s = Eigen::VectorXd::Ones(n);
   FoldRepairResult r;
   r.V = V;
@@ -94,7 +96,8 @@ FoldRepairResult repairFolds(const th::MatX3d& V, const th::MatX3d& reference,
       for (int k = 0; k < 3; ++k) {
         const int v = F(f, k);
         marked[static_cast<size_t>(v)] = 1;
-        for (int w : nb[static_cast<size_t>(v)]) marked[static_cast<size_t>(w)] = 1;
+        if (!cornersOnly)
+          for (int w : nb[static_cast<size_t>(v)]) marked[static_cast<size_t>(w)] = 1;
       }
     }
     if (round == 0) r.newInversions = bad;
@@ -111,7 +114,7 @@ FoldRepairResult repairFolds(const th::MatX3d& V, const th::MatX3d& reference,
       }
     }
     // Lowering-only sweeps: the pull fades out over a few rings instead of ending at a seam.
-    for (int sweep = 0; sweep < 3; ++sweep) {
+    for (int sweep = 0; sweep < (cornersOnly ? 0 : 3); ++sweep) {
       Eigen::VectorXd next = s;
       for (Eigen::Index v = 0; v < n; ++v) {
         const auto& ring = nb[static_cast<size_t>(v)];
@@ -284,10 +287,37 @@ RefineResult refineCage(const th::MatX3d& P0, const SparseWeights& H, const th::
   const SpMat HLtHL = SpMat(HL.transpose()) * HL;
   const Eigen::MatrixXd HLtl = HL.transpose() * landmarkTargets;
 
-  Eigen::SimplicialLDLT<SpMat> solver;
+  Eigen::SimplicialLDLT<SpMat> solver;  // reads the lower triangle only
   bool analysed = false;
-  const SpMat Hc(H);  // column-major copy for Hᵀ·W·H
+  const SpMat Hc(H);  // column-major copy
   const Eigen::MatrixXd HcC0 = Hc * Eigen::MatrixXd(cage0);  // constant across iterations
+  // The normal matrix Hᵀ W H + α LᵀL + μ H_Lᵀ H_L changes only through W. Its lower triangle's
+  // pattern and the constant part are built once; each iteration adds w_i·h_ij·h_ik of every
+  // row i at positions looked up here (a sparse product per iteration cost ~3× as much).
+  SpMat A;
+  Eigen::VectorXd constantValues;
+  std::vector<int> pairStart(static_cast<size_t>(nv) + 1, 0), pairSlot;
+  {
+    const SpMat K = alpha * LtL + mu * HLtHL + 1e-12 * SpMat(Eigen::VectorXd::Ones(nc).asDiagonal());
+    const SpMat HtH = SpMat(Hc.transpose()) * Hc;
+    A = SpMat((0.0 * HtH + K).triangularView<Eigen::Lower>());
+    A.makeCompressed();
+    const SpMat KL = SpMat((0.0 * HtH + K).triangularView<Eigen::Lower>());
+    constantValues = Eigen::Map<const Eigen::VectorXd>(KL.valuePtr(), KL.nonZeros());
+    assert(KL.nonZeros() == A.nonZeros());
+    for (Eigen::Index i = 0; i < nv; ++i) {
+      for (SparseWeights::InnerIterator a(H, i); a; ++a)
+        for (SparseWeights::InnerIterator b(H, i); b && b.col() <= a.col(); ++b) {
+          // Entry (row a.col(), column b.col()) of the lower triangle.
+          const int* first = A.innerIndexPtr() + A.outerIndexPtr()[b.col()];
+          const int* last = A.innerIndexPtr() + A.outerIndexPtr()[b.col() + 1];
+          const int* at = std::lower_bound(first, last, static_cast<int>(a.col()));
+          assert(at != last && *at == a.col());
+          pairSlot.push_back(static_cast<int>(at - A.innerIndexPtr()));
+        }
+      pairStart[static_cast<size_t>(i) + 1] = static_cast<int>(pairSlot.size());
+    }
+  }
   th::MatX3d P(nv, 3);
   std::vector<int> hint(static_cast<size_t>(nv), -1);  // last closest face, a query bound
   for (int iter = 0; iter < options.iterations; ++iter) {
@@ -326,10 +356,18 @@ RefineResult refineCage(const th::MatX3d& P0, const SparseWeights& H, const th::
       break;
     }
     // Normal equations: (Hᵀ W H + α LᵀL + μ H_Lᵀ H_L) C = Hᵀ W t + α LᵀL C₀ + μ H_Lᵀ ℓ.
-    const SpMat Wd = SpMat(w.asDiagonal());
-    SpMat A = SpMat(Hc.transpose()) * Wd * Hc + alpha * LtL + mu * HLtHL;
-    // Keep the pattern stable across iterations (rejected vertices get weight 0, not removal).
-    A += 1e-12 * SpMat(Eigen::VectorXd::Ones(nc).asDiagonal());
+    // The pattern stays the same across iterations (rejected vertices get weight 0).
+    Eigen::Map<Eigen::VectorXd> values(A.valuePtr(), A.nonZeros());
+    values = constantValues;
+    for (Eigen::Index i = 0; i < nv; ++i) {
+      if (w(i) == 0) continue;
+      const int* slot = pairSlot.data() + pairStart[static_cast<size_t>(i)];
+      for (SparseWeights::InnerIterator a(H, i); a; ++a) {
+        const double wa = w(i) * a.value();
+        for (SparseWeights::InnerIterator b(H, i); b && b.col() <= a.col(); ++b)
+          values(*slot++) += wa * b.value();
+      }
+    }
     // Targets for H̃·C': t − P₀ + H̃·C₀.
     const Eigen::MatrixXd shifted = Eigen::MatrixXd(targets - P0) + HcC0;
     const Eigen::MatrixXd rhs = Hc.transpose() * (w.asDiagonal() * shifted) +
@@ -553,7 +591,7 @@ th::MatX3d tightenToSurface(const th::MatX3d& V, const th::MatX3i& F, const th::
     th::MatX3d Y = projectWith(system, X, F, movable, input, inputNormals, landmarks,
                                options.project, options.foldGuard ? &rest : nullptr);
     const UntangleResult u = untangleFolds(Y, rest, X, F, untangleMask, options.untangleSweeps);
-    FoldRepairResult repaired = repairFolds(Y, X, rest, F, movable);
+    FoldRepairResult repaired = repairFolds(Y, X, rest, F, movable, 40, options.repairReach);
     if (repaired.inverted > allowed) break;
     X = std::move(repaired.V);
     ++r.rounds;

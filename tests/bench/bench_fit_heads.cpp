@@ -166,6 +166,9 @@ Head unseenHead(const fs::path& dir, double strength) {
 }
 
 void setOption(calibrate::FitOptions& o, const std::string& key, double v) {
+  const auto reach = [](double x) {
+    return x != 0 ? calibrate::RepairReach::Corners : calibrate::RepairReach::Neighbourhood;
+  };
   std::map<std::string, double*> d = {
       {"refine.iterations", nullptr},
       {"refine.smoothness", &o.refine.smoothness},
@@ -224,6 +227,16 @@ void setOption(calibrate::FitOptions& o, const std::string& key, double v) {
     o.sampleTighten.project.faceSampleWeight = v;
   } else if (key == "sample.passes") {
     o.sampleTighten.project.passes = static_cast<int>(v);
+  } else if (key == "sample.guard") {
+    o.sampleTighten.foldGuard = v != 0;
+  } else if (key == "sample.stiffness") {
+    o.sampleTighten.project.stiffness = v;
+  } else if (key == "tighten.corners") {
+    o.tighten.repairReach = reach(v);
+  } else if (key == "slide.tighten.corners") {
+    o.slideTighten.repairReach = reach(v);
+  } else if (key == "sample.corners") {
+    o.sampleTighten.repairReach = reach(v);
   } else if (key == "sample.hold") {
     o.sampleTighten.holdLandmarks = v != 0;
   } else if (key == "slide.tighten.hold") {

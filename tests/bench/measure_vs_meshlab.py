@@ -6,9 +6,11 @@ Not a test: a bench run by hand. It needs MeshLab 2020.09's `meshlabserver` (Deb
 display even without a window).
 
     measure_vs_meshlab.py --talkinghead build/app/talkinghead A.obj B.obj [A2.obj B2.obj ...]
-    measure_vs_meshlab.py --talkinghead build/app/talkinghead --fits DIR
+    measure_vs_meshlab.py --talkinghead build/app/talkinghead --fits DIR [--methods refined]
         (DIR: a bench_fit_heads --out folder; every DIR/<head>/<method>/ with mesh.obj and
-        report.json is measured against the input its report names)
+        report.json is measured against the input its report names; MeshLab's maxima and means
+        are then also given as % of the head height the report used)
+    --samplings default,1M   only these of the four samplings below
 
 For every pair and both directions it runs four samplings, each in both tools with the same
 settings (MeshLab: SampleVert/SampleEdge/SampleFace, SampleNum, MaxDist far beyond the meshes so
@@ -149,15 +151,17 @@ def ours(binary, obj_a, obj_b, sampling):
     ]
 
 
-def pairs_from_fits(folder):
+def pairs_from_fits(folder, methods):
     out = []
     for head in sorted(os.listdir(folder)):
-        for method in ("paper", "refined"):
+        for method in methods:
             d = os.path.join(folder, head, method)
             rep = os.path.join(d, "report.json")
             if os.path.isfile(rep):
                 with open(rep) as f:
-                    out.append((f"{head}/{method}", os.path.join(d, "mesh.obj"), json.load(f)["input"]))
+                    r = json.load(f)
+                out.append((f"{head}/{method}", os.path.join(d, "mesh.obj"), r["input"],
+                            r["quality"]["height"]))
     return out
 
 
@@ -165,22 +169,29 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--talkinghead", required=True)
     ap.add_argument("--fits")
+    ap.add_argument("--methods", default="paper,refined")
+    ap.add_argument("--samplings", default=",".join(s[0] for s in SAMPLINGS))
     ap.add_argument("meshes", nargs="*")
     a = ap.parse_args()
-    pairs = pairs_from_fits(a.fits) if a.fits else []
+    wanted = a.samplings.split(",")
+    samplings = [s for s in SAMPLINGS if s[0] in wanted]
+    if len(samplings) != len(wanted):
+        ap.error(f"--samplings: choose from {', '.join(s[0] for s in SAMPLINGS)}")
+    pairs = pairs_from_fits(a.fits, a.methods.split(",")) if a.fits else []
     if len(a.meshes) % 2:
         ap.error("meshes come in pairs A B")
     for i in range(0, len(a.meshes), 2):
-        pairs.append((os.path.basename(a.meshes[i]), a.meshes[i], a.meshes[i + 1]))
+        pairs.append((os.path.basename(a.meshes[i]), a.meshes[i], a.meshes[i + 1], None))
     if not pairs:
         ap.error("nothing to measure")
-    worst = {s[0]: [0.0, 0.0] for s in SAMPLINGS}
+    worst = {s[0]: [0.0, 0.0] for s in samplings}
+    of_height = []  # (pair, sampling, direction, MeshLab max %, mean %) for fits
     self_noise = [0.0, 0.0]  # MeshLab default vs MeshLab default on the reversed face lists
     failures = []
     print(f"{'pair':34} {'dir':4} {'sampling':15} {'samples':>9} {'MeshLab max':>12} {'ours':>12}"
           f" {'Δmax':>7} {'MeshLab mean':>12} {'ours':>12} {'Δmean':>7}")
     with tempfile.TemporaryDirectory() as tmp:
-        for name, obj_a, obj_b in pairs:
+        for name, obj_a, obj_b, height in pairs:
             meshes = [read_obj(obj_a), read_obj(obj_b)]
             plys = [os.path.join(tmp, "a.ply"), os.path.join(tmp, "b.ply")]
             reversed_plys = [os.path.join(tmp, "a_rev.ply"), os.path.join(tmp, "b_rev.ply")]
@@ -191,7 +202,7 @@ def main():
             diag = max(
                 max(c) - min(c) for m in meshes for c in zip(*m[0])
             ) * 10  # far beyond any distance between the two: no cap
-            for sampling in SAMPLINGS:
+            for sampling in samplings:
                 try:
                     ml = meshlab(*plys, counts, sampling, diag)
                 except (RuntimeError, subprocess.TimeoutExpired) as e:
@@ -200,6 +211,10 @@ def main():
                     failures.append(name)
                     break
                 us = ours(a.talkinghead, obj_a, obj_b, sampling)
+                if height:
+                    for d, m in enumerate(ml):
+                        of_height.append((name, sampling[0], "A→B" if d == 0 else "B→A",
+                                          100 * m["max"] / height, 100 * m["mean"] / height))
                 for d, (m, u) in enumerate(zip(ml, us)):
                     dmax = (u["max"] - m["max"]) / m["max"] if m["max"] else 0.0
                     dmean = (u["mean"] - m["mean"]) / m["mean"] if m["mean"] else 0.0
@@ -219,10 +234,14 @@ def main():
                         self_noise[1] = max(self_noise[1], abs(r["mean"] - m["mean"]) / m["mean"])
                 sys.stdout.flush()
     print("\nlargest |relative difference| over all pairs and both directions:")
-    for s in SAMPLINGS:
+    for s in samplings:
         print(f"  {s[0]:15} max {100 * worst[s[0]][0]:.3f}%   mean {100 * worst[s[0]][1]:.3f}%")
     print(f"  MeshLab default against itself (faces reversed): max {100 * self_noise[0]:.3f}%"
           f"   mean {100 * self_noise[1]:.3f}%")
+    if of_height:
+        print("\nMeshLab's figures as % of the head height (fit→input is A→B):")
+        for name, sampling, d, mx, mean in of_height:
+            print(f"  {name:34} {d:4} {sampling:15} max {mx:6.3f}%   mean {mean:6.3f}%")
     if failures:
         print(f"  MeshLab failed on: {', '.join(sorted(set(failures)))}")
 

@@ -1,6 +1,7 @@
-// untangleFolds and tightenToSurface (issue 7, the refined fit's last stages): folds are undone
-// by moving the folding vertex alone, and the tightening pulls a surface onto the input without
-// inverting a triangle.
+// untangleFolds, repairFolds and tightenToSurface (issue 7, the refined fit's last stages): folds
+// are undone by moving the folding vertex alone, a repair reaching only the folds' corners keeps
+// the rest of the step, and the tightening pulls a surface onto the input without inverting a
+// triangle.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -51,6 +52,39 @@ TEST(UntangleFolds, PutsAFlippedVertexBackWithoutMovingItsNeighbours) {
     if (inStar[static_cast<size_t>(v)]) continue;
     EXPECT_EQ(V.row(v), folded.row(v)) << "vertex " << v;
   }
+}
+
+TEST(RepairFolds, CornersReachPullsBackOnlyTheFoldsCorners) {
+  const th::Mesh rest = grid(8);
+  const int centre = 4 * 9 + 4;
+  // A step that lifts the whole sheet and folds one star: the lift is good, the fold is not.
+  th::MatX3d V = rest.V;
+  V.col(2).array() += 0.5;
+  V.row(centre) += Eigen::RowVector3d(1.6, 0.7, 0.0);
+  const std::vector<bool> foldedBefore = calibrate::invertedTriangles(rest.V, rest.F, V);
+  std::vector<char> corner(static_cast<size_t>(V.rows()), 0);
+  for (Eigen::Index f = 0; f < rest.F.rows(); ++f)
+    if (foldedBefore[static_cast<size_t>(f)])
+      for (int k = 0; k < 3; ++k) corner[static_cast<size_t>(rest.F(f, k))] = 1;
+  ASSERT_GT(std::count(foldedBefore.begin(), foldedBefore.end(), true), 0);
+  const std::vector<bool> movable(static_cast<size_t>(V.rows()), true);
+  const calibrate::FoldRepairResult corners = calibrate::repairFolds(
+      V, rest.V, rest.V, rest.F, movable, 40, calibrate::RepairReach::Corners);
+  const calibrate::FoldRepairResult wide = calibrate::repairFolds(
+      V, rest.V, rest.V, rest.F, movable, 40, calibrate::RepairReach::Neighbourhood);
+  EXPECT_EQ(corners.inverted, 0);
+  EXPECT_EQ(wide.inverted, 0);
+  // Every vertex that is not a corner of a fold keeps its step exactly (its lift included).
+  int kept = 0;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    if (corner[static_cast<size_t>(v)]) continue;
+    EXPECT_EQ(corners.V.row(v), V.row(v)) << "vertex " << v;
+    ++kept;
+  }
+  EXPECT_EQ(kept, V.rows() - std::count(corner.begin(), corner.end(), 1));
+  EXPECT_LE(corners.verticesPulled, std::count(corner.begin(), corner.end(), 1));
+  // The neighbourhood reach pulls the fold's rings back too.
+  EXPECT_GT(wide.verticesPulled, corners.verticesPulled + 6);
 }
 
 TEST(UntangleFolds, LeavesVerticesThatMayNotMoveAlone) {

@@ -142,10 +142,16 @@ struct FoldRepairResult {
   int untangleRounds = 0;    // relaxation rounds kept
   int inverted = 0;          // inverted triangles of the result
 };
+// What a repair round pulls back: the folds' corners and their 1-ring, faded over two more
+// rings (Neighbourhood), or the folds' corners alone (Corners: a fold next to a held feature
+// point then no longer pulls back the skin around it; a corner's pull that folds a neighbour
+// makes that neighbour a corner of the next round).
+enum class RepairReach { Neighbourhood, Corners };
 // movable: #V flags, the vertices the repair may move (the skin; parts stay rigid).
 FoldRepairResult repairFolds(const th::MatX3d& V, const th::MatX3d& reference,
                              const th::MatX3d& rest, const th::MatX3i& F,
-                             const std::vector<bool>& movable, int maxRounds = 40);
+                             const std::vector<bool>& movable, int maxRounds = 40,
+                             RepairReach reach = RepairReach::Neighbourhood);
 
 // The last stage of the refined fit, after repairFolds (issue 7: the fit→input max): five rounds
 // of  projectToSurface (foldGuard below) → untangleFolds (fold_untangle.h) → repairFolds toward the
@@ -170,6 +176,10 @@ struct TightenOptions {
   // landmarks, when they are held firmly): a fold next to one is then undone by moving its
   // other corners, or by repairFolds toward the previous round.
   bool holdLandmarks = false;
+  // How far the repair toward the previous round reaches (repairFolds). Corners keeps the rest
+  // of a round's step where a fold sits next to a held feature point, whose corners the
+  // untangling may not move (fit.h: the rounds after the slide).
+  RepairReach repairReach = RepairReach::Neighbourhood;
 };
 struct TightenResult {
   int rounds = 0;          // rounds kept

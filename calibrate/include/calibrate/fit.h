@@ -72,11 +72,14 @@ struct FitOptions {
   // refined, after the slide: three tightening rounds with the feature points held firmly
   // (landmark weight 1000 against 1 per data vertex), which bring the skin the slide's faded
   // re-projection left off back onto the input (rounds = 0: off). Their untangling may still
-  // move a feature point a little where it folds; the sampled rounds below may not.
+  // move a feature point a little where it folds; the sampled rounds below may not. From here
+  // on a fold's repair pulls back its own corners only (RepairReach::Corners): the wider
+  // repair undid every round's step over a whole ear lobe for a fold at a held feature point.
   TightenOptions slideTighten = [] {
     TightenOptions o;
     o.rounds = 3;
     o.project.landmarkWeight = 1000;
+    o.repairReach = RepairReach::Corners;
     return o;
   }();
   // refined, last: tightening rounds whose data term also samples every skin face's centroid
@@ -84,14 +87,15 @@ struct FitOptions {
   // skin where vertex-only rounds leave chords (the fit→input max), with the feature points
   // held: not moved by the untangling, so the rounds keep every landmark where the slide and
   // the rounds before put it (rounds = 0: off). Four rounds at weight 12 (calibrate/README.md,
-  // "Face samples"): fit→input max ≤ 1.98 % on the six shared heads and six unseen warps at
-  // MeshLab's default sampling (2.19 % on ict_identity_s7's ear when sampled densely).
+  // "Face samples", "Corner-only repair"): fit→input max ≤ 1.78 % on the six shared heads and
+  // six unseen warps at MeshLab's default sampling.
   TightenOptions sampleTighten = [] {
     TightenOptions o;
     o.rounds = 4;
     o.project.landmarkWeight = 1000;
     o.project.faceSampleWeight = 12;
     o.holdLandmarks = true;
+    o.repairReach = RepairReach::Corners;
     return o;
   }();
   CageOptions cage;
