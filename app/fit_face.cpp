@@ -300,14 +300,29 @@ nlohmann::json fitFace(const FitRequest& req) {
   if (req.measure) {
     t = Clock::now();
     const double h = calibrate::headHeight(input.V, inputLandmarks);
-    report["quality"] = measureJson(calibrate::hausdorffDistance(check.mesh, input), h,
-                                    "input head height, top of head to 2.1");
+    // Input→fit once, split by where its closest fitted points lie (issue 7: how much of it is
+    // input geometry the generic has no counterpart for); its whole is the usual b_to_a.
+    const auto measureFit = [&](const th::Mesh& fittedMesh, const char* key) {
+      const calibrate::ClosestPointSplit split =
+          calibrate::oneSidedDistanceSplit(input, fittedMesh);
+      calibrate::HausdorffDistance d;
+      d.ab = calibrate::oneSidedDistance(fittedMesh, input);
+      d.ba = split.all;
+      d.hausdorff = std::max(d.ab.max, d.ba.max);
+      report[key] = measureJson(d, h, "input head height, top of head to 2.1");
+      report[key]["b_to_a_split"] = splitJson(split, h);
+      report[key]["b_to_a_split"]["note"] =
+          "input samples by their closest fitted point: beyond_border = on the fitted face's open "
+          "border (neck cut, mouth and eye openings), input past where the generic ends; behind = "
+          "on the fitted skin's inner side (mouth interiors, backs of eyeballs, inner shells, and "
+          "skin the fit lies just outside of); in_front = the rest";
+    };
+    measureFit(check.mesh, "quality");
     report["quality"]["note"] = "a_to_b = fitted → input, b_to_a = input → fitted";
     if (req.compare && fit.paperV.rows() == fitted.V.rows()) {
       th::Mesh paper = fitted;
       paper.V = fit.paperV;
-      report["quality_paper"] = measureJson(calibrate::hausdorffDistance(paper, input), h,
-                                            "input head height, top of head to 2.1");
+      measureFit(paper, "quality_paper");
       report["quality_paper"]["inverted_triangles"] = invertedTriangles(generic.mesh, paper.V);
     }
     report["quality"]["inverted_triangles"] = invertedTriangles(generic.mesh, fitted.V);

@@ -28,4 +28,18 @@ nlohmann::json measureJson(const calibrate::HausdorffDistance& d, double height,
   return j;
 }
 
+nlohmann::json splitJson(const calibrate::ClosestPointSplit& split, double height) {
+  const double all = static_cast<double>(split.all.samples);
+  const auto share = [&](const calibrate::OneSidedDistance& d) {
+    return all > 0 ? static_cast<double>(d.samples) / all : 0.0;
+  };
+  return {{"beyond_border", oneSided(split.beyondBorder, height)},
+          {"behind", oneSided(split.behind, height)},
+          {"in_front", oneSided(split.inFront, height)},
+          {"share_of_samples",
+           {{"beyond_border", share(split.beyondBorder)}, {"behind", share(split.behind)}}},
+          {"share_of_mean",
+           {{"beyond_border", split.beyondBorderShareOfSum}, {"behind", split.behindShareOfSum}}}};
+}
+
 }  // namespace app

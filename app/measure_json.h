@@ -12,4 +12,7 @@ namespace app {
 nlohmann::json measureJson(const calibrate::HausdorffDistance& d, double height,
                            const std::string& heightSource);
 
+// The split of one direction by where its closest points lie (calibrate::oneSidedDistanceSplit).
+nlohmann::json splitJson(const calibrate::ClosestPointSplit& split, double height);
+
 }  // namespace app

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 #include <set>
 #include <vector>
@@ -76,6 +77,19 @@ std::vector<Eigen::Vector3d> samplePoints(const th::Mesh& A, const SamplingOptio
   return pts;
 }
 
+OneSidedDistance statistics(const std::vector<double>& d) {
+  OneSidedDistance out;
+  out.samples = static_cast<long long>(d.size());
+  if (d.empty()) return out;
+  out.min = *std::min_element(d.begin(), d.end());
+  out.max = *std::max_element(d.begin(), d.end());
+  double sum = 0, sum2 = 0;
+  for (double x : d) sum += x, sum2 += x * x;
+  out.mean = sum / static_cast<double>(d.size());
+  out.rms = std::sqrt(sum2 / static_cast<double>(d.size()));
+  return out;
+}
+
 }  // namespace
 
 OneSidedDistance oneSidedDistance(const th::Mesh& A, const th::Mesh& B,
@@ -86,15 +100,84 @@ OneSidedDistance oneSidedDistance(const th::Mesh& A, const th::Mesh& B,
   parallelFor(static_cast<long long>(pts.size()), [&](long long i) {
     d[static_cast<size_t>(i)] = bvh.closest(pts[static_cast<size_t>(i)]).distance;
   });
-  OneSidedDistance out;
-  out.samples = static_cast<long long>(d.size());
-  if (d.empty()) return out;
-  out.min = *std::min_element(d.begin(), d.end());
-  out.max = *std::max_element(d.begin(), d.end());
-  double sum = 0, sum2 = 0;
-  for (double x : d) sum += x, sum2 += x * x;
-  out.mean = sum / static_cast<double>(d.size());
-  out.rms = std::sqrt(sum2 / static_cast<double>(d.size()));
+  return statistics(d);
+}
+
+ClosestPointSplit oneSidedDistanceSplit(const th::Mesh& A, const th::Mesh& B,
+                                        const SamplingOptions& options) {
+  // Per undirected edge of B its faces (a border edge has one; non-manifold ones, three or
+  // more, are not borders); per face its unit normal; per vertex the angle-weighted normal.
+  std::map<std::pair<int, int>, std::vector<int>> edgeFaces;
+  std::vector<Eigen::Vector3d> faceNormal(static_cast<size_t>(B.F.rows()));
+  th::MatX3d vertexNormal = th::MatX3d::Zero(B.V.rows(), 3);
+  for (Eigen::Index f = 0; f < B.F.rows(); ++f) {
+    const Eigen::Vector3d a = B.V.row(B.F(f, 0)), b = B.V.row(B.F(f, 1)), c = B.V.row(B.F(f, 2));
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    faceNormal[static_cast<size_t>(f)] = n.norm() > 0 ? Eigen::Vector3d(n.normalized()) : n;
+    const Eigen::Vector3d corner[3] = {a, b, c};
+    for (int k = 0; k < 3; ++k) {
+      const int u = B.F(f, k), w = B.F(f, (k + 1) % 3);
+      edgeFaces[{std::min(u, w), std::max(u, w)}].push_back(static_cast<int>(f));
+      const Eigen::Vector3d e1 = corner[(k + 1) % 3] - corner[k],
+                            e2 = corner[(k + 2) % 3] - corner[k];
+      const double angle = std::atan2(e1.cross(e2).norm(), e1.dot(e2));
+      vertexNormal.row(u) += angle * faceNormal[static_cast<size_t>(f)].transpose();
+    }
+  }
+  std::vector<char> borderVertex(static_cast<size_t>(B.V.rows()), 0);
+  for (const auto& [e, faces] : edgeFaces)
+    if (faces.size() == 1)
+      borderVertex[static_cast<size_t>(e.first)] = borderVertex[static_cast<size_t>(e.second)] = 1;
+  constexpr double kOnEdge = 1e-9;
+  enum Part : char { kInFront, kBehind, kBeyondBorder };
+  const std::vector<Eigen::Vector3d> pts = samplePoints(A, options);
+  const TriangleBvh bvh(B.V, B.F);
+  std::vector<double> d(pts.size());
+  std::vector<char> part(pts.size(), kInFront);
+  parallelFor(static_cast<long long>(pts.size()), [&](long long i) {
+    const Eigen::Vector3d& p = pts[static_cast<size_t>(i)];
+    const SurfacePoint sp = bvh.closest(p);
+    d[static_cast<size_t>(i)] = sp.distance;
+    if (sp.face < 0) return;
+    const auto f = static_cast<size_t>(sp.face);
+    Eigen::Vector3d normal = faceNormal[f];
+    for (int k = 0; k < 3; ++k) {
+      const int corner = B.F(sp.face, k);
+      if (sp.barycentric[k] >= 1 - kOnEdge) {  // at a corner
+        if (borderVertex[static_cast<size_t>(corner)]) {
+          part[static_cast<size_t>(i)] = kBeyondBorder;
+          return;
+        }
+        normal = vertexNormal.row(corner).transpose();
+        break;
+      }
+      if (sp.barycentric[k] <= kOnEdge) {  // on the edge opposite corner k
+        const int u = B.F(sp.face, (k + 1) % 3), w = B.F(sp.face, (k + 2) % 3);
+        const std::vector<int>& faces = edgeFaces.at({std::min(u, w), std::max(u, w)});
+        if (faces.size() == 1) {
+          part[static_cast<size_t>(i)] = kBeyondBorder;
+          return;
+        }
+        normal = Eigen::Vector3d::Zero();
+        for (int g : faces) normal += faceNormal[static_cast<size_t>(g)];
+      }
+    }
+    if ((p - sp.point).dot(normal) < 0) part[static_cast<size_t>(i)] = kBehind;
+  });
+  std::vector<double> byPart[3];
+  double sum[3] = {0, 0, 0}, total = 0;
+  for (size_t i = 0; i < d.size(); ++i) {
+    byPart[static_cast<int>(part[i])].push_back(d[i]);
+    sum[static_cast<int>(part[i])] += d[i];
+    total += d[i];
+  }
+  ClosestPointSplit out;
+  out.all = statistics(d);
+  out.inFront = statistics(byPart[kInFront]);
+  out.behind = statistics(byPart[kBehind]);
+  out.beyondBorder = statistics(byPart[kBeyondBorder]);
+  out.beyondBorderShareOfSum = total > 0 ? sum[kBeyondBorder] / total : 0;
+  out.behindShareOfSum = total > 0 ? sum[kBehind] / total : 0;
   return out;
 }
 

@@ -39,6 +39,19 @@ TEST(FitRefined, BeatsThePaperOnASharedHead) {
             paper["a_to_b"]["percent_of_height"]["max"].get<double>());
   EXPECT_LE(q["b_to_a"]["percent_of_height"]["mean"].get<double>(),
             paper["b_to_a"]["percent_of_height"]["mean"].get<double>());
+  // Input→fit split by where its closest fitted points lie: the parts partition its samples,
+  // and on this scan (inner shells, a longer neck) most of its sum lies past the fitted face's
+  // border or behind its skin, so what is in front is far below the whole.
+  const auto& split = q["b_to_a_split"];
+  EXPECT_EQ(split["beyond_border"]["samples"].get<long long>() +
+                split["behind"]["samples"].get<long long>() +
+                split["in_front"]["samples"].get<long long>(),
+            q["b_to_a"]["samples"].get<long long>());
+  EXPECT_GT(split["share_of_mean"]["beyond_border"].get<double>() +
+                split["share_of_mean"]["behind"].get<double>(),
+            0.5);
+  EXPECT_LT(split["in_front"]["percent_of_height"]["mean"].get<double>(),
+            0.5 * q["b_to_a"]["percent_of_height"]["mean"].get<double>());
   // The landmark slide puts the feature points on their landmarks (issue 7: within 0.5 % of the
   // head height; the paper's fit is 7.5 % off here), reducing a landmark's share only where a
   // full slide would fold the skin (this head's closed eyes and ears).

@@ -9,6 +9,9 @@
 // Per head and method: fit→input and input→fit mean/max, two-sided Hausdorff (% of the head
 // height, top of head to 2.1, calibrate/measure.h), landmark error, triangles inverted w.r.t. the
 // generic's rest pose, and the method's fit time (warm binding cache, measurement excluded).
+// Under each row: where input→fit comes from (report.json → quality.b_to_a_split): samples
+// past the fitted face's open border, behind its skin, and in front of it (share of the samples
+// and of the sum, maxima).
 // The independent check re-measures every fit with a second implementation that shares nothing
 // with calibrate/measure.h: its own sampling (vertices + area-uniform face points, another
 // seed), its own point–triangle distance (plane projection + segment distances, not Ericson's
@@ -392,6 +395,24 @@ int main(int argc, char** argv) {
                         near->name.c_str(), 100 * (near->position - a.worst).norm() / height);
         }
         std::printf("\n");
+        {
+          // Where input→fit comes from (report.json → quality.b_to_a_split).
+          const auto& split = rep["quality"]["b_to_a_split"];
+          const auto percent = [&](const char* name, const char* what) {
+            const auto& p = split[name];
+            return p["samples"].get<long long>() > 0 ? p["percent_of_height"][what].get<double>()
+                                                     : 0.0;
+          };
+          std::printf(
+              "    in→fit: past the border %.1f%% of samples, %.1f%% of the sum, max %.2f;"
+              " behind the skin %.1f%%, %.1f%%, max %.2f; in front: mean/max %.3f/%.2f\n",
+              100 * split["share_of_samples"]["beyond_border"].get<double>(),
+              100 * split["share_of_mean"]["beyond_border"].get<double>(),
+              percent("beyond_border", "max"),
+              100 * split["share_of_samples"]["behind"].get<double>(),
+              100 * split["share_of_mean"]["behind"].get<double>(), percent("behind", "max"),
+              percent("in_front", "mean"), percent("in_front", "max"));
+        }
         if (worstLandmarks > 0) {
           // Which feature points miss their landmarks most (fitted vertex vs input landmark).
           const th::Mesh fitted = th::readObj(r.out / "mesh.obj");

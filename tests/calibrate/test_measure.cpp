@@ -73,4 +73,40 @@ TEST(Measure, OneSidedDistancesDifferForAPartialOverlap) {
   EXPECT_GT(d.ba.mean, 0.05);
 }
 
+TEST(Measure, SplitSeparatesPointsPastTheBorderBehindAndInFront) {
+  // B: a 4×4 sheet in z = 0 facing +z, open all round. A: three small triangles, one 1 above the
+  // sheet, one 2 below it, one 3 past its x = 4 border (in its plane); vertices only.
+  const th::Mesh b = th::test::gridMesh(4, 4.0);
+  th::Mesh a;
+  a.V.resize(9, 3);
+  a.V << 1, 1, 1, 1.5, 1, 1, 1, 1.5, 1,  //
+      2, 2, -2, 2.5, 2, -2, 2, 2.5, -2,  //
+      7, 1, 0, 7, 2, 0, 7, 3, 0;
+  a.F.resize(3, 3);
+  a.F << 0, 1, 2, 3, 4, 5, 6, 7, 8;
+  SamplingOptions o;
+  o.edges = o.faces = false;
+  const ClosestPointSplit s = oneSidedDistanceSplit(a, b, o);
+  EXPECT_EQ(s.all.samples, 9);
+  EXPECT_EQ(s.inFront.samples, 3);
+  EXPECT_NEAR(s.inFront.max, 1, 1e-12);
+  EXPECT_EQ(s.behind.samples, 3);
+  EXPECT_NEAR(s.behind.max, 2, 1e-12);
+  EXPECT_EQ(s.beyondBorder.samples, 3);
+  EXPECT_NEAR(s.beyondBorder.min, 3, 1e-12);
+  EXPECT_NEAR(s.beyondBorderShareOfSum, 9.0 / 18, 1e-12);
+  EXPECT_NEAR(s.behindShareOfSum, 6.0 / 18, 1e-12);
+  // The whole is oneSidedDistance's.
+  const OneSidedDistance whole = oneSidedDistance(a, b, o);
+  EXPECT_EQ(s.all.samples, whole.samples);
+  EXPECT_DOUBLE_EQ(s.all.mean, whole.mean);
+  EXPECT_DOUBLE_EQ(s.all.max, whole.max);
+  // Flipping B's faces swaps behind and in front.
+  th::Mesh flipped = b;
+  flipped.F.col(1).swap(flipped.F.col(2));
+  const ClosestPointSplit f = oneSidedDistanceSplit(a, flipped, o);
+  EXPECT_NEAR(f.inFront.max, 2, 1e-12);
+  EXPECT_NEAR(f.behind.max, 1, 1e-12);
+}
+
 }  // namespace

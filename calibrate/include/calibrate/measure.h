@@ -31,4 +31,23 @@ OneSidedDistance oneSidedDistance(const th::Mesh& A, const th::Mesh& B,
 HausdorffDistance hausdorffDistance(const th::Mesh& A, const th::Mesh& B,
                                     const SamplingOptions& options = {});
 
+// A→B split by where each sample's closest point on B lies (issue 7: how much of input→fit is
+// input geometry the fitted generic has no counterpart for). The same samples as
+// oneSidedDistance (same options), so `all` is its result and the three parts partition it:
+//  - beyondBorder: the closest point is on an open border of B (an edge with one face, or a
+//    vertex on one): the sample lies past where B ends (a neck longer than the generic's, the
+//    throat behind the mouth's opening). Exact: the barycentric coordinate opposite that edge
+//    is 0 (≤ 1e-9, the rounding of barycentricOf).
+//  - behind: the sample is on B's inner side at its closest point, by the angle-weighted
+//    pseudo-normal there (face, edge or vertex normal; Bærentzen & Aanæs 2005, the sign test
+//    that is exact for closed surfaces): input geometry inside the fitted head (mouth
+//    interiors, the backs of eyeballs, inner shells), and skin where B lies a little outside A.
+//  - inFront: every other sample.
+struct ClosestPointSplit {
+  OneSidedDistance all, beyondBorder, behind, inFront;
+  double beyondBorderShareOfSum = 0, behindShareOfSum = 0;  // Σ distance of the part / Σ of all
+};
+ClosestPointSplit oneSidedDistanceSplit(const th::Mesh& A, const th::Mesh& B,
+                                        const SamplingOptions& options = {});
+
 }  // namespace calibrate
