@@ -108,12 +108,14 @@ FoldRepairResult repairFolds(const th::MatX3d& V, const th::MatX3d& reference,
     for (Eigen::Index v = 0; v < n; ++v) {
       if (!marked[static_cast<size_t>(v)] || !movable[static_cast<size_t>(v)]) continue;
       s(v) = last ? 0.0 : 0.5 * s(v);
+      if (cornersOnly) continue;
       for (int w : nb[static_cast<size_t>(v)]) {
         zone[static_cast<size_t>(w)] = 1;
         for (int u : nb[static_cast<size_t>(w)]) zone[static_cast<size_t>(u)] = 1;
       }
     }
-    // Lowering-only sweeps: the pull fades out over a few rings instead of ending at a seam.
+    // Lowering-only sweeps: the pull fades out over a few rings instead of ending at a seam
+    // (only within the zone, which the corners-only reach leaves empty).
     for (int sweep = 0; sweep < (cornersOnly ? 0 : 3); ++sweep) {
       Eigen::VectorXd next = s;
       for (Eigen::Index v = 0; v < n; ++v) {
