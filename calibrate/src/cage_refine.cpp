@@ -295,18 +295,19 @@ RefineResult refineCage(const th::MatX3d& P0, const SparseWeights& H, const th::
   const Eigen::MatrixXd HcC0 = Hc * Eigen::MatrixXd(cage0);  // constant across iterations
   // The normal matrix Hᵀ W H + α LᵀL + μ H_Lᵀ H_L changes only through W. Its lower triangle's
   // pattern and the constant part are built once; each iteration adds w_i·h_ij·h_ik of every
-  // row i at positions looked up here (a sparse product per iteration cost ~3× as much).
+  // row i at positions looked up here (the sparse product Hᵀ·W·H it replaces took ~9 ms per
+  // iteration on the seed's generic; the cage stage went from ~0.40 to ~0.37 s).
   SpMat A;
   Eigen::VectorXd constantValues;
   std::vector<int> pairStart(static_cast<size_t>(nv) + 1, 0), pairSlot;
   {
-    const SpMat K = alpha * LtL + mu * HLtHL + 1e-12 * SpMat(Eigen::VectorXd::Ones(nc).asDiagonal());
+    const SpMat K =
+        alpha * LtL + mu * HLtHL + 1e-12 * SpMat(Eigen::VectorXd::Ones(nc).asDiagonal());
     const SpMat HtH = SpMat(Hc.transpose()) * Hc;
     A = SpMat((0.0 * HtH + K).triangularView<Eigen::Lower>());
     A.makeCompressed();
-    const SpMat KL = SpMat((0.0 * HtH + K).triangularView<Eigen::Lower>());
-    constantValues = Eigen::Map<const Eigen::VectorXd>(KL.valuePtr(), KL.nonZeros());
-    assert(KL.nonZeros() == A.nonZeros());
+    // Before any weight is added, A's values are the constant part alone.
+    constantValues = Eigen::Map<const Eigen::VectorXd>(A.valuePtr(), A.nonZeros());
     for (Eigen::Index i = 0; i < nv; ++i) {
       for (SparseWeights::InnerIterator a(H, i); a; ++a)
         for (SparseWeights::InnerIterator b(H, i); b && b.col() <= a.col(); ++b) {

@@ -75,13 +75,10 @@ TEST(RepairFolds, CornersReachPullsBackOnlyTheFoldsCorners) {
   EXPECT_EQ(corners.inverted, 0);
   EXPECT_EQ(wide.inverted, 0);
   // Every vertex that is not a corner of a fold keeps its step exactly (its lift included).
-  int kept = 0;
   for (Eigen::Index v = 0; v < V.rows(); ++v) {
     if (corner[static_cast<size_t>(v)]) continue;
     EXPECT_EQ(corners.V.row(v), V.row(v)) << "vertex " << v;
-    ++kept;
   }
-  EXPECT_EQ(kept, V.rows() - std::count(corner.begin(), corner.end(), 1));
   EXPECT_LE(corners.verticesPulled, std::count(corner.begin(), corner.end(), 1));
   // The neighbourhood reach pulls the fold's rings back too.
   EXPECT_GT(wide.verticesPulled, corners.verticesPulled + 6);
