@@ -20,7 +20,8 @@ void registerAnimateCommand(CLI::App& cli) {
       cli.add_subcommand("animate", "Deform a face by a FAP stream on the CPU; one OBJ per frame");
   static std::string model, fap, out, frames;
   static PlayOptions play;
-  cmd->add_option("--model", model, "face folder (or its face.json); default: the built-in generic face");
+  cmd->add_option("--model", model,
+                  "face folder (or its face.json); default: the built-in generic face");
   cmd->add_option("--fap", fap, "the .fap stream")->required();
   cmd->add_option("--out", out, "output folder for frame_NNNNN.obj")->required();
   cmd->add_option("--frames", frames, "inclusive frame range A:B (0-based)");

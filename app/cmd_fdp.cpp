@@ -14,12 +14,15 @@ namespace {
 void registerFdpCommands(CLI::App& cli) {
   CLI::App* fdp = cli.add_subcommand("fdp", "Facial definition parameters (zones of influence)");
   fdp->require_subcommand(1);
-  CLI::App* build = fdp->add_subcommand("build", "Make an FDP for a mesh from its feature points, by rule");
+  CLI::App* build =
+      fdp->add_subcommand("build", "Make an FDP for a mesh from its feature points, by rule");
   static std::string mesh, landmarks, out;
   static bool verbose = false;
   build->add_option("--mesh", mesh, "the neutral mesh (OBJ; vertex order is kept)")->required();
-  build->add_option("--landmarks", landmarks,
-                    "feature points JSON: {\"landmarks\"|\"feature_points\": [{\"name\", \"vertex\" and/or \"position\"}]}")
+  build
+      ->add_option("--landmarks", landmarks,
+                   "feature points JSON: {\"landmarks\"|\"feature_points\": [{\"name\", \"vertex\" "
+                   "and/or \"position\"}]}")
       ->required();
   build->add_option("--out", out, "the FDP to write (xfdp)")->required();
   build->add_flag("--verbose", verbose, "print every zone");
@@ -35,7 +38,8 @@ void registerFdpCommands(CLI::App& cli) {
     std::cout << "wrote " << out << ": " << result.items.size() << " feature points, " << zones
               << " with zones of influence\n";
     for (const std::string& n : report.notes)
-      if (verbose || n.find("absent") != std::string::npos || n.find("no zone") != std::string::npos)
+      if (verbose || n.find("absent") != std::string::npos ||
+          n.find("no zone") != std::string::npos)
         std::cout << "  " << n << "\n";
   });
 }

@@ -21,8 +21,7 @@ void registerFitCommand(CLI::App& cli) {
   static bool noProjection = false;
   static double smoothness = calibrate::RefineOptions{}.smoothness;
   static int resolution = calibrate::HarmonicOptions{}.resolution;
-  static std::string harmonic =
-      calibrate::harmonicMethodName(calibrate::HarmonicOptions{}.method);
+  static std::string harmonic = calibrate::harmonicMethodName(calibrate::HarmonicOptions{}.method);
   cmd->add_option("--generic", generic,
                   "generic face folder (or its face.json); default: the built-in generic face");
   cmd->add_option("--input", input, "input head (OBJ)")->required();
@@ -44,10 +43,9 @@ void registerFitCommand(CLI::App& cli) {
   cmd->add_flag(
       "--paper-offset", paperOffset,
       "input cage exactly on the input surface (the paper) instead of offset like the generic's");
-  cmd->add_option(
-         "--method", method,
-         "refined (default: the paper's cage optimised to hug the head, a small surface "
-         "projection, parts moved rigidly, folds repaired) or paper (exactly the paper)")
+  cmd->add_option("--method", method,
+                  "refined (default: the paper's cage optimised to hug the head, a small surface "
+                  "projection, parts moved rigidly, folds repaired) or paper (exactly the paper)")
       ->check(CLI::IsMember({"refined", "paper"}));
   cmd->add_option("--smoothness", smoothness, "refined: cage smoothness weight α (scale-free)")
       ->check(CLI::Range(0.0, 1e3));

@@ -38,7 +38,8 @@ namespace {
 // An ffplay child process playing the WAV from a position; killed by its own pid.
 class AudioPlayer {
  public:
-  AudioPlayer(std::filesystem::path ffplay, std::filesystem::path wav) : m_ffplay(std::move(ffplay)), m_wav(std::move(wav)) {}
+  AudioPlayer(std::filesystem::path ffplay, std::filesystem::path wav)
+      : m_ffplay(std::move(ffplay)), m_wav(std::move(wav)) {}
   ~AudioPlayer() { stop(); }
   void start(double seconds, double speed) {
     stop();
@@ -46,8 +47,9 @@ class AudioPlayer {
     char pos[32], tempo[48];
     std::snprintf(pos, sizeof pos, "%.3f", std::max(0.0, seconds));
     std::snprintf(tempo, sizeof tempo, "atempo=%.4f", speed);
-    std::vector<std::string> args = {m_ffplay.string(), "-nodisp", "-autoexit", "-loglevel", "quiet",
-                                     "-ss", pos, "-af", tempo, m_wav.string()};
+    std::vector<std::string> args = {
+        m_ffplay.string(), "-nodisp", "-autoexit", "-loglevel", "quiet", "-ss", pos, "-af", tempo,
+        m_wav.string()};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -78,8 +80,8 @@ struct PlayArgs {
   std::string camera = "front";
   double speed = 1.0;
   bool loop = false, overlay = false, validation = false, allowAudioMismatch = false;
-  int exitAfterFrames = 0;   // testing: quit after presenting this many frames
-  std::string testResize;    // testing: resize the window to WxH after a few frames
+  int exitAfterFrames = 0;  // testing: quit after presenting this many frames
+  std::string testResize;   // testing: resize the window to WxH after a few frames
   PlayOptions play;
 };
 
@@ -98,10 +100,11 @@ void runPlay(const PlayArgs& a) {
   namespace fs = std::filesystem;
   int width = 0, height = 0;
   char x = 0;
-  if (std::sscanf(a.size.c_str(), "%d%c%d", &width, &x, &height) != 3 || x != 'x' || width < 16 || height < 16 ||
-      width > 8192 || height > 8192)
+  if (std::sscanf(a.size.c_str(), "%d%c%d", &width, &x, &height) != 3 || x != 'x' || width < 16 ||
+      height < 16 || width > 8192 || height > 8192)
     throw th::InputError("--size", 0, "expected WxH with 16 ≤ W, H ≤ 8192, got '" + a.size + "'");
-  if (!(a.speed >= 0.0625 && a.speed <= 16)) throw th::InputError("--speed", 0, "speed must be within 1/16..16");
+  if (!(a.speed >= 0.0625 && a.speed <= 16))
+    throw th::InputError("--speed", 0, "speed must be within 1/16..16");
   engine::CameraPreset preset;
   try {
     preset = engine::parseCameraPreset(a.camera.c_str());
@@ -119,15 +122,18 @@ void runPlay(const PlayArgs& a) {
     const WavInfo info = readWavInfo(a.wav);
     if (!a.allowAudioMismatch) checkAudioMatchesStream(a.wav, info, duration, stream.fps);
     const fs::path ffplay = findExecutable("ffplay");
-    if (ffplay.empty()) std::cerr << "play: ffplay not found (Debian: ffmpeg); playing without sound\n";
-    else audio.emplace(ffplay, a.wav);
+    if (ffplay.empty())
+      std::cerr << "play: ffplay not found (Debian: ffmpeg); playing without sound\n";
+    else
+      audio.emplace(ffplay, a.wav);
   }
   const Face face = loadFace(faceOrDefault(a.model, "--model"));
   const faps::FaceRig rig = buildRig(face, a.play.rig);
   const engine::DeformableMesh mesh = toDeformableMesh(face, rig);
   const engine::Box box = faceBox(rig);
   std::vector<uint32_t> featureVertices;
-  for (const auto& item : face.fdp.items) featureVertices.push_back(static_cast<uint32_t>(item.controlVertex));
+  for (const auto& item : face.fdp.items)
+    featureVertices.push_back(static_cast<uint32_t>(item.controlVertex));
 
   engine::ViewerOptions vo;
   vo.width = width;
@@ -139,12 +145,21 @@ void runPlay(const PlayArgs& a) {
 
   using Clock = std::chrono::steady_clock;
   double position = 0, speed = a.speed, yaw = 0, pitch = 0, zoom = 1;
-  bool paused = false, loop = a.loop, orbit = preset == engine::CameraPreset::Orbit, overlay = a.overlay;
+  bool paused = false, loop = a.loop, orbit = preset == engine::CameraPreset::Orbit,
+       overlay = a.overlay;
   switch (preset) {
-    case engine::CameraPreset::ThreeQuarter: yaw = 35; pitch = 8; break;
-    case engine::CameraPreset::Profile: yaw = 90; break;
-    case engine::CameraPreset::Orbit: pitch = 8; break;
-    case engine::CameraPreset::Front: break;
+    case engine::CameraPreset::ThreeQuarter:
+      yaw = 35;
+      pitch = 8;
+      break;
+    case engine::CameraPreset::Profile:
+      yaw = 90;
+      break;
+    case engine::CameraPreset::Orbit:
+      pitch = 8;
+      break;
+    case engine::CameraPreset::Front:
+      break;
   }
   if (overlay) viewer.renderer().setMarkedVertices(featureVertices);
   if (audio) audio->start(0, speed);
@@ -153,7 +168,10 @@ void runPlay(const PlayArgs& a) {
   bool dirty = true, quit = false;
   while (!quit) {
     // Wait for events only as long as the next stream frame is away (never busy-spin).
-    const double toNext = paused ? 0.05 : std::max(0.0, ((std::floor(position * stream.fps) + 1) / stream.fps - position) / speed);
+    const double toNext =
+        paused ? 0.05
+               : std::max(0.0, ((std::floor(position * stream.fps) + 1) / stream.fps - position) /
+                                   speed);
     const engine::ViewerInput in = viewer.poll(dirty ? 0.0 : std::min(0.05, toNext));
     const auto now = Clock::now();
     const double dt = std::chrono::duration<double>(now - last).count();
@@ -163,25 +181,60 @@ void runPlay(const PlayArgs& a) {
     for (const engine::KeyPress& k : in.keys) {
       const double step = k.shift ? 1.0 / stream.fps : 1.0;
       switch (k.key) {
-        case engine::Key::Space: paused = !paused; seeked = true; break;
-        case engine::Key::Left: position -= step; seeked = true; break;
-        case engine::Key::Right: position += step; seeked = true; break;
-        case engine::Key::Home: position = 0; seeked = true; break;
-        case engine::Key::End: position = duration - 1.0 / stream.fps; seeked = true; break;
-        case engine::Key::L: loop = !loop; break;
-        case engine::Key::Plus: speed = std::min(16.0, speed * 2); seeked = true; break;
-        case engine::Key::Minus: speed = std::max(0.0625, speed / 2); seeked = true; break;
-        case engine::Key::O: orbit = !orbit; break;
-        case engine::Key::C: yaw = std::fmod(yaw + 45, 360); dirty = true; break;
-        case engine::Key::R: yaw = pitch = 0; zoom = 1; dirty = true; break;
+        case engine::Key::Space:
+          paused = !paused;
+          seeked = true;
+          break;
+        case engine::Key::Left:
+          position -= step;
+          seeked = true;
+          break;
+        case engine::Key::Right:
+          position += step;
+          seeked = true;
+          break;
+        case engine::Key::Home:
+          position = 0;
+          seeked = true;
+          break;
+        case engine::Key::End:
+          position = duration - 1.0 / stream.fps;
+          seeked = true;
+          break;
+        case engine::Key::L:
+          loop = !loop;
+          break;
+        case engine::Key::Plus:
+          speed = std::min(16.0, speed * 2);
+          seeked = true;
+          break;
+        case engine::Key::Minus:
+          speed = std::max(0.0625, speed / 2);
+          seeked = true;
+          break;
+        case engine::Key::O:
+          orbit = !orbit;
+          break;
+        case engine::Key::C:
+          yaw = std::fmod(yaw + 45, 360);
+          dirty = true;
+          break;
+        case engine::Key::R:
+          yaw = pitch = 0;
+          zoom = 1;
+          dirty = true;
+          break;
         case engine::Key::F:
           overlay = !overlay;
           viewer.renderer().setMarkedVertices(overlay ? featureVertices : std::vector<uint32_t>{});
           dirty = true;
           break;
         case engine::Key::Escape:
-        case engine::Key::Q: quit = true; break;
-        default: break;  // keys used by other commands
+        case engine::Key::Q:
+          quit = true;
+          break;
+        default:
+          break;  // keys used by other commands
       }
     }
     if (in.closeRequested) quit = true;
@@ -210,20 +263,24 @@ void runPlay(const PlayArgs& a) {
     }
     position = std::max(0.0, position);
     if (seeked && audio) {
-      if (paused) audio->stop();
-      else audio->start(position, speed);
+      if (paused)
+        audio->stop();
+      else
+        audio->start(position, speed);
     }
     const int frame = std::min(count - 1, static_cast<int>(position * stream.fps));
     if (frame != shownFrame || dirty) {
       if (shownFrame >= 0 && frame > shownFrame + 1) dropped += frame - shownFrame - 1;
       const auto values = faps::lowLevelValues(resolved[static_cast<size_t>(frame)]);
-      const float aspect = static_cast<float>(viewer.width()) / static_cast<float>(std::max(1, viewer.height()));
-      viewer.present(frameInput(rig, values), engine::orbitCamera(box, static_cast<float>(yaw), static_cast<float>(pitch),
-                                                                  aspect, 25.0f, static_cast<float>(zoom)));
+      const float aspect =
+          static_cast<float>(viewer.width()) / static_cast<float>(std::max(1, viewer.height()));
+      viewer.present(frameInput(rig, values),
+                     engine::orbitCamera(box, static_cast<float>(yaw), static_cast<float>(pitch),
+                                         aspect, 25.0f, static_cast<float>(zoom)));
       if (frame != shownFrame || presented % 10 == 0) {
         char title[512];
-        std::snprintf(title, sizeof title, "talkinghead — frame %d/%d  %.2fs  %gx%s%s%s", frame, count, position, speed,
-                      paused ? "  [paused]" : "", loop ? "  [loop]" : "",
+        std::snprintf(title, sizeof title, "talkinghead — frame %d/%d  %.2fs  %gx%s%s%s", frame,
+                      count, position, speed, paused ? "  [paused]" : "", loop ? "  [loop]" : "",
                       overlay ? ("  FAPs:" + activeFaps(values)).c_str() : "");
         viewer.setTitle(title);
       }
@@ -238,25 +295,30 @@ void runPlay(const PlayArgs& a) {
     }
   }
   const int messages = viewer.renderer().validationMessageCount();
-  std::cout << "play: presented " << presented << " frames (" << dropped << " dropped to keep time), "
-            << viewer.swapchainRecreations() << " swapchain recreations, " << messages
-            << " validation messages, device " << viewer.renderer().device().name << "\n";
+  std::cout << "play: presented " << presented << " frames (" << dropped
+            << " dropped to keep time), " << viewer.swapchainRecreations()
+            << " swapchain recreations, " << messages << " validation messages, device "
+            << viewer.renderer().device().name << "\n";
 }
 
 void registerPlayCommand(CLI::App& cli) {
-  CLI::App* cmd = cli.add_subcommand("play", "Play a FAP stream on a face in a window, in real time");
+  CLI::App* cmd =
+      cli.add_subcommand("play", "Play a FAP stream on a face in a window, in real time");
   static PlayArgs a;
   cmd->add_option("--model", a.model, "face folder (or its face.json); default: the built-in face");
   cmd->add_option("--fap", a.fap, "the .fap stream")->required();
   cmd->add_option("--wav", a.wav, "audio played along (through ffplay)");
   cmd->add_option("--size", a.size, "initial window size WxH")->capture_default_str();
-  cmd->add_option("--camera", a.camera, "front | three-quarter | profile | orbit")->capture_default_str();
+  cmd->add_option("--camera", a.camera, "front | three-quarter | profile | orbit")
+      ->capture_default_str();
   cmd->add_option("--speed", a.speed, "playback speed")->capture_default_str();
   cmd->add_flag("--loop", a.loop, "loop the stream");
   cmd->add_flag("--overlay", a.overlay, "mark the feature points; list active FAPs in the title");
   cmd->add_flag("--validation", a.validation, "enable the Vulkan validation layer");
-  cmd->add_flag("--allow-audio-mismatch", a.allowAudioMismatch, "play audio whose length differs from the stream");
-  cmd->add_option("--exit-after-frames", a.exitAfterFrames, "quit after presenting N frames (tests)");
+  cmd->add_flag("--allow-audio-mismatch", a.allowAudioMismatch,
+                "play audio whose length differs from the stream");
+  cmd->add_option("--exit-after-frames", a.exitAfterFrames,
+                  "quit after presenting N frames (tests)");
   cmd->add_option("--test-resize", a.testResize, "resize the window to WxH after 5 frames (tests)");
   addPlayOptions(*cmd, a.play);
   cmd->callback([] { runPlay(a); });

@@ -33,8 +33,8 @@ namespace {
 std::pair<int, int> parseSize(const std::string& spec) {
   int w = 0, h = 0;
   char x = 0, extra = 0;
-  if (std::sscanf(spec.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 16 ||
-      h < 16 || w > 8192 || h > 8192)
+  if (std::sscanf(spec.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
+      w < 16 || h < 16 || w > 8192 || h > 8192)
     throw th::InputError("--size", 0, "expected WxH with 16 ≤ W, H ≤ 8192, got '" + spec + "'");
   return {w, h};
 }
@@ -52,8 +52,8 @@ class ProgressBar {
       return;
     }
     const int width = 30, filled = width * percent / 100;
-    std::fprintf(stderr, "\rrender [%.*s%*s] %d/%d", filled, "##############################", width - filled,
-                 "", done, m_total);
+    std::fprintf(stderr, "\rrender [%.*s%*s] %d/%d", filled, "##############################",
+                 width - filled, "", done, m_total);
     if (done == m_total) std::fprintf(stderr, "\n");
     std::fflush(stderr);
   }
@@ -65,7 +65,8 @@ class ProgressBar {
 };
 
 void registerRenderCommand(CLI::App& cli) {
-  CLI::App* cmd = cli.add_subcommand("render", "Render a FAP stream on a face headless: PNG frames and an MP4");
+  CLI::App* cmd =
+      cli.add_subcommand("render", "Render a FAP stream on a face headless: PNG frames and an MP4");
   static std::string model, fap, wav, size = "512x512", out, mp4, camera = "front", frames;
   static bool validation = false, allowAudioMismatch = false;
   static int samples = 4;
@@ -76,11 +77,15 @@ void registerRenderCommand(CLI::App& cli) {
   cmd->add_option("--size", size, "image size WxH")->capture_default_str();
   cmd->add_option("--out", out, "output folder for frame_NNNNN.png")->required();
   cmd->add_option("--mp4", mp4, "also encode an MP4 (needs ffmpeg on PATH)");
-  cmd->add_option("--camera", camera, "front | three-quarter | profile | orbit")->capture_default_str();
+  cmd->add_option("--camera", camera, "front | three-quarter | profile | orbit")
+      ->capture_default_str();
   cmd->add_option("--frames", frames, "inclusive frame range A:B (0-based)");
-  cmd->add_option("--msaa", samples, "samples per pixel (1 or 4)")->check(CLI::IsMember({1, 4}))->capture_default_str();
+  cmd->add_option("--msaa", samples, "samples per pixel (1 or 4)")
+      ->check(CLI::IsMember({1, 4}))
+      ->capture_default_str();
   cmd->add_flag("--validation", validation, "enable the Vulkan validation layer");
-  cmd->add_flag("--allow-audio-mismatch", allowAudioMismatch, "pad or cut audio whose length differs from the stream");
+  cmd->add_flag("--allow-audio-mismatch", allowAudioMismatch,
+                "pad or cut audio whose length differs from the stream");
   addPlayOptions(*cmd, play);
   cmd->callback([] {
     namespace fs = std::filesystem;
@@ -101,13 +106,15 @@ void registerRenderCommand(CLI::App& cli) {
     if (!wav.empty()) {
       wavPath = wav;
       const WavInfo info = readWavInfo(*wavPath);
-      if (!allowAudioMismatch) checkAudioMatchesStream(*wavPath, info, count / stream.fps, stream.fps);
+      if (!allowAudioMismatch)
+        checkAudioMatchesStream(*wavPath, info, count / stream.fps, stream.fps);
     }
     fs::path ffmpeg;
     if (!mp4.empty()) {
       ffmpeg = findExecutable("ffmpeg");
       if (ffmpeg.empty())
-        throw th::EnvironmentError("--mp4 needs the ffmpeg executable on PATH (Debian: apt-get install ffmpeg)");
+        throw th::EnvironmentError(
+            "--mp4 needs the ffmpeg executable on PATH (Debian: apt-get install ffmpeg)");
     }
     const fs::path facePath = faceOrDefault(model, "--model");
     const Face face = loadFace(facePath);
@@ -121,14 +128,15 @@ void registerRenderCommand(CLI::App& cli) {
     ro.samples = samples;
     ro.validation = validation;
     engine::Renderer renderer(ro);
-    std::fprintf(stderr, "render: %s on %s (%s), %d×%d, frames %d..%d of %d at %g fps\n", facePath.string().c_str(),
-                 renderer.device().name.c_str(), renderer.device().type.c_str(), width, height, first, last, count,
-                 stream.fps);
+    std::fprintf(stderr, "render: %s on %s (%s), %d×%d, frames %d..%d of %d at %g fps\n",
+                 facePath.string().c_str(), renderer.device().name.c_str(),
+                 renderer.device().type.c_str(), width, height, first, last, count, stream.fps);
     renderer.setMesh(mesh);
 
     std::error_code ec;
     fs::create_directories(out, ec);
-    if (!fs::is_directory(out)) throw th::EnvironmentError("cannot create the output folder " + out);
+    if (!fs::is_directory(out))
+      throw th::EnvironmentError("cannot create the output folder " + out);
     const float aspect = static_cast<float>(width) / static_cast<float>(height);
     ProgressBar bar(last - first + 1);
     FrameWriter writer;  // atomic PNG writes on a worker thread; its destructor drains the queue
@@ -141,8 +149,9 @@ void registerRenderCommand(CLI::App& cli) {
         image = &renderer.render(frameInput(rig, values), cam);
       } catch (const th::EnvironmentError& e) {
         // A lost or hung device: what is on disk stays valid, and no MP4 is started.
-        throw th::EnvironmentError(std::string(e.what()) + "; stopped at frame " + std::to_string(i) + ", " +
-                                   std::to_string(i - first) + " complete frames are in " + out +
+        throw th::EnvironmentError(std::string(e.what()) + "; stopped at frame " +
+                                   std::to_string(i) + ", " + std::to_string(i - first) +
+                                   " complete frames are in " + out +
                                    (mp4.empty() ? "" : ", no MP4 written"));
       }
       char name[32];
@@ -151,10 +160,13 @@ void registerRenderCommand(CLI::App& cli) {
       bar.update(i - first + 1);
     }
     writer.finish();
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (validation && renderer.validationMessageCount() > 0)
-      std::fprintf(stderr, "render: %d Vulkan validation messages\n", renderer.validationMessageCount());
-    std::cout << "wrote " << (last - first + 1) << " frames to " << out << " (" << seconds << " s)\n";
+      std::fprintf(stderr, "render: %d Vulkan validation messages\n",
+                   renderer.validationMessageCount());
+    std::cout << "wrote " << (last - first + 1) << " frames to " << out << " (" << seconds
+              << " s)\n";
     if (!mp4.empty()) {
       Mp4Job job;
       job.framesDir = out;

@@ -14,16 +14,19 @@ engine::DeformableMesh toDeformableMesh(const Face& face, const faps::FaceRig& r
   engine::DeformableMesh out;
   out.rest.resize(3 * static_cast<size_t>(V));
   for (int i = 0; i < V; ++i)
-    for (int c = 0; c < 3; ++c) out.rest[3 * static_cast<size_t>(i) + c] = static_cast<float>(rig.neutral(i, c));
+    for (int c = 0; c < 3; ++c)
+      out.rest[3 * static_cast<size_t>(i) + c] = static_cast<float>(rig.neutral(i, c));
   out.triangles.resize(3 * static_cast<size_t>(m.faceCount()));
   for (int f = 0; f < m.faceCount(); ++f)
-    for (int c = 0; c < 3; ++c) out.triangles[3 * static_cast<size_t>(f) + c] = static_cast<uint32_t>(m.F(f, c));
+    for (int c = 0; c < 3; ++c)
+      out.triangles[3 * static_cast<size_t>(f) + c] = static_cast<uint32_t>(m.F(f, c));
   if (m.hasUV()) {
     out.cornerUv.resize(6 * static_cast<size_t>(m.faceCount()));
     for (int f = 0; f < m.faceCount(); ++f)
       for (int c = 0; c < 3; ++c)
         for (int a = 0; a < 2; ++a)
-          out.cornerUv[(3 * static_cast<size_t>(f) + c) * 2 + a] = static_cast<float>(m.UV(m.FUV(f, c), a));
+          out.cornerUv[(3 * static_cast<size_t>(f) + c) * 2 + a] =
+              static_cast<float>(m.UV(m.FUV(f, c), a));
   }
 
   // Materials: eyeballs by the rig, teeth/tongue as the remaining smaller components.
@@ -36,8 +39,10 @@ engine::DeformableMesh toDeformableMesh(const Face& face, const faps::FaceRig& r
       for (int v : eye->vertices) eyeComponents.insert(component[static_cast<size_t>(v)]);
   for (int i = 0; i < V; ++i) {
     const int c = component[static_cast<size_t>(i)];
-    if (eyeComponents.count(c)) out.material[static_cast<size_t>(i)] = static_cast<uint32_t>(engine::Material::Eye);
-    else if (c != 0) out.material[static_cast<size_t>(i)] = static_cast<uint32_t>(engine::Material::Mouth);
+    if (eyeComponents.count(c))
+      out.material[static_cast<size_t>(i)] = static_cast<uint32_t>(engine::Material::Eye);
+    else if (c != 0)
+      out.material[static_cast<size_t>(i)] = static_cast<uint32_t>(engine::Material::Mouth);
   }
 
   // Basis: column n of rig.basis (rows 3i+c) → coefficient n, vertex i, axis c.
@@ -57,7 +62,8 @@ engine::DeformableMesh toDeformableMesh(const Face& face, const faps::FaceRig& r
     out.skinBone[4 * static_cast<size_t>(v) + slot] = bone;
     out.skinWeight[4 * static_cast<size_t>(v) + slot] = static_cast<float>(w);
   };
-  for (size_t k = 0; k < rig.leftEye.vertices.size(); ++k) setSlot(rig.leftEye.vertices[k], 0, 0, rig.leftEye.weights[k]);
+  for (size_t k = 0; k < rig.leftEye.vertices.size(); ++k)
+    setSlot(rig.leftEye.vertices[k], 0, 0, rig.leftEye.weights[k]);
   for (size_t k = 0; k < rig.rightEye.vertices.size(); ++k)
     setSlot(rig.rightEye.vertices[k], 1, 1, rig.rightEye.weights[k]);
   for (int i = 0; i < V; ++i)
@@ -73,7 +79,8 @@ engine::DeformableMesh toDeformableMesh(const Face& face, const faps::FaceRig& r
   return out;
 }
 
-engine::FrameInput frameInput(const faps::FaceRig& rig, const std::array<double, faps::kFapCount>& raw) {
+engine::FrameInput frameInput(const faps::FaceRig& rig,
+                              const std::array<double, faps::kFapCount>& raw) {
   engine::FrameInput in;
   const std::array<double, faps::kFapCount> values = rig.limited(raw);  // as FaceRig::deform
   in.coefficients.assign(values.begin(), values.end());

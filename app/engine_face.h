@@ -27,7 +27,8 @@ engine::DeformableMesh toDeformableMesh(const Face& face, const faps::FaceRig& r
 
 // Coefficients (68 values in FAPU counts, clamped to the rig's ranges of motion as
 // FaceRig::deform does) and the three bones of one frame.
-engine::FrameInput frameInput(const faps::FaceRig& rig, const std::array<double, faps::kFapCount>& values);
+engine::FrameInput frameInput(const faps::FaceRig& rig,
+                              const std::array<double, faps::kFapCount>& values);
 
 // The neutral face's bounding box (cameras frame it) and its height (y extent).
 engine::Box faceBox(const faps::FaceRig& rig);

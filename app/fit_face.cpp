@@ -270,14 +270,14 @@ nlohmann::json fitFace(const FitRequest& req) {
     report["refine"]["tighten"] = tightenJson(fit.tighten);
     report["refine"]["sample_tighten"] = tightenJson(fit.sampleTighten);
     if (req.options.repairFolds)
-      report["refine"]["fold_repair"] = {{"new_inversions_before", fit.foldRepair.newInversions},
-                                         {"rounds", fit.foldRepair.rounds},
-                                         {"vertices_pulled", fit.foldRepair.verticesPulled},
-                                         {"new_inversions_after", fit.foldRepair.remaining},
-                                         {"untangle_rounds", fit.foldRepair.untangleRounds},
-                                         {"inverted_after", fit.foldRepair.inverted},
-                                         {"toward", fit.repairedTowardCage ? "refined cage"
-                                                                           : "paper"}};
+      report["refine"]["fold_repair"] = {
+          {"new_inversions_before", fit.foldRepair.newInversions},
+          {"rounds", fit.foldRepair.rounds},
+          {"vertices_pulled", fit.foldRepair.verticesPulled},
+          {"new_inversions_after", fit.foldRepair.remaining},
+          {"untangle_rounds", fit.foldRepair.untangleRounds},
+          {"inverted_after", fit.foldRepair.inverted},
+          {"toward", fit.repairedTowardCage ? "refined cage" : "paper"}};
     if (req.options.slideToLandmarks) {
       const std::vector<double>& share = fit.slide.share;
       report["refine"]["landmark_slide"] = {

@@ -47,8 +47,8 @@ class CageLayers {
     for (Eigen::Index g = 0; g < F.rows(); ++g)
       for (int e = 0; e < 3; ++e) {
         const int a = F(g, e), b = F(g, (e + 1) % 3);
-        auto [it, inserted] = id.try_emplace({std::min(a, b), std::max(a, b)},
-                                             static_cast<int>(m_edges.size()));
+        auto [it, inserted] =
+            id.try_emplace({std::min(a, b), std::max(a, b)}, static_cast<int>(m_edges.size()));
         if (inserted) {
           m_edges.push_back({a, b});
           const Eigen::Vector3d d = V.row(b) - V.row(a);
@@ -120,8 +120,8 @@ class CageLayers {
       Eigen::Vector3d dbl = Eigen::Vector3d::Zero();
       if (!self)
         for (int k = 0; k < 3; ++k)  // φ_k at η' = ∇φ_k·(η − v_{k+1})
-          dbl[k] = kInv4Pi * (-T.grad[k].dot(*corner[(k + 1) % 3]) * omega +
-                              h * T.grad[k].dot(sumML));
+          dbl[k] =
+              kInv4Pi * (-T.grad[k].dot(*corner[(k + 1) % 3]) * omega + h * T.grad[k].dot(sumML));
       out(static_cast<int>(g), kInv4Pi * (sumDL + h * omega), dbl);
     }
   }

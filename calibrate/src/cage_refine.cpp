@@ -5,10 +5,10 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
-#include <map>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <set>
 
@@ -18,7 +18,8 @@ namespace {
 using Triplet = Eigen::Triplet<double>;
 using SpMat = Eigen::SparseMatrix<double>;
 
-// Uniform graph Laplacian of a triangle mesh's edges (#C×#C): row i = deg(i)·e_i − Σ_neighbours e_j.
+// Uniform graph Laplacian of a triangle mesh's edges (#C×#C): row i = deg(i)·e_i − Σ_neighbours
+// e_j.
 SpMat graphLaplacian(const th::MatX3i& F, int n) {
   std::set<std::pair<int, int>> edges;
   for (Eigen::Index f = 0; f < F.rows(); ++f)
@@ -72,8 +73,7 @@ std::vector<bool> invertedTriangles(const th::MatX3d& rest, const th::MatX3i& F,
 
 FoldRepairResult repairFolds(const th::MatX3d& V, const th::MatX3d& reference,
                              const th::MatX3d& rest, const th::MatX3i& F,
-                             const std::vector<bool>& movable, int maxRounds,
-                             RepairReach reach) {
+                             const std::vector<bool>& movable, int maxRounds, RepairReach reach) {
   assert(static_cast<Eigen::Index>(movable.size()) == V.rows());
   assert(V.rows() == reference.rows() && V.rows() == rest.rows());
   const Eigen::Index n = V.rows();
@@ -291,7 +291,7 @@ RefineResult refineCage(const th::MatX3d& P0, const SparseWeights& H, const th::
 
   Eigen::SimplicialLDLT<SpMat> solver;  // reads the lower triangle only
   bool analysed = false;
-  const SpMat Hc(H);  // column-major copy
+  const SpMat Hc(H);                                         // column-major copy
   const Eigen::MatrixXd HcC0 = Hc * Eigen::MatrixXd(cage0);  // constant across iterations
   // The normal matrix Hᵀ W H + α LᵀL + μ H_Lᵀ H_L changes only through W. Its lower triangle's
   // pattern and the constant part are built once; each iteration adds w_i·h_ij·h_ik of every
@@ -587,7 +587,8 @@ th::MatX3d tightenToSurface(const th::MatX3d& V, const th::MatX3i& F, const th::
   const int allowed = countInverted(V);
   std::vector<bool> untangleMask = movable;
   if (options.holdLandmarks)
-    for (const LandmarkConstraint& l : landmarks) untangleMask[static_cast<size_t>(l.vertex)] = false;
+    for (const LandmarkConstraint& l : landmarks)
+      untangleMask[static_cast<size_t>(l.vertex)] = false;
   th::MatX3d X = V;
   ProjectionSystem system(F, static_cast<int>(V.rows()));  // shared by the rounds
   for (int round = 0; round < options.rounds; ++round) {

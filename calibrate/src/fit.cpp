@@ -121,8 +121,8 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
     for (const LandmarkConstraint& l : held)
       if (skin[static_cast<size_t>(l.vertex)]) heldSkin.push_back(l);
     if (options.projectToSurface)
-      out.V = projectToSurface(out.V, generic.F, skin, bvh, inputNormals, heldSkin,
-                               options.project, &generic.V);
+      out.V = projectToSurface(out.V, generic.F, skin, bvh, inputNormals, heldSkin, options.project,
+                               &generic.V);
     stage("project");
     if (options.untangleFolds)
       out.untangle = untangleFolds(out.V, generic.V, out.deformed, generic.F, skin);
@@ -151,8 +151,7 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
         std::vector<bool> aroundLandmarks = movable;
         for (const LandmarkConstraint& l : heldSkin)
           aroundLandmarks[static_cast<size_t>(l.vertex)] = false;
-        const std::initializer_list<const std::vector<bool>*> masks = {&aroundLandmarks,
-                                                                       &movable};
+        const std::initializer_list<const std::vector<bool>*> masks = {&aroundLandmarks, &movable};
         for (const std::vector<bool>* first : masks) {
           FoldRepairResult a = repairFolds(projected, cageV, generic.V, generic.F, *first);
           for (const std::vector<bool>* mask : masks) {

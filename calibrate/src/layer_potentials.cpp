@@ -13,8 +13,8 @@ TriangleGeometry triangleGeometry(const Eigen::Vector3d& v0, const Eigen::Vector
   T.v[0] = v0, T.v[1] = v1, T.v[2] = v2;
   const Eigen::Vector3d c = (v1 - v0).cross(v2 - v0);
   const double twiceArea = c.norm();
-  const double scale = std::max({(v1 - v0).squaredNorm(), (v2 - v1).squaredNorm(),
-                                 (v0 - v2).squaredNorm()});
+  const double scale =
+      std::max({(v1 - v0).squaredNorm(), (v2 - v1).squaredNorm(), (v0 - v2).squaredNorm()});
   if (!(twiceArea > 1e-14 * scale)) throw std::invalid_argument("degenerate cage triangle");
   T.area = 0.5 * twiceArea;
   T.n = c / twiceArea;

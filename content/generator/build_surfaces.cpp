@@ -23,8 +23,8 @@ th::Mesh buildSkin(double gridStep) {
   return m;
 }
 
-th::Mesh buildSmallPart(double (*sdf)(const Eigen::Vector3d&), const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
-                        double gridStep, double edgeLength) {
+th::Mesh buildSmallPart(double (*sdf)(const Eigen::Vector3d&), const Eigen::Vector3d& lo,
+                        const Eigen::Vector3d& hi, double gridStep, double edgeLength) {
   const Field f = [sdf](const Vec3& p) { return sdf(p); };
   th::Mesh m = surfaceNets(f, lo, hi, gridStep);
   for (Eigen::Index i = 0; i < m.V.rows(); ++i) {
@@ -48,7 +48,8 @@ th::Mesh buildEyeball(const Eigen::Vector3d& centre, double radius, int rings, i
     const double theta = std::numbers::pi * r / rings;  // from the front pole
     for (int s = 0; s < segments; ++s) {
       const double phi = 2 * std::numbers::pi * s / segments;
-      const Eigen::Vector3d d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+      const Eigen::Vector3d d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                              std::cos(theta));
       m.V.row(1 + (r - 1) * segments + s) = (centre + radius * d).transpose();
     }
   }
@@ -61,9 +62,11 @@ th::Mesh buildEyeball(const Eigen::Vector3d& centre, double radius, int rings, i
       faces.emplace_back(ring(r, s), ring(r + 1, s), ring(r + 1, s + 1));
       faces.emplace_back(ring(r, s), ring(r + 1, s + 1), ring(r, s + 1));
     }
-  for (int s = 0; s < segments; ++s) faces.emplace_back(n - 1, ring(rings - 1, s + 1), ring(rings - 1, s));
+  for (int s = 0; s < segments; ++s)
+    faces.emplace_back(n - 1, ring(rings - 1, s + 1), ring(rings - 1, s));
   m.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
-  for (size_t i = 0; i < faces.size(); ++i) m.F.row(static_cast<Eigen::Index>(i)) = faces[i].transpose();
+  for (size_t i = 0; i < faces.size(); ++i)
+    m.F.row(static_cast<Eigen::Index>(i)) = faces[i].transpose();
   // Outward orientation check: (v1 − v0) × (v2 − v0) of the first face must point to +z.
   const Eigen::Vector3d a = m.V.row(m.F(0, 0)), b = m.V.row(m.F(0, 1)), c = m.V.row(m.F(0, 2));
   if ((b - a).cross(c - a).z() < 0) m.F.col(1).swap(m.F.col(2));
@@ -85,7 +88,9 @@ th::Mesh concatenate(const std::vector<Part>& parts, std::vector<int>* partOfVer
     const th::Mesh& m = parts[k].mesh;
     out.V.middleRows(ov, m.V.rows()) = m.V;
     out.F.middleRows(of, m.F.rows()) = m.F.array() + static_cast<int>(ov);
-    if (partOfVertex) partOfVertex->insert(partOfVertex->end(), static_cast<size_t>(m.V.rows()), static_cast<int>(k));
+    if (partOfVertex)
+      partOfVertex->insert(partOfVertex->end(), static_cast<size_t>(m.V.rows()),
+                           static_cast<int>(k));
     ov += m.V.rows();
     of += m.F.rows();
   }

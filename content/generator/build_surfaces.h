@@ -15,8 +15,8 @@ struct Part {
 // Skin: surface nets at `gridStep` cm, adaptive decimation, tangential relaxation.
 th::Mesh buildSkin(double gridStep = 0.1);
 // A closed implicit part (teeth, tongue) inside the given box.
-th::Mesh buildSmallPart(double (*sdf)(const Eigen::Vector3d&), const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
-                        double gridStep, double edgeLength);
+th::Mesh buildSmallPart(double (*sdf)(const Eigen::Vector3d&), const Eigen::Vector3d& lo,
+                        const Eigen::Vector3d& hi, double gridStep, double edgeLength);
 // UV sphere with its pole on +z (the pupil is the pole vertex), `rings` × `segments`.
 th::Mesh buildEyeball(const Eigen::Vector3d& centre, double radius, int rings, int segments);
 

@@ -11,10 +11,19 @@
 
 namespace content {
 
-enum PartId { kSkin = 0, kLeftEye, kRightEye, kUpperTeeth, kLowerTeeth, kTongue, kSpineMarker, kPartCount };
+enum PartId {
+  kSkin = 0,
+  kLeftEye,
+  kRightEye,
+  kUpperTeeth,
+  kLowerTeeth,
+  kTongue,
+  kSpineMarker,
+  kPartCount
+};
 
 struct PlacedPoints {
-  std::map<std::string, int> vertex;        // name → vertex index in the combined mesh
+  std::map<std::string, int> vertex;          // name → vertex index in the combined mesh
   std::map<std::string, std::string> absent;  // name → why the point does not exist here
 };
 

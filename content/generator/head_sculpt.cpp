@@ -12,7 +12,9 @@ namespace {
 
 const HeadShape kShape{};
 
-double sq(double v) { return v * v; }
+double sq(double v) {
+  return v * v;
+}
 double smooth01(double t) {
   t = std::clamp(t, 0.0, 1.0);
   return t * t * (3 - 2 * t);
@@ -23,7 +25,7 @@ double smooth01(double t) {
 double almond(double u, double v, double w, double up, double down) {
   const double rUp = (w * w + up * up) / (2 * up);
   const double rDown = (w * w + down * down) / (2 * down);
-  const double dUp = std::hypot(u, v - (up - rUp)) - rUp;       // disc whose top is the upper lid
+  const double dUp = std::hypot(u, v - (up - rUp)) - rUp;  // disc whose top is the upper lid
   const double dDown = std::hypot(u, v + (down - rDown)) - rDown;
   return std::max(dUp, dDown);
 }
@@ -43,11 +45,17 @@ double lipTube(const Vec3& p, double yc, double zc, double ry, double rz, double
 }
 
 // Lips: thick enough that the slit cuts flat faces that nearly meet (lips touching).
-double upperLip(const Vec3& p) { return lipTube(p, -4.05, 9.38, 0.55, 0.5, 2.45); }
-double lowerLip(const Vec3& p) { return lipTube(p, -5.0, 9.22, 0.6, 0.52, 2.4); }
+double upperLip(const Vec3& p) {
+  return lipTube(p, -4.05, 9.38, 0.55, 0.5, 2.45);
+}
+double lowerLip(const Vec3& p) {
+  return lipTube(p, -5.0, 9.22, 0.6, 0.52, 2.4);
+}
 
 // Mirror to the face's left for the paired features.
-Vec3 left(const Vec3& p) { return {std::abs(p.x()), p.y(), p.z()}; }
+Vec3 left(const Vec3& p) {
+  return {std::abs(p.x()), p.y(), p.z()};
+}
 
 // Ear frame: outward, slightly forward-facing plate behind the jaw joint.
 struct EarFrame {
@@ -104,8 +112,9 @@ double craniumAndFace(const Vec3& p, bool withEars = true) {
   if ((pl - Vec3(8.6, 4.6, 5.4)).norm() < 4.5)
     d = ssub(d, ellipsoid(pl, Vec3(8.6, 4.6, 5.4), Vec3(1.9, 3.2, 3.0)), 1.2);
   // Brow ridge.
-  d = unionNear(d, pl, Vec3(2.2, 5.0, 7.9), 3.2, 1.4,
-                [&] { return roundCone(pl, Vec3(0.0, 5.0, 8.4), Vec3(4.0, 5.05, 7.25), 0.5, 0.3); });
+  d = unionNear(d, pl, Vec3(2.2, 5.0, 7.9), 3.2, 1.4, [&] {
+    return roundCone(pl, Vec3(0.0, 5.0, 8.4), Vec3(4.0, 5.05, 7.25), 0.5, 0.3);
+  });
   // Mid-face (maxilla) and mandible.
   d = smin(d, ellipsoid(p, Vec3(0, -1.9, 3.6), Vec3(4.9, 5.6, 5.7)), 2.0);
   d = smin(d, ellipsoid(p, Vec3(0, -5.6, 1.6), Vec3(5.1, 3.0, 6.3)), 1.8);
@@ -130,9 +139,8 @@ double craniumAndFace(const Vec3& p, bool withEars = true) {
     return nose;
   });
   // Lips.
-  d = unionNear(d, p, Vec3(0, -4.5, 9.0), 3.4, 0.35, [&] {
-    return std::min(upperLip(p), lowerLip(p));
-  }, 0.5);
+  d = unionNear(
+      d, p, Vec3(0, -4.5, 9.0), 3.4, 0.35, [&] { return std::min(upperLip(p), lowerLip(p)); }, 0.5);
   // Eyelids: a shell around each eyeball.
   const Vec3& ec = kShape.eyeCentre;
   d = unionNear(d, pl, Vec3(3.2, 3.0, 5.5), 2.7, 1.0,
@@ -157,9 +165,9 @@ double socketCarve(const Vec3& p) {
   const double ball = sphere(pl, ec, kShape.eyeRadius + kShape.socketGap);
   // Canthal tilt: the outer corner sits a little higher.
   const double u = pl.x() - ec.x(), v = pl.y() - ec.y() - 0.06 * u;
-  const double aperture = std::max(almond(u, v, kShape.apertureHalfWidth, kShape.apertureUp,
-                                          kShape.apertureDown),
-                                   ec.z() + 0.3 - pl.z());
+  const double aperture =
+      std::max(almond(u, v, kShape.apertureHalfWidth, kShape.apertureUp, kShape.apertureDown),
+               ec.z() + 0.3 - pl.z());
   return std::min(ball, aperture);
 }
 
@@ -176,10 +184,18 @@ double neck(const Vec3& p) {
 
 }  // namespace
 
-const HeadShape& headShape() { return kShape; }
-double earDistance(const Vec3& p) { return earSdf(left(p)); }
-double headWithoutEarsDistance(const Vec3& p) { return craniumAndFace(p, false); }
-double lipDistance(const Vec3& p) { return std::min(upperLip(p), lowerLip(p)); }
+const HeadShape& headShape() {
+  return kShape;
+}
+double earDistance(const Vec3& p) {
+  return earSdf(left(p));
+}
+double headWithoutEarsDistance(const Vec3& p) {
+  return craniumAndFace(p, false);
+}
+double lipDistance(const Vec3& p) {
+  return std::min(upperLip(p), lowerLip(p));
+}
 
 double skinSdf(const Vec3& p) {
   double d = craniumAndFace(p);
@@ -187,7 +203,8 @@ double skinSdf(const Vec3& p) {
   // Carve only near the carved features (ssub(d, c, k) = d once c ≥ −d + k).
   if ((p - Vec3(0, -4.6, 7.8)).norm() - 3.6 < -d + 0.06) d = ssub(d, mouthCarve(p), 0.06);
   if ((left(p) - kShape.eyeCentre).norm() - 2.2 < -d + 0.08) d = ssub(d, socketCarve(p), 0.08);
-  if ((left(p) - Vec3(0.55, -2.05, 9.72)).norm() - 0.6 < -d + 0.08) d = ssub(d, nostrilCarve(p), 0.08);
+  if ((left(p) - Vec3(0.55, -2.05, 9.72)).norm() - 0.6 < -d + 0.08)
+    d = ssub(d, nostrilCarve(p), 0.08);
   return d;
 }
 
@@ -196,16 +213,21 @@ namespace {
 double teethArch(const Vec3& p, double front, double y0, double y1, double halfWidth) {
   const double x = std::abs(p.x());
   const double zc = front - 0.2 - 0.22 * x * x;
-  const double band = std::max({std::abs(p.z() - zc) - 0.2, std::abs(p.y() - 0.5 * (y0 + y1)) - 0.5 * (y1 - y0),
-                                x - halfWidth});
+  const double band =
+      std::max({std::abs(p.z() - zc) - 0.2, std::abs(p.y() - 0.5 * (y0 + y1)) - 0.5 * (y1 - y0),
+                x - halfWidth});
   return band - 0.04;  // slightly rounded
 }
 }  // namespace
 
 // The rows nearly meet (closed mouth) with 0.04 cm between the upper row's bottom surface and
 // the lower row's top surface.
-double upperTeethSdf(const Vec3& p) { return teethArch(p, 8.35, -4.5, -3.95, 1.75); }
-double lowerTeethSdf(const Vec3& p) { return teethArch(p, 8.18, -5.25, -4.62, 1.65); }
+double upperTeethSdf(const Vec3& p) {
+  return teethArch(p, 8.35, -4.5, -3.95, 1.75);
+}
+double lowerTeethSdf(const Vec3& p) {
+  return teethArch(p, 8.18, -5.25, -4.62, 1.65);
+}
 double tongueSdf(const Vec3& p) {
   return ellipsoid(p, Vec3(0, -5.0, 6.3), Vec3(1.4, 0.38, 1.15));
 }
@@ -214,7 +236,8 @@ SkinRegion skinRegion(const Vec3& p) {
   if (mouthCarve(p) < 0.12 && p.z() < 8.45) return SkinRegion::MouthInterior;
   if (nostrilCarve(p) < 0.1 && p.y() > -2.2) return SkinRegion::NostrilInterior;
   const Vec3& ec = kShape.eyeCentre;
-  if (left(p).z() < ec.z() + 0.95 && (left(p) - ec).norm() < kShape.eyeRadius + kShape.socketGap + 0.12)
+  if (left(p).z() < ec.z() + 0.95 &&
+      (left(p) - ec).norm() < kShape.eyeRadius + kShape.socketGap + 0.12)
     return SkinRegion::SocketInterior;
   return SkinRegion::Skin;
 }
@@ -247,7 +270,8 @@ Eigen::Vector3d skinColour(const Vec3& p) {
     const double theta = std::atan2(std::abs(p.x()), p.z() + 0.5);
     const double hairlineY = 4.25 + 4.5 * std::cos(theta) - 0.75 * std::cos(2 * theta);
     double hair = smooth01((p.y() - hairlineY) / 0.5 + 0.5);
-    if (hair > 0 && earSdf(pl) < 0.05 && craniumAndFace(p, false) > 0.02) hair = 0.0;  // not on the ears
+    if (hair > 0 && earSdf(pl) < 0.05 && craniumAndFace(p, false) > 0.02)
+      hair = 0.0;  // not on the ears
     const Eigen::Vector3d hairC(0.17, 0.11, 0.07);
     c += hair * (hairC - c);
   }

@@ -19,23 +19,23 @@ struct HeadShape {
   // Left eye (the right one mirrors x).
   Vec3 eyeCentre{3.2, 3.0, 7.05};
   double eyeRadius = 1.2;
-  double socketGap = 0.1;         // eyeball to socket wall
+  double socketGap = 0.1;  // eyeball to socket wall
   double apertureHalfWidth = 1.45;
-  double apertureUp = 0.6;        // lid margin above the pupil (tangent to the iris)
-  double apertureDown = 0.52;     // below
-  double irisRadius = 0.56;       // = (apertureUp + apertureDown) / 2: lids tangent to the iris
+  double apertureUp = 0.6;     // lid margin above the pupil (tangent to the iris)
+  double apertureDown = 0.52;  // below
+  double irisRadius = 0.56;    // = (apertureUp + apertureDown) / 2: lids tangent to the iris
   // Mouth.
-  double mouthY = -4.5;           // lip line (horizontal)
+  double mouthY = -4.5;  // lip line (horizontal)
   double slitHalfGap = 0.1;
-  double mouthHalfWidth = 2.35;   // inner lip corners
-  double lipFrontZ = 9.6;         // slit front at x = 0
+  double mouthHalfWidth = 2.35;  // inner lip corners
+  double lipFrontZ = 9.6;        // slit front at x = 0
   // Nose.
-  Vec3 noseTip{0, -1.1, 10.35};   // centre of the tip sphere
+  Vec3 noseTip{0, -1.1, 10.35};  // centre of the tip sphere
   double noseTipRadius = 0.85;
   Vec3 subnasale{0, -2.3, 9.45};
   // Neck cut and spine.
   double neckBottomY = -12.5;
-  Vec3 spineTop{0, -3.6, -2.0};   // FP 7.1, the head's rotation centre
+  Vec3 spineTop{0, -3.6, -2.0};  // FP 7.1, the head's rotation centre
 };
 
 const HeadShape& headShape();

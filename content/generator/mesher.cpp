@@ -49,7 +49,9 @@ th::Mesh surfaceNets(const Field& f, const Vec3& lo, const Vec3& hi, double h) {
   const int ny = static_cast<int>(std::ceil((hi.y() - lo.y()) / h)) + 1;
   const int nz = static_cast<int>(std::ceil((hi.z() - lo.z()) / h)) + 1;
   auto node = [&](int i, int j, int k) { return (static_cast<size_t>(k) * ny + j) * nx + i; };
-  auto pos = [&](int i, int j, int k) { return Vec3(lo.x() + i * h, lo.y() + j * h, lo.z() + k * h); };
+  auto pos = [&](int i, int j, int k) {
+    return Vec3(lo.x() + i * h, lo.y() + j * h, lo.z() + k * h);
+  };
   std::vector<float> value(static_cast<size_t>(nx) * ny * nz);
   // Coarse pass on blocks of B³ cells: blocks far from the surface are filled without
   // evaluating every node (the field is a distance bound, so the sign cannot change there).
@@ -60,7 +62,8 @@ th::Mesh surfaceNets(const Field& f, const Vec3& lo, const Vec3& hi, double h) {
   for (int bk = 0; bk < nz; bk += B)
     for (int bj = 0; bj < ny; bj += B)
       for (int bi = 0; bi < nx; bi += B) {
-        const int ei = std::min(bi + B, nx - 1), ej = std::min(bj + B, ny - 1), ek = std::min(bk + B, nz - 1);
+        const int ei = std::min(bi + B, nx - 1), ej = std::min(bj + B, ny - 1),
+                  ek = std::min(bk + B, nz - 1);
         const Vec3 centre = 0.5 * (pos(bi, bj, bk) + pos(ei, ej, ek));
         const double dc = f(centre);
         const bool far = std::abs(dc) > reach;
@@ -129,25 +132,30 @@ th::Mesh surfaceNets(const Field& f, const Vec3& lo, const Vec3& hi, double h) {
         if (i + 1 < nx - 1 || true) {
           const float v1 = value[node(i + 1, j, k)];
           if ((v0 < 0) != (v1 < 0))
-            emit(cell(i, j - 1, k - 1), cell(i, j, k - 1), cell(i, j, k), cell(i, j - 1, k), !(v0 < 0));
+            emit(cell(i, j - 1, k - 1), cell(i, j, k - 1), cell(i, j, k), cell(i, j - 1, k),
+                 !(v0 < 0));
         }
         {
           const float v1 = value[node(i, j + 1, k)];  // y edge: cells in the (z, x) plane
           if ((v0 < 0) != (v1 < 0))
-            emit(cell(i - 1, j, k - 1), cell(i - 1, j, k), cell(i, j, k), cell(i, j, k - 1), !(v0 < 0));
+            emit(cell(i - 1, j, k - 1), cell(i - 1, j, k), cell(i, j, k), cell(i, j, k - 1),
+                 !(v0 < 0));
         }
         {
           const float v1 = value[node(i, j, k + 1)];  // z edge: cells in the (x, y) plane
           if ((v0 < 0) != (v1 < 0))
-            emit(cell(i - 1, j - 1, k), cell(i, j - 1, k), cell(i, j, k), cell(i - 1, j, k), !(v0 < 0));
+            emit(cell(i - 1, j - 1, k), cell(i, j - 1, k), cell(i, j, k), cell(i - 1, j, k),
+                 !(v0 < 0));
         }
       }
   th::Mesh m;
   m.V.resize(static_cast<Eigen::Index>(verts.size()), 3);
-  for (size_t i = 0; i < verts.size(); ++i) m.V.row(static_cast<Eigen::Index>(i)) = verts[i].transpose();
+  for (size_t i = 0; i < verts.size(); ++i)
+    m.V.row(static_cast<Eigen::Index>(i)) = verts[i].transpose();
   m.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
   for (size_t i = 0; i < faces.size(); ++i)
-    for (int c = 0; c < 3; ++c) m.F(static_cast<Eigen::Index>(i), c) = faces[i][static_cast<size_t>(c)];
+    for (int c = 0; c < 3; ++c)
+      m.F(static_cast<Eigen::Index>(i), c) = faces[i][static_cast<size_t>(c)];
   return m;
 }
 
@@ -198,18 +206,22 @@ struct WorkMesh {
     int k = 0;
     for (size_t f = 0; f < F.size(); ++f)
       if (faceAlive[f]) {
-        for (int c = 0; c < 3; ++c) m.F(k, c) = remap[static_cast<size_t>(F[f][static_cast<size_t>(c)])];
+        for (int c = 0; c < 3; ++c)
+          m.F(k, c) = remap[static_cast<size_t>(F[f][static_cast<size_t>(c)])];
         ++k;
       }
     return m;
   }
 };
 
-Vec3 faceNormal(const Vec3& a, const Vec3& b, const Vec3& c) { return (b - a).cross(c - a); }
+Vec3 faceNormal(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return (b - a).cross(c - a);
+}
 
 }  // namespace
 
-void adaptiveDecimate(th::Mesh& mesh, const Field& f, const Field& targetLength, double collapseBelow) {
+void adaptiveDecimate(th::Mesh& mesh, const Field& f, const Field& targetLength,
+                      double collapseBelow) {
   WorkMesh w(mesh);
   struct Item {
     double cost;
@@ -239,7 +251,8 @@ void adaptiveDecimate(th::Mesh& mesh, const Field& f, const Field& targetLength,
     const Item it = heap.top();
     heap.pop();
     const size_t u = static_cast<size_t>(it.u), v = static_cast<size_t>(it.v);
-    if (!w.vertAlive[u] || !w.vertAlive[v] || w.version[u] != it.vu || w.version[v] != it.vv) continue;
+    if (!w.vertAlive[u] || !w.vertAlive[v] || w.version[u] != it.vu || w.version[v] != it.vv)
+      continue;
     // Faces on the edge, and the link condition.
     std::vector<int> shared;
     for (int fu : w.vf[u])
@@ -259,7 +272,8 @@ void adaptiveDecimate(th::Mesh& mesh, const Field& f, const Field& targetLength,
         if (std::find(shared.begin(), shared.end(), fi) != shared.end()) continue;
         std::array<Vec3, 3> before, after;
         for (int c = 0; c < 3; ++c) {
-          const size_t vi = static_cast<size_t>(w.F[static_cast<size_t>(fi)][static_cast<size_t>(c)]);
+          const size_t vi =
+              static_cast<size_t>(w.F[static_cast<size_t>(fi)][static_cast<size_t>(c)]);
           before[static_cast<size_t>(c)] = w.V[vi];
           after[static_cast<size_t>(c)] = (vi == u || vi == v) ? p : w.V[vi];
         }
@@ -285,13 +299,16 @@ void adaptiveDecimate(th::Mesh& mesh, const Field& f, const Field& targetLength,
     w.vf[v].clear();
     w.vertAlive[v] = 0;
     auto& list = w.vf[u];
-    list.erase(std::remove_if(list.begin(), list.end(), [&](int fi) { return !w.faceAlive[static_cast<size_t>(fi)]; }),
+    list.erase(std::remove_if(list.begin(), list.end(),
+                              [&](int fi) { return !w.faceAlive[static_cast<size_t>(fi)]; }),
                list.end());
     std::sort(list.begin(), list.end());
     list.erase(std::unique(list.begin(), list.end()), list.end());
     for (int c : common) {
       auto& l = w.vf[static_cast<size_t>(c)];
-      l.erase(std::remove_if(l.begin(), l.end(), [&](int fi) { return !w.faceAlive[static_cast<size_t>(fi)]; }), l.end());
+      l.erase(std::remove_if(l.begin(), l.end(),
+                             [&](int fi) { return !w.faceAlive[static_cast<size_t>(fi)]; }),
+              l.end());
     }
     w.V[u] = p;
     target[u] = targetLength(p);

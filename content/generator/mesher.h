@@ -22,7 +22,8 @@ th::Mesh surfaceNets(const Field& f, const Vec3& lo, const Vec3& hi, double h);
 // field is only a distance bound near thin features, so its gradient can point at the other
 // sheet) is refused: p is left where it was and false returned.
 bool projectToSurface(const Field& f, Vec3& p, int iterations = 4, double maxMove = 1e9);
-void adaptiveDecimate(th::Mesh& mesh, const Field& f, const Field& targetLength, double collapseBelow = 0.75);
+void adaptiveDecimate(th::Mesh& mesh, const Field& f, const Field& targetLength,
+                      double collapseBelow = 0.75);
 void relaxTangential(th::Mesh& mesh, const Field& f, int iterations);
 
 }  // namespace content

@@ -18,10 +18,16 @@ inline double smin(double a, double b, double k) {
   return b + (a - b) * h - k * h * (1 - h);
 }
 // Smooth subtraction: a minus b.
-inline double ssub(double a, double b, double k) { return -smin(-a, b, k); }
-inline double sint(double a, double b, double k) { return -smin(-a, -b, k); }
+inline double ssub(double a, double b, double k) {
+  return -smin(-a, b, k);
+}
+inline double sint(double a, double b, double k) {
+  return -smin(-a, -b, k);
+}
 
-inline double sphere(const Vec3& p, const Vec3& c, double r) { return (p - c).norm() - r; }
+inline double sphere(const Vec3& p, const Vec3& c, double r) {
+  return (p - c).norm() - r;
+}
 
 // Ellipsoid (Quílez's bound: k0·(k0−1)/k1).
 inline double ellipsoid(const Vec3& p, const Vec3& c, const Vec3& r) {

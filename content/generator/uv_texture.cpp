@@ -26,18 +26,26 @@ const Vec2 kTeethSwatch(0.84, 0.05), kTongueSwatch(0.84, 0.14), kMouthSwatch(0.8
     kSocketSwatch(0.94, 0.19), kNostrilSwatch(0.94, 0.06);
 const double kSwatchHalf = 0.035;
 Vec2 earUv(const Vec3& p) {
-  return (p.x() > 0 ? kLeftEarOrigin : kRightEarOrigin) + kEarScale * Vec2(p.z() + 4.0, p.y() + 3.0);
+  return (p.x() > 0 ? kLeftEarOrigin : kRightEarOrigin) +
+         kEarScale * Vec2(p.z() + 4.0, p.y() + 3.0);
 }
 bool isEarFace(const Vec3& centroid) {
-  return std::abs(centroid.x()) > 5.8 && earDistance(centroid) < 0.03 && headWithoutEarsDistance(centroid) > 0.05;
+  return std::abs(centroid.x()) > 5.8 && earDistance(centroid) < 0.03 &&
+         headWithoutEarsDistance(centroid) > 0.05;
 }
 
 const double kYLow = -12.8, kYHigh = 13.0, kAxisZ = -0.5;
 
-double cylU(const Vec3& p) { return 0.5 + std::atan2(p.x(), p.z() - kAxisZ) / (2 * std::numbers::pi); }
-double cylV(const Vec3& p) { return 0.25 + 0.75 * (p.y() - kYLow) / (kYHigh - kYLow); }
+double cylU(const Vec3& p) {
+  return 0.5 + std::atan2(p.x(), p.z() - kAxisZ) / (2 * std::numbers::pi);
+}
+double cylV(const Vec3& p) {
+  return 0.25 + 0.75 * (p.y() - kYLow) / (kYHigh - kYLow);
+}
 // The chart's u range [0, 1.04] (seam faces reach past 1) squeezed into the texture.
-double squeezeU(double u) { return 0.005 + u * 0.99 / 1.04; }
+double squeezeU(double u) {
+  return 0.005 + u * 0.99 / 1.04;
+}
 
 Eigen::Vector3d eyeColour(double r) {  // r: distance from the pupil / eyeball radius, in the disc
   const HeadShape& s = headShape();
@@ -45,7 +53,8 @@ Eigen::Vector3d eyeColour(double r) {  // r: distance from the pupil / eyeball r
   if (r < pupil) return {0.03, 0.03, 0.03};
   if (r < iris) {
     const double t = (r - pupil) / (iris - pupil);
-    return Eigen::Vector3d(0.30, 0.22, 0.14) * (1.0 - 0.35 * t) + Eigen::Vector3d(0.05, 0.04, 0.03) * (t > 0.85);
+    return Eigen::Vector3d(0.30, 0.22, 0.14) * (1.0 - 0.35 * t) +
+           Eigen::Vector3d(0.05, 0.04, 0.03) * (t > 0.85);
   }
   return {0.92, 0.90, 0.86};
 }
@@ -67,12 +76,17 @@ struct Baker {
     const int n = tex.size;
     Vec2 s[3];
     for (int k = 0; k < 3; ++k) s[k] = Vec2(uv[k].x() * n, (1.0 - uv[k].y()) * n);
-    const double area = (s[1].x() - s[0].x()) * (s[2].y() - s[0].y()) - (s[2].x() - s[0].x()) * (s[1].y() - s[0].y());
+    const double area = (s[1].x() - s[0].x()) * (s[2].y() - s[0].y()) -
+                        (s[2].x() - s[0].x()) * (s[1].y() - s[0].y());
     if (std::abs(area) < 1e-12) return;
-    const int x0 = std::max(0, static_cast<int>(std::floor(std::min({s[0].x(), s[1].x(), s[2].x()})) - 1));
-    const int x1 = std::min(n - 1, static_cast<int>(std::ceil(std::max({s[0].x(), s[1].x(), s[2].x()})) + 1));
-    const int y0 = std::max(0, static_cast<int>(std::floor(std::min({s[0].y(), s[1].y(), s[2].y()})) - 1));
-    const int y1 = std::min(n - 1, static_cast<int>(std::ceil(std::max({s[0].y(), s[1].y(), s[2].y()})) + 1));
+    const int x0 =
+        std::max(0, static_cast<int>(std::floor(std::min({s[0].x(), s[1].x(), s[2].x()})) - 1));
+    const int x1 =
+        std::min(n - 1, static_cast<int>(std::ceil(std::max({s[0].x(), s[1].x(), s[2].x()})) + 1));
+    const int y0 =
+        std::max(0, static_cast<int>(std::floor(std::min({s[0].y(), s[1].y(), s[2].y()})) - 1));
+    const int y1 =
+        std::min(n - 1, static_cast<int>(std::ceil(std::max({s[0].y(), s[1].y(), s[2].y()})) + 1));
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
         const double px = x + 0.5, py = y + 0.5;
@@ -106,7 +120,8 @@ struct Baker {
               ++cnt;
             }
           if (!cnt) continue;
-          for (int k = 0; k < 3; ++k) tex.rgb[i * 3 + static_cast<size_t>(k)] = static_cast<unsigned char>(sum[k] / cnt);
+          for (int k = 0; k < 3; ++k)
+            tex.rgb[i * 3 + static_cast<size_t>(k)] = static_cast<unsigned char>(sum[k] / cnt);
           next[i] = 1;
         }
       filled = next;
@@ -129,8 +144,9 @@ Texture assignUvAndBake(th::Mesh& mesh, const std::vector<int>& partOfVertex, in
     return static_cast<int>(uvs.size() - 1);
   };
   // One shared UV per swatch.
-  const int teethUv = addUv(kTeethSwatch), tongueUv = addUv(kTongueSwatch), mouthUv = addUv(kMouthSwatch),
-            socketUv = addUv(kSocketSwatch), nostrilUv = addUv(kNostrilSwatch);
+  const int teethUv = addUv(kTeethSwatch), tongueUv = addUv(kTongueSwatch),
+            mouthUv = addUv(kMouthSwatch), socketUv = addUv(kSocketSwatch),
+            nostrilUv = addUv(kNostrilSwatch);
   auto swatch = [&](const Vec2& c, const Eigen::Vector3d& colour) {
     const Vec2 q[3] = {c + Vec2(-kSwatchHalf, -kSwatchHalf), c + Vec2(kSwatchHalf, -kSwatchHalf),
                        c + Vec2(kSwatchHalf, kSwatchHalf)};
@@ -152,9 +168,11 @@ Texture assignUvAndBake(th::Mesh& mesh, const std::vector<int>& partOfVertex, in
     if (part == kSkin) {
       vertexUv[static_cast<size_t>(i)] = addUv(Vec2(squeezeU(cylU(p)), cylV(p)));
     } else if (part == kLeftEye || part == kRightEye) {
-      const Vec3 c(part == kLeftEye ? shape.eyeCentre.x() : -shape.eyeCentre.x(), shape.eyeCentre.y(), shape.eyeCentre.z());
+      const Vec3 c(part == kLeftEye ? shape.eyeCentre.x() : -shape.eyeCentre.x(),
+                   shape.eyeCentre.y(), shape.eyeCentre.z());
       const Vec2 d((p.x() - c.x()) / shape.eyeRadius, (p.y() - c.y()) / shape.eyeRadius);
-      vertexUv[static_cast<size_t>(i)] = addUv((part == kLeftEye ? kLeftEyeDisc : kRightEyeDisc) + kEyeDiscRadius * d);
+      vertexUv[static_cast<size_t>(i)] =
+          addUv((part == kLeftEye ? kLeftEyeDisc : kRightEyeDisc) + kEyeDiscRadius * d);
     }
   }
   std::vector<std::pair<int, Vec3>> skinFaces;  // outer-skin faces, baked after the UVs exist
@@ -162,7 +180,10 @@ Texture assignUvAndBake(th::Mesh& mesh, const std::vector<int>& partOfVertex, in
     const int a = mesh.F(f, 0);
     const int part = partOfVertex[static_cast<size_t>(a)];
     if (part == kSkin) {
-      const Vec3 centroid = (mesh.V.row(mesh.F(f, 0)) + mesh.V.row(mesh.F(f, 1)) + mesh.V.row(mesh.F(f, 2))).transpose() / 3.0;
+      const Vec3 centroid =
+          (mesh.V.row(mesh.F(f, 0)) + mesh.V.row(mesh.F(f, 1)) + mesh.V.row(mesh.F(f, 2)))
+              .transpose() /
+          3.0;
       const SkinRegion region = skinRegion(centroid);
       if (region == SkinRegion::MouthInterior) {
         mesh.FUV.row(f).setConstant(mouthUv);
@@ -177,7 +198,8 @@ Texture assignUvAndBake(th::Mesh& mesh, const std::vector<int>& partOfVertex, in
         continue;
       }
       if (isEarFace(centroid)) {
-        for (int k = 0; k < 3; ++k) mesh.FUV(f, k) = addUv(earUv(mesh.V.row(mesh.F(f, k)).transpose()));
+        for (int k = 0; k < 3; ++k)
+          mesh.FUV(f, k) = addUv(earUv(mesh.V.row(mesh.F(f, k)).transpose()));
         skinFaces.push_back({static_cast<int>(f), centroid});
         continue;
       }
@@ -205,7 +227,8 @@ Texture assignUvAndBake(th::Mesh& mesh, const std::vector<int>& partOfVertex, in
     }
   }
   mesh.UV.resize(static_cast<Eigen::Index>(uvs.size()), 2);
-  for (size_t i = 0; i < uvs.size(); ++i) mesh.UV.row(static_cast<Eigen::Index>(i)) = uvs[i].transpose();
+  for (size_t i = 0; i < uvs.size(); ++i)
+    mesh.UV.row(static_cast<Eigen::Index>(i)) = uvs[i].transpose();
   for (const auto& [f, centroid] : skinFaces) {
     Vec2 uv[3];
     Vec3 p[3];
@@ -213,7 +236,8 @@ Texture assignUvAndBake(th::Mesh& mesh, const std::vector<int>& partOfVertex, in
       uv[k] = mesh.UV.row(mesh.FUV(f, k)).transpose();
       p[k] = mesh.V.row(mesh.F(f, k)).transpose();
     }
-    baker.triangle(uv, [&](const double* b) { return skinColour(b[0] * p[0] + b[1] * p[1] + b[2] * p[2]); });
+    baker.triangle(
+        uv, [&](const double* b) { return skinColour(b[0] * p[0] + b[1] * p[1] + b[2] * p[2]); });
   }
   // Eye discs: painted analytically.
   for (const Vec2& c : {kLeftEyeDisc, kRightEyeDisc}) {
@@ -232,9 +256,11 @@ Texture assignUvAndBake(th::Mesh& mesh, const std::vector<int>& partOfVertex, in
 void writePng(const std::string& path, const Texture& texture) {
   std::string bytes;
   auto sink = [](void* context, void* data, int size) {
-    static_cast<std::string*>(context)->append(static_cast<const char*>(data), static_cast<size_t>(size));
+    static_cast<std::string*>(context)->append(static_cast<const char*>(data),
+                                               static_cast<size_t>(size));
   };
-  if (!stbi_write_png_to_func(sink, &bytes, texture.size, texture.size, 3, texture.rgb.data(), texture.size * 3))
+  if (!stbi_write_png_to_func(sink, &bytes, texture.size, texture.size, 3, texture.rgb.data(),
+                              texture.size * 3))
     throw std::runtime_error("PNG encoding failed for " + path);
   th::writeFileAtomically(path, bytes);
 }

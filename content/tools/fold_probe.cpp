@@ -23,11 +23,11 @@
 #include "common/error.h"
 #include "common/obj_io.h"
 #include "faps/face_rig.h"
-#include "faps/fapu.h"
-#include "faps/zone_builder.h"
 #include "faps/fap_stream.h"
 #include "faps/fap_table.h"
+#include "faps/fapu.h"
 #include "faps/high_level.h"
+#include "faps/zone_builder.h"
 
 namespace {
 
@@ -38,7 +38,8 @@ std::vector<int> invertedTriangles(const th::Mesh& m, const th::MatX3d& out) {
   for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
     const Eigen::Vector3d a0 = m.V.row(m.F(f, 0)), b0 = m.V.row(m.F(f, 1)), c0 = m.V.row(m.F(f, 2));
     const Eigen::Vector3d a1 = out.row(m.F(f, 0)), b1 = out.row(m.F(f, 1)), c1 = out.row(m.F(f, 2));
-    if ((b0 - a0).cross(c0 - a0).dot((b1 - a1).cross(c1 - a1)) <= 0) bad.push_back(static_cast<int>(f));
+    if ((b0 - a0).cross(c0 - a0).dot((b1 - a1).cross(c1 - a1)) <= 0)
+      bad.push_back(static_cast<int>(f));
   }
   return bad;
 }
@@ -51,7 +52,8 @@ int dominantFap(const faps::FaceRig& rig, const th::Mesh& m, int f, const Values
     if (v[static_cast<size_t>(n)] == 0) continue;
     double move = 0;
     for (int c = 0; c < 3; ++c)
-      move = std::max(move, std::abs(v[static_cast<size_t>(n)]) * rig.basis.block<3, 1>(3 * m.F(f, c), n).norm());
+      move = std::max(move, std::abs(v[static_cast<size_t>(n)]) *
+                                rig.basis.block<3, 1>(3 * m.F(f, c), n).norm());
     if (move > bestMove) {
       bestMove = move;
       best = n + 1;
@@ -74,14 +76,17 @@ std::string nearestPoint(const faps::Fdp& fdp, const th::Mesh& m, int f) {
   return best;
 }
 
-std::string fapName(int n) { return n == 0 ? "rotation" : std::to_string(n) + " " + std::string(faps::fapInfo(n).name); }
+std::string fapName(int n) {
+  return n == 0 ? "rotation" : std::to_string(n) + " " + std::string(faps::fapInfo(n).name);
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
     if (argc < 4) {
-      std::cerr << "usage: th_fold_probe MESH.obj (--fdp F.fdp | --build POINTS.json) [--alone] STREAM.fap...\n";
+      std::cerr << "usage: th_fold_probe MESH.obj (--fdp F.fdp | --build POINTS.json) [--alone] "
+                   "STREAM.fap...\n";
       return 2;
     }
     const th::Mesh m = th::readObj(argv[1]);
@@ -102,7 +107,8 @@ int main(int argc, char** argv) {
       } else if (a == "--without" && i + 1 < argc) {
         for (const char* q = argv[++i]; *q;) {
           const int fap = std::atoi(q);
-          if (fap < 1 || fap > faps::kFapCount) throw std::invalid_argument("--without: FAP numbers 1..68");
+          if (fap < 1 || fap > faps::kFapCount)
+            throw std::invalid_argument("--without: FAP numbers 1..68");
           without.push_back(fap);
           while (*q && *q != ',') ++q;
           if (*q) ++q;
@@ -127,7 +133,7 @@ int main(int argc, char** argv) {
       long inverted = 0;
       int foldedFrames = 0;
       std::map<int, std::pair<long, double>> charged;  // FAP → (triangle-frames, max |value|)
-      std::map<int, int> limitedFrames;                 // FAP → frames its range of motion clamped
+      std::map<int, int> limitedFrames;                // FAP → frames its range of motion clamped
       std::string worst;
       size_t worstCount = 0;
       for (size_t k = 0; k < frames.size(); ++k) {
@@ -135,8 +141,10 @@ int main(int argc, char** argv) {
         v[47] = v[48] = v[49] = 0;
         for (int n : without) v[static_cast<size_t>(n - 1)] = 0;
         for (int n = 0; n < faps::kFapCount; ++n) {
-          maxPos[static_cast<size_t>(n)] = std::max(maxPos[static_cast<size_t>(n)], v[static_cast<size_t>(n)]);
-          maxNeg[static_cast<size_t>(n)] = std::min(maxNeg[static_cast<size_t>(n)], v[static_cast<size_t>(n)]);
+          maxPos[static_cast<size_t>(n)] =
+              std::max(maxPos[static_cast<size_t>(n)], v[static_cast<size_t>(n)]);
+          maxNeg[static_cast<size_t>(n)] =
+              std::min(maxNeg[static_cast<size_t>(n)], v[static_cast<size_t>(n)]);
         }
         const Values lim = rig.limited(v);
         for (int n = 0; n < faps::kFapCount; ++n)
@@ -160,8 +168,10 @@ int main(int argc, char** argv) {
           std::FILE* dump = std::fopen(dumpPath.c_str(), "w");
           for (int f : bad) {
             if (!dump) break;
-            const Eigen::Vector3d c = (m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))) / 3.0;
-            std::fprintf(dump, "%d %.3f %.3f %.3f %s\n", f, c.x(), c.y(), c.z(), nearestPoint(fdp, m, f).c_str());
+            const Eigen::Vector3d c =
+                (m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))) / 3.0;
+            std::fprintf(dump, "%d %.3f %.3f %.3f %s\n", f, c.x(), c.y(), c.z(),
+                         nearestPoint(fdp, m, f).c_str());
           }
           if (dump) std::fclose(dump);
         }
@@ -169,25 +179,30 @@ int main(int argc, char** argv) {
           worstCount = bad.size();
           worst = "frame " + std::to_string(k) + ":";
           for (auto [n, count] : here)
-            worst += " [" + fapName(n) + " = " + (n ? std::to_string(static_cast<int>(v[static_cast<size_t>(n - 1)])) : "") +
+            worst += " [" + fapName(n) + " = " +
+                     (n ? std::to_string(static_cast<int>(v[static_cast<size_t>(n - 1)])) : "") +
                      ": " + std::to_string(count) + "]";
           worst += "\n      near FP:";
           for (const auto& [name, count] : where) worst += " " + name + "×" + std::to_string(count);
         }
       }
-      std::printf("%s: %zu frames, %ld inverted triangle-frames (%.4f %%), %d frames with folds\n", file.c_str(),
-                  frames.size(), inverted, 100.0 * static_cast<double>(inverted) / (static_cast<double>(m.faceCount()) * static_cast<double>(frames.size())),
+      std::printf("%s: %zu frames, %ld inverted triangle-frames (%.4f %%), %d frames with folds\n",
+                  file.c_str(), frames.size(), inverted,
+                  100.0 * static_cast<double>(inverted) /
+                      (static_cast<double>(m.faceCount()) * static_cast<double>(frames.size())),
                   foldedFrames);
       for (auto [n, cv] : charged)
-        std::printf("    FAP %-28s %6ld triangle-frames, |value| up to %.0f\n", fapName(n).c_str(), cv.first, cv.second);
+        std::printf("    FAP %-28s %6ld triangle-frames, |value| up to %.0f\n", fapName(n).c_str(),
+                    cv.first, cv.second);
       if (!worst.empty()) std::printf("    worst %s\n", worst.c_str());
       for (auto [n, count] : limitedFrames)
-        std::printf("    range of motion of FAP %s [%g, %g] clamps %d of %zu frames\n", fapName(n).c_str(),
-                    rig.minValue[static_cast<size_t>(n - 1)], rig.maxValue[static_cast<size_t>(n - 1)], count,
-                    frames.size());
+        std::printf("    range of motion of FAP %s [%g, %g] clamps %d of %zu frames\n",
+                    fapName(n).c_str(), rig.minValue[static_cast<size_t>(n - 1)],
+                    rig.maxValue[static_cast<size_t>(n - 1)], count, frames.size());
     }
     if (alone) {
-      std::printf("\nFAP alone: streams' extreme values vs the value at which its zone first folds\n");
+      std::printf(
+          "\nFAP alone: streams' extreme values vs the value at which its zone first folds\n");
       for (const faps::FapInfo& info : faps::fapTable()) {
         if (info.kind == faps::FapKind::HighLevel || info.kind == faps::FapKind::EyeRotation ||
             info.kind == faps::FapKind::HeadRotation || info.number == 27 || info.number == 28)
@@ -210,9 +225,10 @@ int main(int argc, char** argv) {
           for (int it = 0; it < 14; ++it) (folds(0.5 * (lo + hi)) ? hi : lo) = 0.5 * (lo + hi);
           limit[s] = lo;
         }
-        std::printf("  FAP %-28s streams %+6.0f / %+6.0f   fold-free alone up to %+6.0f / %+6.0f%s\n",
-                    fapName(info.number).c_str(), maxPos[i], maxNeg[i], limit[0], -limit[1],
-                    (maxPos[i] > limit[0] || -maxNeg[i] > limit[1]) ? "   <-- streams exceed it" : "");
+        std::printf(
+            "  FAP %-28s streams %+6.0f / %+6.0f   fold-free alone up to %+6.0f / %+6.0f%s\n",
+            fapName(info.number).c_str(), maxPos[i], maxNeg[i], limit[0], -limit[1],
+            (maxPos[i] > limit[0] || -maxNeg[i] > limit[1]) ? "   <-- streams exceed it" : "");
       }
     }
     return 0;

@@ -31,7 +31,8 @@ struct Texture {
   }
 };
 
-void render(const th::Mesh& mesh, const Texture& tex, double yawDeg, int size, const std::string& path) {
+void render(const th::Mesh& mesh, const Texture& tex, double yawDeg, int size,
+            const std::string& path) {
   const double yaw = yawDeg * std::numbers::pi / 180.0;
   const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()).toRotationMatrix();
   th::MatX3d V = (mesh.V * R.transpose());
@@ -49,17 +50,23 @@ void render(const th::Mesh& mesh, const Texture& tex, double yawDeg, int size, c
   }
   const Eigen::Vector3d light = Eigen::Vector3d(-0.35, 0.45, 1.0).normalized();
   auto toPixel = [&](const Eigen::Vector3d& p) {
-    return Eigen::Vector3d((p.x() - c.x()) / extent * W + 0.5 * W, (c.y() - p.y()) / extent * H + 0.5 * H, p.z());
+    return Eigen::Vector3d((p.x() - c.x()) / extent * W + 0.5 * W,
+                           (c.y() - p.y()) / extent * H + 0.5 * H, p.z());
   };
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f) {
     Eigen::Vector3d s[3];
     for (int k = 0; k < 3; ++k) s[k] = toPixel(V.row(mesh.F(f, k)).transpose());
-    const double area = (s[1].x() - s[0].x()) * (s[2].y() - s[0].y()) - (s[2].x() - s[0].x()) * (s[1].y() - s[0].y());
+    const double area = (s[1].x() - s[0].x()) * (s[2].y() - s[0].y()) -
+                        (s[2].x() - s[0].x()) * (s[1].y() - s[0].y());
     if (area >= 0) continue;  // back-facing (y flipped on screen)
-    const int x0 = std::max(0, static_cast<int>(std::floor(std::min({s[0].x(), s[1].x(), s[2].x()}))));
-    const int x1 = std::min(W - 1, static_cast<int>(std::ceil(std::max({s[0].x(), s[1].x(), s[2].x()}))));
-    const int y0 = std::max(0, static_cast<int>(std::floor(std::min({s[0].y(), s[1].y(), s[2].y()}))));
-    const int y1 = std::min(H - 1, static_cast<int>(std::ceil(std::max({s[0].y(), s[1].y(), s[2].y()}))));
+    const int x0 =
+        std::max(0, static_cast<int>(std::floor(std::min({s[0].x(), s[1].x(), s[2].x()}))));
+    const int x1 =
+        std::min(W - 1, static_cast<int>(std::ceil(std::max({s[0].x(), s[1].x(), s[2].x()}))));
+    const int y0 =
+        std::max(0, static_cast<int>(std::floor(std::min({s[0].y(), s[1].y(), s[2].y()}))));
+    const int y1 =
+        std::min(H - 1, static_cast<int>(std::ceil(std::max({s[0].y(), s[1].y(), s[2].y()}))));
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
         const double px = x + 0.5, py = y + 0.5;
@@ -95,7 +102,8 @@ void render(const th::Mesh& mesh, const Texture& tex, double yawDeg, int size, c
               static_cast<unsigned char>(std::clamp(col[k], 0.0, 1.0) * 255.0 + 0.5);
       }
   }
-  if (!stbi_write_png(path.c_str(), W, H, 3, img.data(), W * 3)) throw th::EnvironmentError("cannot write " + path);
+  if (!stbi_write_png(path.c_str(), W, H, 3, img.data(), W * 3))
+    throw th::EnvironmentError("cannot write " + path);
   std::cout << "wrote " << path << "\n";
 }
 
@@ -104,7 +112,8 @@ void render(const th::Mesh& mesh, const Texture& tex, double yawDeg, int size, c
 int main(int argc, char** argv) {
   try {
     if (argc < 2) {
-      std::cerr << "usage: th_preview_face MESH.obj [--texture T.png] [--out PREFIX] [--size N] [--yaw DEG]...\n";
+      std::cerr << "usage: th_preview_face MESH.obj [--texture T.png] [--out PREFIX] [--size N] "
+                   "[--yaw DEG]...\n";
       return 2;
     }
     std::string meshPath = argv[1], texPath, out = "preview";
@@ -112,11 +121,16 @@ int main(int argc, char** argv) {
     std::vector<double> yaws;
     for (int i = 2; i + 1 < argc; i += 2) {
       const std::string k = argv[i];
-      if (k == "--texture") texPath = argv[i + 1];
-      else if (k == "--out") out = argv[i + 1];
-      else if (k == "--size") size = std::stoi(argv[i + 1]);
-      else if (k == "--yaw") yaws.push_back(std::stod(argv[i + 1]));
-      else throw th::InputError("argv", i, "unknown option " + k);
+      if (k == "--texture")
+        texPath = argv[i + 1];
+      else if (k == "--out")
+        out = argv[i + 1];
+      else if (k == "--size")
+        size = std::stoi(argv[i + 1]);
+      else if (k == "--yaw")
+        yaws.push_back(std::stod(argv[i + 1]));
+      else
+        throw th::InputError("argv", i, "unknown option " + k);
     }
     const th::Mesh mesh = th::readObj(meshPath);
     Texture tex;
@@ -132,7 +146,8 @@ int main(int argc, char** argv) {
       render(mesh, tex, -35, size, out + "_three_quarter.png");
       render(mesh, tex, -90, size, out + "_profile.png");
     } else {
-      for (double y : yaws) render(mesh, tex, y, size, out + "_yaw" + std::to_string(static_cast<int>(y)) + ".png");
+      for (double y : yaws)
+        render(mesh, tex, y, size, out + "_yaw" + std::to_string(static_cast<int>(y)) + ".png");
     }
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

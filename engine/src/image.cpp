@@ -10,7 +10,6 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 
-
 namespace engine {
 
 void writePng(const std::filesystem::path& path, const RgbaImage& image, bool fast) {
@@ -20,9 +19,11 @@ void writePng(const std::filesystem::path& path, const RgbaImage& image, bool fa
   std::string png;
   png.reserve(image.pixels.size() / 2);
   auto append = [](void* context, void* data, int size) {
-    static_cast<std::string*>(context)->append(static_cast<const char*>(data), static_cast<size_t>(size));
+    static_cast<std::string*>(context)->append(static_cast<const char*>(data),
+                                               static_cast<size_t>(size));
   };
-  if (!stbi_write_png_to_func(append, &png, image.width, image.height, 4, image.pixels.data(), image.width * 4))
+  if (!stbi_write_png_to_func(append, &png, image.width, image.height, 4, image.pixels.data(),
+                              image.width * 4))
     throw th::EnvironmentError("PNG encoding failed for " + path.string());
   th::writeFileAtomically(path, png);
 }
@@ -31,7 +32,8 @@ RgbaImage readPng(const std::filesystem::path& path) {
   int w = 0, h = 0, n = 0;
   unsigned char* data = stbi_load(path.string().c_str(), &w, &h, &n, 4);
   if (!data)
-    throw th::InputError(path.string(), 0, std::string("cannot read image: ") + stbi_failure_reason());
+    throw th::InputError(path.string(), 0,
+                         std::string("cannot read image: ") + stbi_failure_reason());
   RgbaImage img;
   img.width = w;
   img.height = h;
@@ -50,7 +52,8 @@ void downscaleToFit(RgbaImage& image, int maxSide) {
           int sum = 0;
           for (int dy = 0; dy < 2; ++dy)
             for (int dx = 0; dx < 2; ++dx) {
-              const int sx = std::min(2 * x + dx, image.width - 1), sy = std::min(2 * y + dy, image.height - 1);
+              const int sx = std::min(2 * x + dx, image.width - 1),
+                        sy = std::min(2 * y + dy, image.height - 1);
               sum += image.pixels[(static_cast<size_t>(sy) * image.width + sx) * 4 + c];
             }
           out[(static_cast<size_t>(y) * w + x) * 4 + c] = static_cast<uint8_t>((sum + 2) / 4);

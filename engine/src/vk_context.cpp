@@ -77,21 +77,31 @@ bool hasLayer(const char* name) {
 
 int typeRank(VkPhysicalDeviceType t) {
   switch (t) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 0;
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 1;
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
-    case VK_PHYSICAL_DEVICE_TYPE_CPU: return 3;
-    default: return 4;
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+      return 0;
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+      return 1;
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+      return 2;
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+      return 3;
+    default:
+      return 4;
   }
 }
 
 const char* typeName(VkPhysicalDeviceType t) {
   switch (t) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return "discrete";
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return "integrated";
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return "virtual";
-    case VK_PHYSICAL_DEVICE_TYPE_CPU: return "cpu";
-    default: return "other";
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+      return "discrete";
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+      return "integrated";
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+      return "virtual";
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+      return "cpu";
+    default:
+      return "other";
   }
 }
 }  // namespace
@@ -113,10 +123,12 @@ void Context::init(const ContextOptions& options) {
   (void)keepLavapipe;
 #endif
   bool validation = options.validation;
-  if (const char* env = std::getenv("TH_VK_VALIDATION")) validation = validation || std::strcmp(env, "1") == 0;
+  if (const char* env = std::getenv("TH_VK_VALIDATION"))
+    validation = validation || std::strcmp(env, "1") == 0;
 
   uint32_t loaderVersion = 0;
-  if (vkEnumerateInstanceVersion(&loaderVersion) != VK_SUCCESS || loaderVersion < VK_API_VERSION_1_3)
+  if (vkEnumerateInstanceVersion(&loaderVersion) != VK_SUCCESS ||
+      loaderVersion < VK_API_VERSION_1_3)
     throw th::EnvironmentError("the Vulkan loader is older than 1.3 (found " +
                                std::to_string(VK_API_VERSION_MAJOR(loaderVersion)) + "." +
                                std::to_string(VK_API_VERSION_MINOR(loaderVersion)) + ")");
@@ -169,7 +181,8 @@ void Context::init(const ContextOptions& options) {
   uint32_t n = 0;
   r = vkEnumeratePhysicalDevices(instance, &n, nullptr);
   std::vector<VkPhysicalDevice> devices(n);
-  if (r == VK_SUCCESS || r == VK_INCOMPLETE) r = vkEnumeratePhysicalDevices(instance, &n, devices.data());
+  if (r == VK_SUCCESS || r == VK_INCOMPLETE)
+    r = vkEnumeratePhysicalDevices(instance, &n, devices.data());
   if (n == 0) {
     throw th::EnvironmentError(
         "no Vulkan device found (no GPU driver and no lavapipe: install mesa-vulkan-drivers, or "
@@ -184,8 +197,10 @@ void Context::init(const ContextOptions& options) {
       rejected += std::string(" ") + p.deviceName + " (Vulkan < 1.3);";
       continue;
     }
-    VkPhysicalDeviceVulkan13Features f13{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
-    VkPhysicalDeviceFeatures2 f2{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, .pNext = &f13};
+    VkPhysicalDeviceVulkan13Features f13{.sType =
+                                             VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+    VkPhysicalDeviceFeatures2 f2{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2,
+                                 .pNext = &f13};
     vkGetPhysicalDeviceFeatures2(devices[d], &f2);
     if (!f13.dynamicRendering || !f13.synchronization2) {
       rejected += std::string(" ") + p.deviceName + " (no dynamic rendering/sync2);";
@@ -229,10 +244,12 @@ void Context::init(const ContextOptions& options) {
                               .queueFamilyIndex = queueFamily,
                               .queueCount = 1,
                               .pQueuePriorities = &priority};
-  VkPhysicalDeviceVulkan13Features f13{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES,
-                                       .synchronization2 = VK_TRUE,
-                                       .dynamicRendering = VK_TRUE};
-  VkPhysicalDeviceFeatures2 f2{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, .pNext = &f13};
+  VkPhysicalDeviceVulkan13Features f13{
+      .sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES,
+      .synchronization2 = VK_TRUE,
+      .dynamicRendering = VK_TRUE};
+  VkPhysicalDeviceFeatures2 f2{.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2,
+                               .pNext = &f13};
   f2.features.largePoints = supported.largePoints;
   f2.features.samplerAnisotropy = VK_FALSE;
   std::vector<const char*> deviceExtensions;
@@ -254,7 +271,9 @@ void Context::init(const ContextOptions& options) {
   VK_CHECK(vkCreateCommandPool(device, &pci, nullptr, &commandPool));
 }
 
-Context::~Context() { release(); }
+Context::~Context() {
+  release();
+}
 
 void Context::release() {
   if (device) {
@@ -314,7 +333,8 @@ long injectedDeviceLossAfter() {
 
 void Context::waitFence(VkFence fence, const char* what) {
   VkResult r = vkWaitForFences(device, 1, &fence, VK_TRUE, kFenceTimeoutNs);
-  if (const long after = injectedDeviceLossAfter(); after >= 0 && r == VK_SUCCESS && m_fenceWaits++ >= after)
+  if (const long after = injectedDeviceLossAfter();
+      after >= 0 && r == VK_SUCCESS && m_fenceWaits++ >= after)
     r = VK_ERROR_DEVICE_LOST;
   if (r == VK_TIMEOUT)
     throw th::EnvironmentError(std::string("the Vulkan device did not finish ") + what +
@@ -327,8 +347,11 @@ void Context::endOneShotAndWait(VkCommandBuffer cmd) {
   VkFenceCreateInfo fi{.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
   VkFence fence;
   VK_CHECK(vkCreateFence(device, &fi, nullptr, &fence));
-  VkCommandBufferSubmitInfo cbi{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO, .commandBuffer = cmd};
-  VkSubmitInfo2 si{.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO_2, .commandBufferInfoCount = 1, .pCommandBufferInfos = &cbi};
+  VkCommandBufferSubmitInfo cbi{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO,
+                                .commandBuffer = cmd};
+  VkSubmitInfo2 si{.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO_2,
+                   .commandBufferInfoCount = 1,
+                   .pCommandBufferInfos = &cbi};
   VkResult r = vkQueueSubmit2(queue, 1, &si, fence);
   if (r == VK_SUCCESS) {
     try {

@@ -14,10 +14,11 @@ namespace engine::vk {
 [[noreturn]] void fail(VkResult result, const char* call, const char* file, int line);
 const char* resultName(VkResult result);
 
-#define VK_CHECK(call)                                                       \
-  do {                                                                       \
-    VkResult vkCheckResult_ = (call);                                        \
-    if (vkCheckResult_ != VK_SUCCESS) ::engine::vk::fail(vkCheckResult_, #call, __FILE__, __LINE__); \
+#define VK_CHECK(call)                                               \
+  do {                                                               \
+    VkResult vkCheckResult_ = (call);                                \
+    if (vkCheckResult_ != VK_SUCCESS)                                \
+      ::engine::vk::fail(vkCheckResult_, #call, __FILE__, __LINE__); \
   } while (0)
 
 // Fences are waited with this timeout so a stuck device never hangs the program.

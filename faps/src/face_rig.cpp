@@ -190,8 +190,7 @@ FaceRig buildFaceRig(const MatX3d& V, const MatX3i& F, const Fdp& fdp, const Fea
       double gain = 1.0;
       if (options.gain == GainMode::Standard) {
         if (coefSum == 0.0 || controlProfile <= 0.0) {
-          rig.notes.push_back("FDP " + item.name + ": FAP " + std::to_string(fap) +
-                              " disabled (" +
+          rig.notes.push_back("FDP " + item.name + ": FAP " + std::to_string(fap) + " disabled (" +
                               (coefSum == 0.0 ? "influence weight 0" : "control vertex weight 0") +
                               ")");
           continue;
@@ -212,10 +211,9 @@ FaceRig buildFaceRig(const MatX3d& V, const MatX3i& F, const Fdp& fdp, const Fea
           const Eigen::Vector3d p = V.row(v);
           const double d = influenceDistance(in.type, p, c);
           // dmax == 0: every zone vertex sits at the control point's distance 0 → full weight.
-          const double w =
-              !profile.empty() ? 2.0 * in.weight * profile[k]
-              : dmax > 0       ? in.weight * (1.0 + std::cos(std::numbers::pi * d / dmax))
-                               : 2.0 * in.weight;
+          const double w = !profile.empty() ? 2.0 * in.weight * profile[k]
+                           : dmax > 0 ? in.weight * (1.0 + std::cos(std::numbers::pi * d / dmax))
+                                      : 2.0 * in.weight;
           if (w == 0.0) continue;
           Eigen::Vector3d dir = info.direction;
           if (info.kind == FapKind::Radial) {

@@ -210,7 +210,8 @@ Fdp parseFdp(const std::string& text, const std::string& file, int vertexCount) 
         item.indices[k] = zone[k].first;
         item.weights[k] = zone[k].second;
       }
-      const auto control = std::lower_bound(item.indices.begin(), item.indices.end(), item.controlVertex);
+      const auto control =
+          std::lower_bound(item.indices.begin(), item.indices.end(), item.controlVertex);
       if (!item.influences.empty() || n.child("influence")) {
         if (control == item.indices.end() || *control != item.controlVertex ||
             item.weights[static_cast<size_t>(control - item.indices.begin())] <= 0)

@@ -22,8 +22,25 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 enum class Scale { MW, IRISD, ES };
 enum class Mask {
-  None, UpperLip, LowerLip, Jaw, UpperLidL, UpperLidR, LowerLidL, LowerLidR, BrowL, BrowR, Nose,
-  CheekL, CheekR, TongueTip, TongueAll, TongueLeft, TongueRight, IrisL, IrisR
+  None,
+  UpperLip,
+  LowerLip,
+  Jaw,
+  UpperLidL,
+  UpperLidR,
+  LowerLidL,
+  LowerLidR,
+  BrowL,
+  BrowR,
+  Nose,
+  CheekL,
+  CheekR,
+  TongueTip,
+  TongueAll,
+  TongueLeft,
+  TongueRight,
+  IrisL,
+  IrisR
 };
 
 // Widths of the smooth masks' blends (fractions of the FAPU distance named).
@@ -97,10 +114,14 @@ const std::vector<Rule>& rules() {
   return kRules;
 }
 
-const std::vector<std::string> kUpperLip = {"2.2", "2.6", "2.7", "8.1", "8.5", "8.6", "8.9", "8.10"};
-const std::vector<std::string> kLowerLip = {"2.3", "2.8", "2.9", "8.2", "8.7", "8.8", "2.10", "2.1"};
-const std::vector<std::string> kUpperLidL = {"3.1", "3.13", "3.96", "3.97"}, kUpperLidR = {"3.2", "3.14", "3.93", "3.92"};
-const std::vector<std::string> kLowerLidL = {"3.3", "3.9", "3.98", "3.99"}, kLowerLidR = {"3.4", "3.10", "3.95", "3.94"};
+const std::vector<std::string> kUpperLip = {"2.2", "2.6", "2.7", "8.1",
+                                            "8.5", "8.6", "8.9", "8.10"};
+const std::vector<std::string> kLowerLip = {"2.3", "2.8", "2.9",  "8.2",
+                                            "8.7", "8.8", "2.10", "2.1"};
+const std::vector<std::string> kUpperLidL = {"3.1", "3.13", "3.96", "3.97"},
+                               kUpperLidR = {"3.2", "3.14", "3.93", "3.92"};
+const std::vector<std::string> kLowerLidL = {"3.3", "3.9", "3.98", "3.99"},
+                               kLowerLidR = {"3.4", "3.10", "3.95", "3.94"};
 const std::vector<std::string> kBrowL = {"4.1", "4.3", "4.5"}, kBrowR = {"4.2", "4.4", "4.6"};
 const std::vector<std::string> kInnerLip = {"2.2", "2.3", "2.4", "2.5", "2.6", "2.7", "2.8", "2.9"};
 const std::vector<std::string> kOuterLip = {"8.1", "8.2", "8.3", "8.4", "8.5", "8.6", "8.7", "8.8"};
@@ -132,8 +153,9 @@ Graph buildGraph(const th::Mesh& mesh, const std::string& meshName) {
   for (const auto& [e, n] : faceCount) {
     if (n > 2)
       throw InputError(meshName, 0,
-                       "non-manifold mesh: edge " + std::to_string(e.first) + "-" + std::to_string(e.second) +
-                           " is shared by " + std::to_string(n) + " faces (zones need a manifold surface)",
+                       "non-manifold mesh: edge " + std::to_string(e.first) + "-" +
+                           std::to_string(e.second) + " is shared by " + std::to_string(n) +
+                           " faces (zones need a manifold surface)",
                        "faces");
     const double len = (mesh.V.row(e.first) - mesh.V.row(e.second)).norm();
     g.adj[static_cast<size_t>(e.first)].push_back({e.second, len});
@@ -166,8 +188,8 @@ std::vector<double> geodesic(const Graph& g, const std::vector<int>& sources, do
 }
 
 // Closest distance from q to triangle abc (Ericson, Real-Time Collision Detection §5.1.5).
-double pointTriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                             const Eigen::Vector3d& c) {
+double pointTriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                             const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
   if (d1 <= 0 && d2 <= 0) return ap.norm();
@@ -188,8 +210,8 @@ double pointTriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
   return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
 }
 
-Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const std::string& meshName,
-                 const std::string& source, ZoneBuildReport* report);
+Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points,
+                 const std::string& meshName, const std::string& source, ZoneBuildReport* report);
 
 bool isKnownName(const std::string& name) {
   return findFeaturePoint(name) != nullptr ||
@@ -206,11 +228,13 @@ Fdp buildFdp(const th::Mesh& mesh, const FeaturePointVertices& points, const std
   const int n = mesh.vertexCount();
   for (const auto& [name, v] : points) {
     if (!isKnownName(name))
-      throw InputError(source, 0, "'" + name + "' is not an MPEG-4 feature point name (2.1 … 11.6, or 3.92 … 3.99)", name);
+      throw InputError(
+          source, 0,
+          "'" + name + "' is not an MPEG-4 feature point name (2.1 … 11.6, or 3.92 … 3.99)", name);
     if (v < 0 || v >= n)
       throw InputError(source, 0,
-                       "feature point " + name + " is on vertex " + std::to_string(v) + ", outside the mesh's " +
-                           std::to_string(n) + " vertices",
+                       "feature point " + name + " is on vertex " + std::to_string(v) +
+                           ", outside the mesh's " + std::to_string(n) + " vertices",
                        name);
   }
   FeaturePointVertices withEstimates = points;
@@ -231,24 +255,26 @@ Fdp buildFdp(const th::Mesh& mesh, const FeaturePointVertices& points, const std
         }
       }
       withEstimates["9.15"] = best;
-      note("FP 9.15 absent: estimated at vertex " + std::to_string(best) + " from the mid-line profile");
+      note("FP 9.15 absent: estimated at vertex " + std::to_string(best) +
+           " from the mid-line profile");
     }
   }
   return buildFdpFrom(mesh, withEstimates, meshName, source, report);
 }
 
 namespace {
-Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const std::string& meshName,
-                 const std::string& source, ZoneBuildReport* report) {
+Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points,
+                 const std::string& meshName, const std::string& source, ZoneBuildReport* report) {
   auto note = [&](const std::string& s) {
     if (report) report->notes.push_back(s);
   };
   const int n = mesh.vertexCount();
   for (const char* needed : {"3.1", "3.3", "3.5", "3.6", "9.15", "2.2", "8.3", "8.4"})
     if (!points.count(needed))
-      throw InputError(source, 0,
-                       std::string("feature point ") + needed + " is missing; it is needed to measure the FAPU",
-                       needed);
+      throw InputError(
+          source, 0,
+          std::string("feature point ") + needed + " is missing; it is needed to measure the FAPU",
+          needed);
   const Graph graph = buildGraph(mesh, meshName);
   FeaturePoints positions;
   for (const auto& [name, v] : points) positions[name] = mesh.V.row(v).transpose();
@@ -285,12 +311,15 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
     if (it == points.end()) {
       std::string fapList;
       for (int f : rule.faps) fapList += " " + std::to_string(f);
-      note(std::string("FP ") + rule.point + " absent: FAPs" + fapList + " have no zone on this mesh");
+      note(std::string("FP ") + rule.point + " absent: FAPs" + fapList +
+           " have no zone on this mesh");
       continue;
     }
     const int c = it->second;
     const Eigen::Vector3d cp = mesh.V.row(c).transpose();
-    const double unit = rule.scale == Scale::MW ? fapu.MW0 : rule.scale == Scale::IRISD ? fapu.IRISD0 : fapu.ES0;
+    const double unit = rule.scale == Scale::MW      ? fapu.MW0
+                        : rule.scale == Scale::IRISD ? fapu.IRISD0
+                                                     : fapu.ES0;
     const double radius = rule.radius * unit;
     const std::vector<double> d = geodesic(graph, {c}, radius);
     // A smooth Voronoi mask: 1 where the vertex is nearer `own` than `other` by at least `band`,
@@ -298,8 +327,8 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
     // it blend (their masks sum to 1) instead of shearing along a seam. The band is capped at
     // the control point's own distance to `other`, so the point keeps its full weight and the
     // other set's points get none.
-    auto nearer = [&](size_t v, const std::vector<std::string>& own, const std::vector<std::string>& other,
-                      double band) {
+    auto nearer = [&](size_t v, const std::vector<std::string>& own,
+                      const std::vector<std::string>& other, double band) {
       const double dOwn = setDistance(own)[v], dOther = setDistance(other)[v];
       if (dOwn == kInf && dOther == kInf) return 0.0;
       if (dOther == kInf) return 1.0;
@@ -314,14 +343,18 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
     // The corner line of an eye (3.7–3.11 or 3.8–3.12): lids stay on their side of it.
     auto cornerLineY = [&](bool left, double x) {
       auto a = points.find(left ? "3.7" : "3.12"), b = points.find(left ? "3.11" : "3.8");
-      if (a == points.end() || b == points.end()) return cp.y() + (rule.mask == Mask::UpperLidL || rule.mask == Mask::UpperLidR ? -kInf : kInf);
+      if (a == points.end() || b == points.end())
+        return cp.y() +
+               (rule.mask == Mask::UpperLidL || rule.mask == Mask::UpperLidR ? -kInf : kInf);
       const Eigen::Vector3d pa = mesh.V.row(a->second), pb = mesh.V.row(b->second);
       const double t = std::clamp((x - pa.x()) / (pb.x() - pa.x()), 0.0, 1.0);
       return pa.y() + t * (pb.y() - pa.y());
     };
     const std::string pointName = rule.point;
-    const bool innerLip = std::find(kInnerLip.begin(), kInnerLip.end(), pointName) != kInnerLip.end();
-    const bool outerLip = std::find(kOuterLip.begin(), kOuterLip.end(), pointName) != kOuterLip.end();
+    const bool innerLip =
+        std::find(kInnerLip.begin(), kInnerLip.end(), pointName) != kInnerLip.end();
+    const bool outerLip =
+        std::find(kOuterLip.begin(), kOuterLip.end(), pointName) != kOuterLip.end();
     const double lipBand = kLipSplitBand * fapu.MW0, lidBand = kLidSplitBand * fapu.IRISD0;
     // A lip point's share of the mouth (before the inner/outer split). Mid-lip points: inverse
     // squared distance weights among the points of their own contour (corners included), so the
@@ -330,11 +363,13 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
     // two corners, over the whole mouth (upper and lower lip), so that the corners pulled in
     // or out compress or stretch the mouth evenly rather than folding it next to the corner.
     const bool lipPoint = innerLip || outerLip;
-    const bool corner = pointName == "2.4" || pointName == "2.5" || pointName == "8.3" || pointName == "8.4";
+    const bool corner =
+        pointName == "2.4" || pointName == "2.5" || pointName == "8.3" || pointName == "8.4";
     const bool leftCorner = pointName == "2.4" || pointName == "8.3";
     const std::vector<std::string>* contour = nullptr;
     bool upperContour = false;
-    for (const auto* cset : {&kInnerUpperContour, &kInnerLowerContour, &kOuterUpperContour, &kOuterLowerContour})
+    for (const auto* cset :
+         {&kInnerUpperContour, &kInnerLowerContour, &kOuterUpperContour, &kOuterLowerContour})
       if (!corner && std::find(cset->begin(), cset->end(), pointName) != cset->end()) {
         contour = cset;
         upperContour = cset == &kInnerUpperContour || cset == &kOuterUpperContour;
@@ -356,7 +391,8 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
         if (q == pointName) mine = phi;
       }
       const double along = sum > 0 ? mine / sum : 0.0;
-      return along * (upperContour ? nearer(v, kUpperLip, kLowerLip, lipBand) : nearer(v, kLowerLip, kUpperLip, lipBand));
+      return along * (upperContour ? nearer(v, kUpperLip, kLowerLip, lipBand)
+                                   : nearer(v, kLowerLip, kUpperLip, lipBand));
     };
     std::vector<int> zone;
     std::vector<double> weights;
@@ -377,19 +413,27 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
         if (!(d[vs] <= radius)) continue;
         // The fall-off: a raised cosine of the geodesic distance, 1 at the point and flat (C¹)
         // at the radius, so the zone's edge does not shear.
-        w = rule.mask == Mask::IrisL || rule.mask == Mask::IrisR ? 1.0 : 0.5 * (1.0 + std::cos(std::numbers::pi * d[vs] / radius));
+        w = rule.mask == Mask::IrisL || rule.mask == Mask::IrisR
+                ? 1.0
+                : 0.5 * (1.0 + std::cos(std::numbers::pi * d[vs] / radius));
       }
       switch (lipPoint ? Mask::None : rule.mask) {
-        case Mask::None: break;
-        case Mask::UpperLip: w *= nearer(vs, kUpperLip, kLowerLip, lipBand); break;
+        case Mask::None:
+          break;
+        case Mask::UpperLip:
+          w *= nearer(vs, kUpperLip, kLowerLip, lipBand);
+          break;
         case Mask::LowerLip:
-        case Mask::Jaw: w *= nearer(vs, kLowerLip, kUpperLip, lipBand); break;
+        case Mask::Jaw:
+          w *= nearer(vs, kLowerLip, kUpperLip, lipBand);
+          break;
         case Mask::UpperLidL:
         case Mask::UpperLidR: {
           const bool left = rule.mask == Mask::UpperLidL;
           w *= smoothstep(0.5 + (p.y() - cornerLineY(left, p.x())) / lidBand) *
                nearer(vs, left ? kUpperLidL : kUpperLidR, left ? kLowerLidL : kLowerLidR, lidBand) *
-               nearer(vs, left ? kUpperLidL : kUpperLidR, left ? kBrowL : kBrowR, kLidBrowBand * fapu.IRISD0);
+               nearer(vs, left ? kUpperLidL : kUpperLidR, left ? kBrowL : kBrowR,
+                      kLidBrowBand * fapu.IRISD0);
           break;
         }
         case Mask::LowerLidL:
@@ -397,14 +441,19 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
           const bool left = rule.mask == Mask::LowerLidL;
           w *= smoothstep(0.5 + (cornerLineY(left, p.x()) - p.y()) / lidBand) *
                nearer(vs, left ? kLowerLidL : kLowerLidR, left ? kUpperLidL : kUpperLidR, lidBand) *
-               nearer(vs, left ? kLowerLidL : kLowerLidR, left ? kCheekL : kCheekR, kLidBrowBand * fapu.IRISD0);
+               nearer(vs, left ? kLowerLidL : kLowerLidR, left ? kCheekL : kCheekR,
+                      kLidBrowBand * fapu.IRISD0);
           break;
         }
         // Brows and cheeks fade out over the lids (their fall-off reaches them) rather than
         // stopping at a mask edge; a little lid motion is what a real brow or cheek does too.
         case Mask::BrowL:
-        case Mask::BrowR: w *= component[vs] == component[static_cast<size_t>(c)] ? 1.0 : 0.0; break;
-        case Mask::Nose: w *= nearer(vs, kNose, kUpperLip, lipBand); break;
+        case Mask::BrowR:
+          w *= component[vs] == component[static_cast<size_t>(c)] ? 1.0 : 0.0;
+          break;
+        case Mask::Nose:
+          w *= nearer(vs, kNose, kUpperLip, lipBand);
+          break;
         case Mask::CheekL:
         case Mask::CheekR: {
           const auto& own = rule.mask == Mask::CheekL ? kCheekL : kCheekR;
@@ -412,14 +461,20 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
           break;
         }
         case Mask::TongueTip:
-        case Mask::TongueAll: break;  // every tongue vertex the geodesic reaches
-        case Mask::TongueLeft: w *= nearer(vs, {"6.3"}, {"6.4"}, kInf); break;
-        case Mask::TongueRight: w *= nearer(vs, {"6.4"}, {"6.3"}, kInf); break;
+        case Mask::TongueAll:
+          break;  // every tongue vertex the geodesic reaches
+        case Mask::TongueLeft:
+          w *= nearer(vs, {"6.3"}, {"6.4"}, kInf);
+          break;
+        case Mask::TongueRight:
+          w *= nearer(vs, {"6.4"}, {"6.3"}, kInf);
+          break;
         case Mask::IrisL:
         case Mask::IrisR:
           // Pupil dilation: the iris region in front of a separate eyeball (Euclidean: the
           // eyeball's surface around the pupil), fading out at its rim.
-          w = component[vs] == component[static_cast<size_t>(c)] && component[vs] != 0 && (p - cp).norm() <= radius
+          w = component[vs] == component[static_cast<size_t>(c)] && component[vs] != 0 &&
+                      (p - cp).norm() <= radius
                   ? 0.5 * (1.0 + std::cos(std::numbers::pi * (p - cp).norm() / radius))
                   : 0.0;
           break;
@@ -450,7 +505,8 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
       dense.swap(next);
     }
     for (int v = 0; v < n; ++v) {
-      const double w = std::round(dense[static_cast<size_t>(v)] * 1e6) * 1e-6;  // six decimals: small file, exact reread
+      const double w = std::round(dense[static_cast<size_t>(v)] * 1e6) *
+                       1e-6;  // six decimals: small file, exact reread
       if (w > 0) {
         zone.push_back(v);
         weights.push_back(w);
@@ -475,10 +531,14 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
         zone.push_back(v);
         weights.push_back(w);
       }
-      if (!riders.empty()) note("FP 2.1: the jaw zone carries " + std::to_string(riders.size()) + " separate part(s) (lower teeth, tongue)");
+      if (!riders.empty())
+        note("FP 2.1: the jaw zone carries " + std::to_string(riders.size()) +
+             " separate part(s) (lower teeth, tongue)");
     }
-    if ((rule.mask == Mask::IrisL || rule.mask == Mask::IrisR) && component[static_cast<size_t>(c)] == 0) {
-      note(std::string("FP ") + rule.point + ": the eye is part of the skin; pupil dilation has no zone");
+    if ((rule.mask == Mask::IrisL || rule.mask == Mask::IrisR) &&
+        component[static_cast<size_t>(c)] == 0) {
+      note(std::string("FP ") + rule.point +
+           ": the eye is part of the skin; pupil dilation has no zone");
       continue;
     }
     FdpItem item;
@@ -488,8 +548,8 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
     item.indices = zone;
     item.weights = weights;
     for (int f : rule.faps) item.influences.push_back({f, InfluenceType::Sph, 0.5});
-    note(std::string("FP ") + rule.point + ": zone of " + std::to_string(zone.size()) + " vertices (radius " +
-         std::to_string(radius) + ")");
+    note(std::string("FP ") + rule.point + ": zone of " + std::to_string(zone.size()) +
+         " vertices (radius " + std::to_string(radius) + ")");
     driven.insert(rule.point);
     fdp.items.push_back(std::move(item));
   }
@@ -518,13 +578,12 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
     double lower, upper;  // fractions of |a − b|; 0: no bound on that side
   };
   static const RangeRule kRanges[] = {
-      {14, "2.1", "2.3", 0.2, 0.2},   {18, "2.1", "2.3", 0.2, 0.2},
-      {37, "4.1", "4.2", 0, 0.25},    {38, "4.1", "4.2", 0, 0.25},
-      {31, "4.1", "3.1", 0.3, 0.46},  {32, "4.2", "3.2", 0.3, 0.46},
-      {5, "2.3", "2.1", 0.25, 0},     {10, "2.3", "2.1", 0.25, 0},  {11, "2.3", "2.1", 0.25, 0},
-      {52, "2.3", "2.1", 0.25, 0},    {57, "2.3", "2.1", 0.25, 0},  {58, "2.3", "2.1", 0.25, 0},
-      {16, "2.3", "2.1", 0.15, 0},    {12, "2.3", "2.1", 0.15, 0},  {13, "2.3", "2.1", 0.15, 0},
-      {59, "2.3", "2.1", 0.15, 0},    {60, "2.3", "2.1", 0.15, 0},
+      {14, "2.1", "2.3", 0.2, 0.2}, {18, "2.1", "2.3", 0.2, 0.2},  {37, "4.1", "4.2", 0, 0.25},
+      {38, "4.1", "4.2", 0, 0.25},  {31, "4.1", "3.1", 0.3, 0.46}, {32, "4.2", "3.2", 0.3, 0.46},
+      {5, "2.3", "2.1", 0.25, 0},   {10, "2.3", "2.1", 0.25, 0},   {11, "2.3", "2.1", 0.25, 0},
+      {52, "2.3", "2.1", 0.25, 0},  {57, "2.3", "2.1", 0.25, 0},   {58, "2.3", "2.1", 0.25, 0},
+      {16, "2.3", "2.1", 0.15, 0},  {12, "2.3", "2.1", 0.15, 0},   {13, "2.3", "2.1", 0.15, 0},
+      {59, "2.3", "2.1", 0.15, 0},  {60, "2.3", "2.1", 0.15, 0},
   };
   for (const RangeRule& r : kRanges) {
     auto a = points.find(r.a), b = points.find(r.b);
@@ -534,8 +593,9 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
     const FapRange range{r.fap, r.lower > 0 ? -std::round(r.lower * length / unitLength) : -kInf,
                          r.upper > 0 ? std::round(r.upper * length / unitLength) : kInf};
     fdp.ranges.push_back(range);
-    note("FAP " + std::to_string(r.fap) + " " + std::string(fapInfo(r.fap).name) + ": range of motion [" +
-         std::to_string(range.min) + ", " + std::to_string(range.max) + "]");
+    note("FAP " + std::to_string(r.fap) + " " + std::string(fapInfo(r.fap).name) +
+         ": range of motion [" + std::to_string(range.min) + ", " + std::to_string(range.max) +
+         "]");
   }
   FdpHeaderFapu header;
   header.ES0 = fapu.ES0;
@@ -548,9 +608,11 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points, const
 }
 }  // namespace
 
-FeaturePointVertices readFeaturePointVertices(const std::string& path, const th::Mesh& mesh, double maxOffSurface) {
+FeaturePointVertices readFeaturePointVertices(const std::string& path, const th::Mesh& mesh,
+                                              double maxOffSurface) {
   const nlohmann::json doc = th::readJsonFile(path);
-  const char* key = doc.is_object() && doc.contains("feature_points") ? "feature_points" : "landmarks";
+  const char* key =
+      doc.is_object() && doc.contains("feature_points") ? "feature_points" : "landmarks";
   const nlohmann::json& list = th::requireField(doc, key, path, "");
   if (!list.is_array()) throw InputError(path, 0, "expected an array", key);
   const double diag = mesh.vertexCount() > 0 ? th::boundingBox(mesh.V).extent().norm() : 1.0;
@@ -558,46 +620,55 @@ FeaturePointVertices readFeaturePointVertices(const std::string& path, const th:
   for (size_t i = 0; i < list.size(); ++i) {
     const std::string where = std::string(key) + "[" + std::to_string(i) + "]";
     const nlohmann::json& item = list[i];
-    const std::string name = th::requireString(th::requireField(item, "name", path, where), path, where + ".name");
+    const std::string name =
+        th::requireString(th::requireField(item, "name", path, where), path, where + ".name");
     if (name.rfind("12.", 0) == 0) continue;  // Standardize Me's bounding-box helpers
     if (!isKnownName(name))
-      throw InputError(path, 0, "'" + name + "' is not an MPEG-4 feature point name", where + ".name");
-    if (out.count(name)) throw InputError(path, 0, "feature point " + name + " is given twice", where + ".name");
+      throw InputError(path, 0, "'" + name + "' is not an MPEG-4 feature point name",
+                       where + ".name");
+    if (out.count(name))
+      throw InputError(path, 0, "feature point " + name + " is given twice", where + ".name");
     const bool hasVertex = item.contains("vertex") && !item["vertex"].is_null();
     const bool hasPosition = item.contains("position") && !item["position"].is_null();
     if (!hasVertex && !hasPosition)
-      throw InputError(path, 0, "feature point " + name + " has neither a vertex nor a position", where);
+      throw InputError(path, 0, "feature point " + name + " has neither a vertex nor a position",
+                       where);
     int vertex = -1;
     if (hasVertex) {
       const long long v = th::requireInteger(item["vertex"], path, where + ".vertex");
       if (v < 0 || v >= mesh.vertexCount())
         throw InputError(path, 0,
-                         "feature point " + name + ": vertex " + std::to_string(v) + " is outside the mesh's " +
-                             std::to_string(mesh.vertexCount()) + " vertices",
+                         "feature point " + name + ": vertex " + std::to_string(v) +
+                             " is outside the mesh's " + std::to_string(mesh.vertexCount()) +
+                             " vertices",
                          where + ".vertex");
       vertex = static_cast<int>(v);
     }
     if (hasPosition) {
       const nlohmann::json& p = item["position"];
-      if (!p.is_array() || p.size() != 3) throw InputError(path, 0, "position must be [x, y, z]", where + ".position");
+      if (!p.is_array() || p.size() != 3)
+        throw InputError(path, 0, "position must be [x, y, z]", where + ".position");
       Eigen::Vector3d q;
-      for (int k = 0; k < 3; ++k) q[k] = th::requireNumber(p[static_cast<size_t>(k)], path, where + ".position");
+      for (int k = 0; k < 3; ++k)
+        q[k] = th::requireNumber(p[static_cast<size_t>(k)], path, where + ".position");
       if (vertex >= 0) {
         const double off = (mesh.V.row(vertex).transpose() - q).norm();
         if (off > maxOffSurface * diag)
           throw InputError(path, 0,
-                           "feature point " + name + ": position is " + std::to_string(off) + " away from its vertex " +
-                               std::to_string(vertex),
+                           "feature point " + name + ": position is " + std::to_string(off) +
+                               " away from its vertex " + std::to_string(vertex),
                            where + ".position");
       } else {
         double best = kInf;
         for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-          best = std::min(best, pointTriangleDistance(q, mesh.V.row(mesh.F(f, 0)), mesh.V.row(mesh.F(f, 1)),
-                                                      mesh.V.row(mesh.F(f, 2))));
+          best = std::min(
+              best, pointTriangleDistance(q, mesh.V.row(mesh.F(f, 0)), mesh.V.row(mesh.F(f, 1)),
+                                          mesh.V.row(mesh.F(f, 2))));
         if (best > maxOffSurface * diag)
           throw InputError(path, 0,
-                           "feature point " + name + " is not on the surface: it lies " + std::to_string(best) +
-                               " from the mesh (limit " + std::to_string(maxOffSurface * diag) + ")",
+                           "feature point " + name + " is not on the surface: it lies " +
+                               std::to_string(best) + " from the mesh (limit " +
+                               std::to_string(maxOffSurface * diag) + ")",
                            where + ".position");
         double bestV = kInf;
         for (int v = 0; v < mesh.vertexCount(); ++v) {

@@ -32,7 +32,8 @@ double medianMs(std::vector<double> v) {
 double processCpuMs() {
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
-  return (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 + (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-3;
+  return (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 +
+         (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-3;
 }
 
 // CPU time (all threads, user + sys) per call of the last timeEach: robust to other processes
@@ -61,10 +62,14 @@ int main(int argc, char** argv) {
   std::string facePath = std::string(TH_SOURCE_DIR) + "/content/standardizeme";
   std::string fapPath = std::string(TH_SHARED_DIR) + "/data/faps/xface_joy.fap";
   for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--frames")) frames = std::max(5, std::atoi(argv[i + 1]));
-    else if (!std::strcmp(argv[i], "--face")) facePath = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--fap")) fapPath = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--msaa")) samples = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--frames"))
+      frames = std::max(5, std::atoi(argv[i + 1]));
+    else if (!std::strcmp(argv[i], "--face"))
+      facePath = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--fap"))
+      fapPath = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--msaa"))
+      samples = std::atoi(argv[i + 1]);
   }
   try {
     const app::Face face = app::loadFace(facePath);
@@ -80,10 +85,12 @@ int main(int argc, char** argv) {
     size_t pairs = 0;  // (vertex, coefficient) pairs with a non-zero displacement
     for (size_t e = 0; e + 2 < mesh.basis.size(); e += 3)
       pairs += mesh.basis[e] != 0.0f || mesh.basis[e + 1] != 0.0f || mesh.basis[e + 2] != 0.0f;
-    std::printf("face: %s, %d vertices, %d triangles, basis %d coefficients, %.1f non-zero (vertex, coefficient) "
-                "pairs per vertex (exact: only zero entries dropped, no truncation)\n",
-                facePath.c_str(), mesh.vertexCount(), mesh.triangleCount(), mesh.coefficientCount,
-                static_cast<double>(pairs) / mesh.vertexCount());
+    std::printf(
+        "face: %s, %d vertices, %d triangles, basis %d coefficients, %.1f non-zero (vertex, "
+        "coefficient) "
+        "pairs per vertex (exact: only zero entries dropped, no truncation)\n",
+        facePath.c_str(), mesh.vertexCount(), mesh.triangleCount(), mesh.coefficientCount,
+        static_cast<double>(pairs) / mesh.vertexCount());
     std::printf("stream: %s, %zu frames\n", fapPath.c_str(), inputs.size());
 
     for (int side : {512, 1024}) {
@@ -92,19 +99,28 @@ int main(int argc, char** argv) {
       o.samples = samples;
       engine::Renderer r(o);
       r.setMesh(mesh);
-      const engine::Camera cam = engine::presetCamera(engine::CameraPreset::Front, app::faceBox(rig), 1, 0, 1);
-      const auto ms = timeEach(frames, [&](int i) { r.render(inputs[static_cast<size_t>(i) % inputs.size()], cam); });
+      const engine::Camera cam =
+          engine::presetCamera(engine::CameraPreset::Front, app::faceBox(rig), 1, 0, 1);
+      const auto ms = timeEach(
+          frames, [&](int i) { r.render(inputs[static_cast<size_t>(i) % inputs.size()], cam); });
       const double med = medianMs(ms);
-      std::printf("full frame %4d²  (%s, MSAA %dx): median %.2f ms = %.0f fps wall; %.2f ms CPU (all threads)\n", side,
-                  r.device().name.c_str(), samples, med, 1000.0 / med, g_cpuMsPerCall);
+      std::printf(
+          "full frame %4d²  (%s, MSAA %dx): median %.2f ms = %.0f fps wall; %.2f ms CPU (all "
+          "threads)\n",
+          side, r.device().name.c_str(), samples, med, 1000.0 / med, g_cpuMsPerCall);
       if (side == 512) {
-        const auto gpu = timeEach(frames, [&](int i) { r.deform(inputs[static_cast<size_t>(i) % inputs.size()]); });
+        const auto gpu = timeEach(
+            frames, [&](int i) { r.deform(inputs[static_cast<size_t>(i) % inputs.size()]); });
         const double gpuCpu = g_cpuMsPerCall;
         th::MatX3d out;
-        const auto cpu = timeEach(frames, [&](int i) { rig.deform(values[static_cast<size_t>(i) % values.size()], out); });
-        std::printf("deformation per frame: GPU pass (deform + normals, submit + wait + readback) %.3f ms wall "
-                    "(%.3f ms CPU); CPU reference (FaceRig::deform, dense double, 1 thread) %.3f ms\n",
-                    medianMs(gpu), gpuCpu, medianMs(cpu));
+        const auto cpu = timeEach(frames, [&](int i) {
+          rig.deform(values[static_cast<size_t>(i) % values.size()], out);
+        });
+        std::printf(
+            "deformation per frame: GPU pass (deform + normals, submit + wait + readback) %.3f ms "
+            "wall "
+            "(%.3f ms CPU); CPU reference (FaceRig::deform, dense double, 1 thread) %.3f ms\n",
+            medianMs(gpu), gpuCpu, medianMs(cpu));
       }
     }
     rusage ru{};

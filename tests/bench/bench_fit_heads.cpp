@@ -2,7 +2,8 @@
 // the project has not seen (the default face warped by other strengths, re-triangulated).
 // Not a test: prints a table, run by hand on a quiet machine.
 //
-//   bench_fit_heads [--generic FACE] [--heads a,b,...] [--no-check] [--no-unseen] [--unseen S,...] [--out DIR]
+//   bench_fit_heads [--generic FACE] [--heads a,b,...] [--no-check] [--no-unseen] [--unseen S,...]
+//   [--out DIR]
 //                   [--worst-landmarks N] [name=value ...]
 //                   (refined options, e.g. refine.smoothness=1e-2)
 //
@@ -77,8 +78,8 @@ struct BruteForce {
       const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
       const Eigen::Vector3d o = (a + b + c) / 3;
       centre.push_back(o);
-      radius.push_back(std::sqrt(std::max({(a - o).squaredNorm(), (b - o).squaredNorm(),
-                                           (c - o).squaredNorm()})));
+      radius.push_back(std::sqrt(
+          std::max({(a - o).squaredNorm(), (b - o).squaredNorm(), (c - o).squaredNorm()})));
     }
   }
   double distance(const Eigen::Vector3d& p) const {
@@ -116,8 +117,7 @@ std::vector<Eigen::Vector3d> samples(const th::Mesh& m, long long extra, unsigne
         std::upper_bound(area.begin(), area.end(), u(rng) * total) - area.begin());
     const Eigen::Index fi = std::min<Eigen::Index>(f, m.F.rows() - 1);
     const double r1 = std::sqrt(u(rng)), r2 = u(rng);
-    const Eigen::Vector3d a = m.V.row(m.F(fi, 0)), b = m.V.row(m.F(fi, 1)),
-                          c = m.V.row(m.F(fi, 2));
+    const Eigen::Vector3d a = m.V.row(m.F(fi, 0)), b = m.V.row(m.F(fi, 1)), c = m.V.row(m.F(fi, 2));
     out.push_back((1 - r1) * a + r1 * (1 - r2) * b + r1 * r2 * c);
   }
   return out;
@@ -281,8 +281,9 @@ Row rowOf(const nlohmann::json& rep) {
 int main(int argc, char** argv) {
   try {
     fs::path generic = fs::path(TH_SOURCE_DIR) / "content/standardizeme";
-    std::vector<std::string> names = {"lee_perry_smith", "makehuman_base",  "ict_neutral",
-                                      "ict_identity_s1", "ict_identity_s7", "standardizeme_example"};
+    std::vector<std::string> names = {"lee_perry_smith", "makehuman_base",
+                                      "ict_neutral",     "ict_identity_s1",
+                                      "ict_identity_s7", "standardizeme_example"};
     bool check = true, unseen = true;
     std::vector<double> strengths = {0.6, 1.6};
     int worstLandmarks = 0;
@@ -323,8 +324,9 @@ int main(int argc, char** argv) {
                        kShared / "data/heads" / (n + ".landmarks.json")});
     if (unseen && !app::defaultFacePath().empty() && fs::exists(app::defaultFacePath()))
       for (double s : strengths) heads.push_back(unseenHead(out, s));
-    std::printf("generic %s; %% of head height (top of head to 2.1); times: fit with a warm cache\n",
-                generic.string().c_str());
+    std::printf(
+        "generic %s; %% of head height (top of head to 2.1); times: fit with a warm cache\n",
+        generic.string().c_str());
     std::printf("%-22s %-7s %14s %14s %6s %7s %5s %6s", "head", "method", "fit→in mean/max",
                 "in→fit mean/max", "Haus.", "landm.", "inv", "time");
     if (check) std::printf(" | %14s %14s %8s", "indep. f→i", "indep. i→f", "bvh-diff");
@@ -347,10 +349,9 @@ int main(int argc, char** argv) {
         app::fitFace(r);  // warms the cache
         const nlohmann::json rep = app::fitFace(r);
         const Row row = rowOf(rep);
-        std::printf("%-22s %-7s %6.3f/%6.2f  %6.3f/%6.2f  %6.2f %7.4f %5d %5.2fs",
-                    h.name.c_str(), isRefined ? "refined" : "paper", row.f2iMean, row.f2iMax,
-                    row.i2fMean, row.i2fMax, row.hausdorff, row.landmark, row.inverted,
-                    row.seconds);
+        std::printf("%-22s %-7s %6.3f/%6.2f  %6.3f/%6.2f  %6.2f %7.4f %5d %5.2fs", h.name.c_str(),
+                    isRefined ? "refined" : "paper", row.f2iMean, row.f2iMax, row.i2fMean,
+                    row.i2fMax, row.hausdorff, row.landmark, row.inverted, row.seconds);
         if (isRefined) {
           std::printf(" (refine %.2fs", rep["timings_s"]["refine"].get<double>());
           if (rep["refine"].contains("stage_seconds")) {
@@ -387,12 +388,13 @@ int main(int argc, char** argv) {
           // …and how far below the top of the head (100 % = the chin 2.1, more = the neck).
           // …and where across and front to back (0 % = the bounding box's −x / back side).
           const th::Aabb box = th::boundingBox(input.V);
-          const Eigen::Vector3d rel =
-              100 * (a.worst - box.min).cwiseQuotient(box.max - box.min);
+          const Eigen::Vector3d rel = 100 * (a.worst - box.min).cwiseQuotient(box.max - box.min);
           if (near)
-            std::printf(" max %.0f%% below the top (x %.0f%%, z %.0f%% of the box), nearest FP %s at %.1f%%",
-                        100 * (box.max.y() - a.worst.y()) / height, rel.x(), rel.z(),
-                        near->name.c_str(), 100 * (near->position - a.worst).norm() / height);
+            std::printf(
+                " max %.0f%% below the top (x %.0f%%, z %.0f%% of the box), nearest FP %s at "
+                "%.1f%%",
+                100 * (box.max.y() - a.worst.y()) / height, rel.x(), rel.z(), near->name.c_str(),
+                100 * (near->position - a.worst).norm() / height);
         }
         std::printf("\n");
         {
@@ -416,7 +418,8 @@ int main(int argc, char** argv) {
         if (worstLandmarks > 0) {
           // Which feature points miss their landmarks most (fitted vertex vs input landmark).
           const th::Mesh fitted = th::readObj(r.out / "mesh.obj");
-          const calibrate::Landmarks got = calibrate::readLandmarks(r.out / "landmarks.json", fitted);
+          const calibrate::Landmarks got =
+              calibrate::readLandmarks(r.out / "landmarks.json", fitted);
           const calibrate::Landmarks want = calibrate::readLandmarks(h.landmarks, input);
           const double height = rep["quality"]["height"].get<double>();
           std::vector<std::pair<double, std::string>> errors;

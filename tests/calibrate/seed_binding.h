@@ -17,11 +17,14 @@ struct SeedBinding {
   calibrate::BindReport report;
 };
 
-inline SeedBinding bindSeedGeneric(const std::filesystem::path& standardizeme, const calibrate::FitOptions& options) {
+inline SeedBinding bindSeedGeneric(const std::filesystem::path& standardizeme,
+                                   const calibrate::FitOptions& options) {
   SeedBinding s;
   s.generic = th::readObj(standardizeme / "generic_model.obj");
-  const calibrate::Landmarks l = calibrate::readLandmarks(standardizeme / "generic_landmarks.json", s.generic);
-  const calibrate::CageTopology t = calibrate::deriveCageTopology(calibrate::baseCagePoints(l, s.generic.V));
+  const calibrate::Landmarks l =
+      calibrate::readLandmarks(standardizeme / "generic_landmarks.json", s.generic);
+  const calibrate::CageTopology t =
+      calibrate::deriveCageTopology(calibrate::baseCagePoints(l, s.generic.V));
   s.binding = calibrate::bindGeneric(s.generic, l, t, options, {}, &s.report);
   return s;
 }
@@ -34,7 +37,8 @@ inline double affinePrecisionError(const SeedBinding& s) {
   const Eigen::RowVector3d shift(3, -1, 2);
   const th::MatX3d moved = s.binding.H * ((s.binding.cage.V * A.transpose()).rowwise() + shift);
   const th::MatX3d expected = (s.generic.V * A.transpose()).rowwise() + shift;
-  return (moved - expected).rowwise().norm().maxCoeff() / th::boundingBox(s.generic.V).extent().norm();
+  return (moved - expected).rowwise().norm().maxCoeff() /
+         th::boundingBox(s.generic.V).extent().norm();
 }
 
 }  // namespace th::test

@@ -15,7 +15,9 @@
 namespace {
 
 // A flat (n+1)×(n+1) grid in the xy plane, unit cells, triangles facing +z.
-th::Mesh grid(int n) { return th::test::gridMesh(n, n); }
+th::Mesh grid(int n) {
+  return th::test::gridMesh(n, n);
+}
 
 int inverted(const th::MatX3d& rest, const th::MatX3i& F, const th::MatX3d& V) {
   const std::vector<bool> inv = calibrate::invertedTriangles(rest, F, V);

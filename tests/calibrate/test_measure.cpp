@@ -7,7 +7,9 @@
 namespace {
 using namespace calibrate;
 
-th::Mesh grid(int n, double z) { return th::test::gridMesh(n, 1.0, z); }
+th::Mesh grid(int n, double z) {
+  return th::test::gridMesh(n, 1.0, z);
+}
 
 TEST(Measure, ParallelSquaresAreTheirGapApart) {
   const th::Mesh a = grid(6, 0), b = grid(11, 0.25);  // different triangulations

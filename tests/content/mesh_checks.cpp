@@ -13,8 +13,9 @@ namespace th::test {
 namespace {
 
 // Segment pq against triangle abc (Möller–Trumbore on the segment's parameter range).
-bool segmentHitsTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& a,
-                         const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+bool segmentHitsTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
+                         const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                         const Eigen::Vector3d& c) {
   const Eigen::Vector3d d = q - p, e1 = b - a, e2 = c - a;
   const Eigen::Vector3d h = d.cross(e2);
   const double det = e1.dot(h);
@@ -40,7 +41,8 @@ bool trianglesIntersect(const Eigen::Vector3d A[3], const Eigen::Vector3d B[3]) 
 
 }  // namespace
 
-int intersectingTrianglePairs(const MatX3d& V, const MatX3i& F, std::vector<std::pair<int, int>>* pairs) {
+int intersectingTrianglePairs(const MatX3d& V, const MatX3i& F,
+                              std::vector<std::pair<int, int>>* pairs) {
   const Aabb box = boundingBox(V);
   double meanEdge = 0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) meanEdge += (V.row(F(f, 0)) - V.row(F(f, 1))).norm();
@@ -132,7 +134,8 @@ double rayHit(const MatX3d& V, const MatX3i& F, const std::vector<int>& componen
   return best;
 }
 
-double signedVolume(const MatX3d& V, const MatX3i& F, const std::vector<int>& component, int label) {
+double signedVolume(const MatX3d& V, const MatX3i& F, const std::vector<int>& component,
+                    int label) {
   double vol = 0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     if (component[static_cast<size_t>(F(f, 0))] != label) continue;

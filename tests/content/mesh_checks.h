@@ -9,7 +9,8 @@
 namespace th::test {
 
 // Pairs of triangles that intersect and share no vertex (the pairs, sorted, in `pairs`).
-int intersectingTrianglePairs(const MatX3d& V, const MatX3i& F, std::vector<std::pair<int, int>>* pairs = nullptr);
+int intersectingTrianglePairs(const MatX3d& V, const MatX3i& F,
+                              std::vector<std::pair<int, int>>* pairs = nullptr);
 // Edge-graph (Dijkstra) distances from `source`.
 std::vector<double> edgeGeodesic(const MatX3d& V, const MatX3i& F, int source);
 // Distance along the ray to the first triangle hit among faces whose first vertex satisfies

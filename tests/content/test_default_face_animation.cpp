@@ -24,7 +24,9 @@ const faps::FaceRig& rig() {
   static const faps::FaceRig r = app::buildRig(face());
   return r;
 }
-int vertexOf(const std::string& name) { return face().fdp.find(name)->controlVertex; }
+int vertexOf(const std::string& name) {
+  return face().fdp.find(name)->controlVertex;
+}
 
 th::MatX3d deformOne(int fap, double value) {
   std::array<double, faps::kFapCount> v{};
@@ -47,7 +49,8 @@ std::set<int> zoneOf(int fap) {
 }
 
 TEST(DefaultFaceAnimation, All66LowLevelFapsAreActive) {
-  for (int n = 3; n <= 68; ++n) EXPECT_TRUE(rig().active[static_cast<size_t>(n - 1)]) << "FAP " << n;
+  for (int n = 3; n <= 68; ++n)
+    EXPECT_TRUE(rig().active[static_cast<size_t>(n - 1)]) << "FAP " << n;
 }
 
 TEST(DefaultFaceAnimation, TranslationFapsMoveTheirPointByValueTimesFapuInsideTheirZone) {
@@ -76,7 +79,8 @@ TEST(DefaultFaceAnimation, InnerAndOuterLipFapsTogetherMoveEachPointOnce) {
   // by the sum of two overlapping zones.
   const double value = 300;
   for (auto [inner, outer, innerPoint, outerPoint] :
-       {std::tuple{6, 53, "2.4", "8.3"}, std::tuple{7, 54, "2.5", "8.4"}, std::tuple{4, 51, "2.2", "8.1"}, std::tuple{5, 52, "2.3", "8.2"}}) {
+       {std::tuple{6, 53, "2.4", "8.3"}, std::tuple{7, 54, "2.5", "8.4"},
+        std::tuple{4, 51, "2.2", "8.1"}, std::tuple{5, 52, "2.3", "8.2"}}) {
     std::array<double, faps::kFapCount> v{};
     v[static_cast<size_t>(inner - 1)] = v[static_cast<size_t>(outer - 1)] = value;
     th::MatX3d out;
@@ -86,7 +90,8 @@ TEST(DefaultFaceAnimation, InnerAndOuterLipFapsTogetherMoveEachPointOnce) {
       const int c = vertexOf(point);
       const double along = (out.row(c) - face().mesh.V.row(c)).dot(info.direction.transpose());
       const double expected = value * face().fapu.unitValue(info.unit);
-      EXPECT_NEAR(along, expected, 0.25 * expected) << "FAPs " << inner << "+" << outer << " at " << point;
+      EXPECT_NEAR(along, expected, 0.25 * expected)
+          << "FAPs " << inner << "+" << outer << " at " << point;
     }
   }
 }
@@ -128,13 +133,16 @@ TEST(DefaultFaceAnimation, EyeAndHeadRotationsTurnTheStandardWay) {
   auto movedOf = [&](int fap, const char* point) {
     const th::MatX3d out = deformOne(fap, value);
     const int c = vertexOf(point);
-    return std::pair<Eigen::Vector3d, Eigen::Vector3d>(face().mesh.V.row(c).transpose(), out.row(c).transpose());
+    return std::pair<Eigen::Vector3d, Eigen::Vector3d>(face().mesh.V.row(c).transpose(),
+                                                       out.row(c).transpose());
   };
   // Eyes: positive yaw looks to the face's left (+x), positive pitch looks down.
-  for (auto [fap, point, pivot] : {std::tuple{23, "3.5", rig().leftEye.pivot}, std::tuple{24, "3.6", rig().rightEye.pivot}}) {
+  for (auto [fap, point, pivot] :
+       {std::tuple{23, "3.5", rig().leftEye.pivot}, std::tuple{24, "3.6", rig().rightEye.pivot}}) {
     const auto [before, after] = movedOf(fap, point);
     EXPECT_GT(after.x(), before.x() + 1e-3) << "FAP " << fap;
-    const double turned = std::acos(std::clamp((before - pivot).normalized().dot((after - pivot).normalized()), -1.0, 1.0));
+    const double turned = std::acos(
+        std::clamp((before - pivot).normalized().dot((after - pivot).normalized()), -1.0, 1.0));
     EXPECT_NEAR(turned, angle, 1e-9) << "FAP " << fap;
   }
   for (auto [fap, point] : {std::pair{25, "3.5"}, std::pair{26, "3.6"}}) {
@@ -144,7 +152,9 @@ TEST(DefaultFaceAnimation, EyeAndHeadRotationsTurnTheStandardWay) {
   // Eyeball thrust: the pupil comes forward by value × ES.
   for (auto [fap, point] : {std::pair{27, "3.5"}, std::pair{28, "3.6"}}) {
     const auto [before, after] = movedOf(fap, point);
-    EXPECT_NEAR(after.z() - before.z(), 300 * face().fapu.unitValue(faps::FapUnit::ES) * value / 300, 1e-9) << fap;
+    EXPECT_NEAR(after.z() - before.z(),
+                300 * face().fapu.unitValue(faps::FapUnit::ES) * value / 300, 1e-9)
+        << fap;
   }
   // Head about 7.1: pitch nods the nose down, yaw turns it to the face's left, roll tilts the
   // top of the head toward the right shoulder.
@@ -159,7 +169,8 @@ TEST(DefaultFaceAnimation, EyeAndHeadRotationsTurnTheStandardWay) {
     Eigen::Vector3d a = before - pivot, b = after - pivot;
     a[axis] = 0;
     b[axis] = 0;
-    EXPECT_NEAR(std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)), angle, 1e-6) << "FAP " << fap;
+    EXPECT_NEAR(std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)), angle, 1e-6)
+        << "FAP " << fap;
   }
 }
 
@@ -170,7 +181,8 @@ TEST(DefaultFaceAnimation, PupilDilationAndTongueRoll) {
     int grew = 0;
     for (int v : face().fdp.find(point)->indices) {
       const Eigen::Vector3d p = face().mesh.V.row(v).transpose(), q = out.row(v).transpose();
-      const double r0 = std::hypot(p.x() - c.x(), p.y() - c.y()), r1 = std::hypot(q.x() - c.x(), q.y() - c.y());
+      const double r0 = std::hypot(p.x() - c.x(), p.y() - c.y()),
+                   r1 = std::hypot(q.x() - c.x(), q.y() - c.y());
       EXPECT_GE(r1, r0 - 1e-12);
       grew += r1 > r0 + 1e-9;
     }
@@ -181,7 +193,9 @@ TEST(DefaultFaceAnimation, PupilDilationAndTongueRoll) {
   const double mid = face().points.at("6.1").x();
   for (const char* side : {"6.3", "6.4"}) {
     const int c = vertexOf(side);
-    EXPECT_NEAR(out(c, 1) - face().mesh.V(c, 1), std::abs(face().mesh.V(c, 0) - mid) * value * 1e-5, 1e-9) << side;
+    EXPECT_NEAR(out(c, 1) - face().mesh.V(c, 1), std::abs(face().mesh.V(c, 0) - mid) * value * 1e-5,
+                1e-9)
+        << side;
   }
 }
 
@@ -189,7 +203,9 @@ TEST(DefaultFaceAnimation, BlinkClosesTheLidsOverTheEye) {
   // One IRISD (1024 units) brings the upper lid down to the lower lid's neutral height.
   for (auto [fap, top, bottom] : {std::tuple{19, "3.1", "3.3"}, std::tuple{20, "3.2", "3.4"}}) {
     const th::MatX3d out = deformOne(fap, 1024);
-    EXPECT_NEAR(out(vertexOf(top), 1), face().mesh.V(vertexOf(bottom), 1), 0.05 * face().fapu.IRISD0) << top;
+    EXPECT_NEAR(out(vertexOf(top), 1), face().mesh.V(vertexOf(bottom), 1),
+                0.05 * face().fapu.IRISD0)
+        << top;
   }
 }
 
@@ -216,7 +232,8 @@ TEST(DefaultFaceAnimation, RangesOfMotionAreExplicitAndLeaveRoomToMove) {
 TEST(DefaultFaceAnimation, EveryStreamPlaysWithoutInvertedTrianglesOrRunaways) {
   // The shared streams when ../shared is there, and always the project's own demo stream.
   std::vector<std::filesystem::path> files;
-  for (const std::filesystem::path& dir : {th::test::sharedData("faps"), th::test::sourceDir() / "content" / "faps"}) {
+  for (const std::filesystem::path& dir :
+       {th::test::sharedData("faps"), th::test::sourceDir() / "content" / "faps"}) {
     if (dir.empty() || !std::filesystem::is_directory(dir)) continue;
     for (const auto& e : std::filesystem::directory_iterator(dir))
       if (e.path().extension() == ".fap") files.push_back(e.path());
@@ -244,22 +261,26 @@ TEST(DefaultFaceAnimation, EveryStreamPlaysWithoutInvertedTrianglesOrRunaways) {
       values[47] = values[48] = values[49] = 0;
       rig().deform(values, out);
       for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
-        const Eigen::Vector3d a0 = m.V.row(m.F(f, 0)), b0 = m.V.row(m.F(f, 1)), c0 = m.V.row(m.F(f, 2));
-        const Eigen::Vector3d a1 = out.row(m.F(f, 0)), b1 = out.row(m.F(f, 1)), c1 = out.row(m.F(f, 2));
+        const Eigen::Vector3d a0 = m.V.row(m.F(f, 0)), b0 = m.V.row(m.F(f, 1)),
+                              c0 = m.V.row(m.F(f, 2));
+        const Eigen::Vector3d a1 = out.row(m.F(f, 0)), b1 = out.row(m.F(f, 1)),
+                              c1 = out.row(m.F(f, 2));
         const Eigen::Vector3d n0 = (b0 - a0).cross(c0 - a0), n1 = (b1 - a1).cross(c1 - a1);
         // Rigidly rotated eyeballs turn their triangles by at most the eye angle (< 90°).
         if (n0.dot(n1) <= 0) ++inverted;
       }
       for (int v = 0; v < out.rows(); ++v) {
         const Eigen::Vector3d p = out.row(v).transpose();
-        if (((p - box.min).array() < -slack).any() || ((p - box.max).array() > slack).any()) ++runaway;
+        if (((p - box.min).array() < -slack).any() || ((p - box.max).array() > slack).any())
+          ++runaway;
       }
     }
     // The zones' weights fade into each other and their radii keep the streams' amplitudes
     // under the fold bound (content/README.md "Folds"): not one triangle turns over.
     EXPECT_EQ(inverted, 0) << "inverted triangle-frames (th_fold_probe says which FAPs)";
     RecordProperty(file.stem().string() + "_inverted_triangle_frames", std::to_string(inverted));
-    RecordProperty(file.stem().string() + "_frames_clamped_by_a_range_of_motion", std::to_string(clamped));
+    RecordProperty(file.stem().string() + "_frames_clamped_by_a_range_of_motion",
+                   std::to_string(clamped));
     EXPECT_EQ(runaway, 0) << "vertex-frames outside the sane bound";
   }
 }

@@ -13,9 +13,13 @@ namespace fs = std::filesystem;
 
 // One binding cache for both fits (same generic); written atomically by fit, so parallel ctest
 // runs are safe.
-std::string cacheDir() { return (th::test::binaryDir() / "test_tmp" / "default_face_fit_cache").string(); }
+std::string cacheDir() {
+  return (th::test::binaryDir() / "test_tmp" / "default_face_fit_cache").string();
+}
 
-int run(const std::string& cmd) { return std::system((cmd + " > /dev/null 2>&1").c_str()); }
+int run(const std::string& cmd) {
+  return std::system((cmd + " > /dev/null 2>&1").c_str());
+}
 
 void expectAnimatable(const fs::path& folder) {
   const app::Face fitted = app::loadFace(folder);
@@ -29,11 +33,12 @@ void expectAnimatable(const fs::path& folder) {
 TEST(DefaultFaceFit, FitsAWarpedPersonWithTheBuiltInGenericByDefault) {
   const fs::path dir = th::test::freshTempDir("default_face_fit_warp");
   const std::string th = TH_TALKINGHEAD_EXE;
-  ASSERT_EQ(run(th + " warp --model " + TH_DEFAULT_FACE_DIR + " --out " + (dir / "person").string()), 0);
+  ASSERT_EQ(
+      run(th + " warp --model " + TH_DEFAULT_FACE_DIR + " --out " + (dir / "person").string()), 0);
   // No --generic: the built-in face.
   ASSERT_EQ(run(th + " fit --input " + (dir / "person/head.obj").string() + " --landmarks " +
-                (dir / "person/head.landmarks.json").string() + " --out " + (dir / "fitted").string() +
-                " --cache-dir " + cacheDir() + " --no-measure --quiet"),
+                (dir / "person/head.landmarks.json").string() + " --out " +
+                (dir / "fitted").string() + " --cache-dir " + cacheDir() + " --no-measure --quiet"),
             0);
   expectAnimatable(dir / "fitted");
 }
@@ -42,9 +47,9 @@ TEST(DefaultFaceFit, FitsASharedHead) {
   TH_REQUIRE_SHARED(obj, "heads/makehuman_base.obj");
   TH_REQUIRE_SHARED(lm, "heads/makehuman_base.landmarks.json");
   const fs::path dir = th::test::freshTempDir("default_face_fit_makehuman");
-  ASSERT_EQ(run(std::string(TH_TALKINGHEAD_EXE) + " fit --generic " + TH_DEFAULT_FACE_DIR + " --input " + obj.string() +
-                " --landmarks " + lm.string() + " --out " + (dir / "fitted").string() + " --cache-dir " + cacheDir() +
-                " --no-measure --quiet"),
+  ASSERT_EQ(run(std::string(TH_TALKINGHEAD_EXE) + " fit --generic " + TH_DEFAULT_FACE_DIR +
+                " --input " + obj.string() + " --landmarks " + lm.string() + " --out " +
+                (dir / "fitted").string() + " --cache-dir " + cacheDir() + " --no-measure --quiet"),
             0);
   expectAnimatable(dir / "fitted");
 }

@@ -7,9 +7,9 @@
 
 #include "calibrate/landmarks.h"
 #include "common/atomic_file.h"
-#include "faps/fap_table.h"
 #include "common/json_file.h"
 #include "face_folder.h"
+#include "faps/fap_table.h"
 #include "mesh_checks.h"
 #include "test_support.h"
 
@@ -19,8 +19,12 @@ const app::Face& face() {
   static const app::Face f = app::loadFace(TH_DEFAULT_FACE_DIR);
   return f;
 }
-Eigen::Vector3d fp(const char* name) { return face().points.at(name); }
-int fpVertex(const char* name) { return face().fdp.find(name)->controlVertex; }
+Eigen::Vector3d fp(const char* name) {
+  return face().points.at(name);
+}
+int fpVertex(const char* name) {
+  return face().fdp.find(name)->controlVertex;
+}
 
 struct Components {
   std::vector<int> label;
@@ -34,7 +38,9 @@ const Components& components() {
   }();
   return c;
 }
-int componentOf(const char* name) { return components().label[static_cast<size_t>(fpVertex(name))]; }
+int componentOf(const char* name) {
+  return components().label[static_cast<size_t>(fpVertex(name))];
+}
 
 TEST(DefaultFace, SizeAndPartsMatchTheManifest) {
   const th::Mesh& m = face().mesh;
@@ -43,20 +49,22 @@ TEST(DefaultFace, SizeAndPartsMatchTheManifest) {
   EXPECT_TRUE(m.hasUV());
   const nlohmann::json manifest = th::readJsonFile(std::string(TH_DEFAULT_FACE_DIR) + "/face.json");
   const auto& parts = manifest.at("parts");
-  ASSERT_EQ(static_cast<int>(parts.size()), components().count) << "each part is one connected component";
+  ASSERT_EQ(static_cast<int>(parts.size()), components().count)
+      << "each part is one connected component";
   int total = 0;
   for (const auto& p : parts) {
     const int first = p.at("first_vertex").get<int>(), n = p.at("vertex_count").get<int>();
     std::set<int> labels;
-    for (int v = first; v < first + n; ++v) labels.insert(components().label[static_cast<size_t>(v)]);
+    for (int v = first; v < first + n; ++v)
+      labels.insert(components().label[static_cast<size_t>(v)]);
     EXPECT_EQ(labels.size(), 1u) << p.at("name");
     total += n;
   }
   EXPECT_EQ(total, m.vertexCount());
   // The skin is the largest part; eyes, teeth, tongue are their own parts.
   EXPECT_EQ(componentOf("9.3"), 0);
-  std::set<int> separate = {componentOf("3.5"), componentOf("3.6"), componentOf("9.8"), componentOf("9.9"),
-                            componentOf("6.1")};
+  std::set<int> separate = {componentOf("3.5"), componentOf("3.6"), componentOf("9.8"),
+                            componentOf("9.9"), componentOf("6.1")};
   EXPECT_EQ(separate.size(), 5u);
   EXPECT_EQ(separate.count(0), 0u);
 }
@@ -103,16 +111,19 @@ TEST(DefaultFace, EyeballsSitInTheirSocketsBehindTheLids) {
       }
     const Eigen::Vector3d centre = 0.5 * (lo + hi);
     // Looking out through the aperture the pupil sees nothing of the skin …
-    EXPECT_EQ(th::test::rayHit(m.V, m.F, components().label, 0, fp(pupil), Eigen::Vector3d::UnitZ()),
-              std::numeric_limits<double>::infinity())
+    EXPECT_EQ(
+        th::test::rayHit(m.V, m.F, components().label, 0, fp(pupil), Eigen::Vector3d::UnitZ()),
+        std::numeric_limits<double>::infinity())
         << pupil;
     // … while every direction more than 60° off the gaze meets the socket within a few cm.
     int open = 0;
     for (int i = 0; i < 200; ++i) {
       const double z = -1.0 + 2.0 * (i + 0.5) / 200, phi = 2.39996 * i;
-      const Eigen::Vector3d dir(std::sqrt(1 - z * z) * std::cos(phi), std::sqrt(1 - z * z) * std::sin(phi), z);
+      const Eigen::Vector3d dir(std::sqrt(1 - z * z) * std::cos(phi),
+                                std::sqrt(1 - z * z) * std::sin(phi), z);
       if (dir.z() > 0.5) continue;
-      if (th::test::rayHit(m.V, m.F, components().label, 0, centre, dir) > 0.5 * face().fapu.ES0) ++open;
+      if (th::test::rayHit(m.V, m.F, components().label, 0, centre, dir) > 0.5 * face().fapu.ES0)
+        ++open;
     }
     EXPECT_EQ(open, 0) << pupil;
   }
@@ -124,9 +135,11 @@ TEST(DefaultFace, IsLeftRightSymmetric) {
   th::MatX3i skinF(0, 3);
   std::vector<Eigen::Vector3i> faces;
   for (Eigen::Index f = 0; f < m.F.rows(); ++f)
-    if (components().label[static_cast<size_t>(m.F(f, 0))] == 0) faces.push_back(m.F.row(f).transpose());
+    if (components().label[static_cast<size_t>(m.F(f, 0))] == 0)
+      faces.push_back(m.F.row(f).transpose());
   skinF.resize(static_cast<Eigen::Index>(faces.size()), 3);
-  for (size_t i = 0; i < faces.size(); ++i) skinF.row(static_cast<Eigen::Index>(i)) = faces[i].transpose();
+  for (size_t i = 0; i < faces.size(); ++i)
+    skinF.row(static_cast<Eigen::Index>(i)) = faces[i].transpose();
   double worst = 0;
   for (int v = 0; v < m.vertexCount(); v += 37) {
     if (components().label[static_cast<size_t>(v)] != 0) continue;
@@ -136,7 +149,8 @@ TEST(DefaultFace, IsLeftRightSymmetric) {
   }
   EXPECT_LT(worst, 0.015 * face().fapu.ES0) << "worst mirrored distance";
   // Paired feature points mirror each other.
-  for (auto [l, r] : {std::pair{"3.5", "3.6"}, std::pair{"8.3", "8.4"}, std::pair{"10.1", "10.2"}, std::pair{"4.3", "4.4"}}) {
+  for (auto [l, r] : {std::pair{"3.5", "3.6"}, std::pair{"8.3", "8.4"}, std::pair{"10.1", "10.2"},
+                      std::pair{"4.3", "4.4"}}) {
     Eigen::Vector3d a = fp(l), b = fp(r);
     b.x() = -b.x();
     EXPECT_LT((a - b).norm(), 0.05 * face().fapu.ES0) << l << " / " << r;
@@ -144,7 +158,8 @@ TEST(DefaultFace, IsLeftRightSymmetric) {
 }
 
 TEST(DefaultFace, CarriesAllFeaturePointsButDocumentedOnes) {
-  const nlohmann::json fps = th::readJsonFile(std::string(TH_DEFAULT_FACE_DIR) + "/feature_points.json");
+  const nlohmann::json fps =
+      th::readJsonFile(std::string(TH_DEFAULT_FACE_DIR) + "/feature_points.json");
   std::set<std::string> have;
   for (const auto& p : fps.at("feature_points")) have.insert(p.at("name").get<std::string>());
   for (const faps::FeaturePointInfo& info : faps::featurePointTable()) {
@@ -152,7 +167,8 @@ TEST(DefaultFace, CarriesAllFeaturePointsButDocumentedOnes) {
     if (have.count(name)) {
       EXPECT_NE(face().fdp.find(name), nullptr) << name << " is in the FDP";
     } else {
-      EXPECT_TRUE(fps.at("absent").contains(name)) << name << " is neither placed nor documented as absent";
+      EXPECT_TRUE(fps.at("absent").contains(name))
+          << name << " is neither placed nor documented as absent";
     }
   }
   EXPECT_LE(fps.at("absent").size(), 2u);
@@ -165,10 +181,14 @@ TEST(DefaultFace, CarriesAllFeaturePointsButDocumentedOnes) {
 
 TEST(DefaultFace, GenerationIsDeterministic) {
   const auto dir = th::test::freshTempDir("default_face_regenerated");
-  const std::string cmd = std::string(TH_MAKE_DEFAULT_FACE_EXE) + " " + dir.string() + " > /dev/null";
+  const std::string cmd =
+      std::string(TH_MAKE_DEFAULT_FACE_EXE) + " " + dir.string() + " > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  for (const char* f : {"generic_head.obj", "generic_head.fdp", "generic_head.landmarks.json", "skin.png", "face.json"})
-    EXPECT_EQ(th::readWholeFile(dir / f), th::readWholeFile(std::filesystem::path(TH_DEFAULT_FACE_DIR) / f)) << f;
+  for (const char* f : {"generic_head.obj", "generic_head.fdp", "generic_head.landmarks.json",
+                        "skin.png", "face.json"})
+    EXPECT_EQ(th::readWholeFile(dir / f),
+              th::readWholeFile(std::filesystem::path(TH_DEFAULT_FACE_DIR) / f))
+        << f;
 }
 
 }  // namespace

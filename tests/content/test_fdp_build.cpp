@@ -46,7 +46,8 @@ TEST(FdpBuild, CoversEveryZoneFapOnTheDefaultFace) {
   for (const faps::FdpItem& item : fdp.items) {
     for (const faps::Influence& in : item.influences) driven.insert(in.fap);
     if (!item.influences.empty()) {
-      EXPECT_TRUE(std::binary_search(item.indices.begin(), item.indices.end(), item.controlVertex)) << item.name;
+      EXPECT_TRUE(std::binary_search(item.indices.begin(), item.indices.end(), item.controlVertex))
+          << item.name;
     }
   }
   // Every low-level FAP but the rigid ones (23–28 eyes, 48–50 head) has a zone.
@@ -60,8 +61,9 @@ TEST(FdpBuild, CoversEveryZoneFapOnTheDefaultFace) {
 
 TEST(FdpBuild, CommandWritesAnFdpThatReadsBack) {
   const fs::path dir = th::test::freshTempDir("fdp_build_cmd");
-  const std::string cmd = std::string(TH_TALKINGHEAD_EXE) + " fdp build --mesh " + (kFace / "generic_head.obj").string() +
-                          " --landmarks " + (kFace / "feature_points.json").string() + " --out " +
+  const std::string cmd = std::string(TH_TALKINGHEAD_EXE) + " fdp build --mesh " +
+                          (kFace / "generic_head.obj").string() + " --landmarks " +
+                          (kFace / "feature_points.json").string() + " --out " +
                           (dir / "out.fdp").string() + " > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const faps::Fdp built = faps::readFdp(dir / "out.fdp", mesh().vertexCount());
@@ -72,7 +74,8 @@ TEST(FdpBuild, CommandWritesAnFdpThatReadsBack) {
     EXPECT_EQ(built.items[i].controlVertex, shipped.items[i].controlVertex);
     EXPECT_EQ(built.items[i].influences, shipped.items[i].influences);
     // Zones agree up to vertices on the radius (the OBJ rounds positions).
-    const double a = static_cast<double>(built.items[i].indices.size()), b = static_cast<double>(shipped.items[i].indices.size());
+    const double a = static_cast<double>(built.items[i].indices.size()),
+                 b = static_cast<double>(shipped.items[i].indices.size());
     EXPECT_LE(std::abs(a - b), 0.02 * std::max(a, b) + 1) << built.items[i].name;
   }
 }
@@ -94,7 +97,8 @@ TEST(FdpBuild, MissingSubnasaleIsEstimatedAndReported) {
   const faps::Fdp fdp = faps::buildFdp(mesh(), p, "m.obj", "fp.json", &report);
   ASSERT_NE(fdp.find("9.15"), nullptr);
   bool noted = false;
-  for (const auto& n : report.notes) noted |= n.find("9.15") != std::string::npos && n.find("estimated") != std::string::npos;
+  for (const auto& n : report.notes)
+    noted |= n.find("9.15") != std::string::npos && n.find("estimated") != std::string::npos;
   EXPECT_TRUE(noted);
 }
 
@@ -111,18 +115,22 @@ TEST(FdpBuild, MisnamedPointIsNamed) {
 
 TEST(FdpBuild, PointOffTheSurfaceOrOutsideTheMeshIsNamed) {
   const fs::path dir = th::test::freshTempDir("fdp_build_off_surface");
-  th::writeFileAtomically(dir / "off.json", R"({"landmarks": [{"name": "9.3", "position": [0, 0, 40]}]})");
-  std::string msg = errorOf([&] { faps::readFeaturePointVertices((dir / "off.json").string(), mesh()); });
+  th::writeFileAtomically(dir / "off.json",
+                          R"({"landmarks": [{"name": "9.3", "position": [0, 0, 40]}]})");
+  std::string msg =
+      errorOf([&] { faps::readFeaturePointVertices((dir / "off.json").string(), mesh()); });
   EXPECT_NE(msg.find("9.3"), std::string::npos) << msg;
   EXPECT_NE(msg.find("not on the surface"), std::string::npos) << msg;
-  th::writeFileAtomically(dir / "range.json", R"({"landmarks": [{"name": "2.1", "vertex": 99999999}]})");
+  th::writeFileAtomically(dir / "range.json",
+                          R"({"landmarks": [{"name": "2.1", "vertex": 99999999}]})");
   msg = errorOf([&] { faps::readFeaturePointVertices((dir / "range.json").string(), mesh()); });
   EXPECT_NE(msg.find("2.1"), std::string::npos) << msg;
   // A position that sits on the surface snaps to the nearest vertex.
   const int v = points().at("9.3");
   th::writeFileAtomically(dir / "on.json", "{\"landmarks\": [{\"name\": \"9.3\", \"position\": [" +
-                                               std::to_string(mesh().V(v, 0)) + ", " + std::to_string(mesh().V(v, 1)) +
-                                               ", " + std::to_string(mesh().V(v, 2)) + "]}]}");
+                                               std::to_string(mesh().V(v, 0)) + ", " +
+                                               std::to_string(mesh().V(v, 1)) + ", " +
+                                               std::to_string(mesh().V(v, 2)) + "]}]}");
   EXPECT_EQ(faps::readFeaturePointVertices((dir / "on.json").string(), mesh()).at("9.3"), v);
 }
 
@@ -144,8 +152,8 @@ TEST(FdpBuild, WorksOnASharedHeadWithOnlyTheCageLandmarks) {
   TH_REQUIRE_SHARED(lm, "heads/makehuman_base.landmarks.json");
   const th::Mesh head = th::readObj(obj);
   faps::ZoneBuildReport report;
-  const faps::Fdp fdp = faps::buildFdp(head, faps::readFeaturePointVertices(lm.string(), head), "makehuman_base.obj",
-                                       lm.string(), &report);
+  const faps::Fdp fdp = faps::buildFdp(head, faps::readFeaturePointVertices(lm.string(), head),
+                                       "makehuman_base.obj", lm.string(), &report);
   ASSERT_NE(fdp.find("2.2"), nullptr);
   EXPECT_FALSE(fdp.find("2.2")->indices.empty());
   EXPECT_FALSE(fdp.find("3.1")->indices.empty());

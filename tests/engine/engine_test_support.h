@@ -20,8 +20,8 @@ inline bool vulkanRequired() {
 }
 
 // Creates a renderer with validation on; on failure returns null and sets `why`.
-inline std::unique_ptr<engine::Renderer> makeRenderer(std::string& why, int width = 256, int height = 256,
-                                                      int samples = 4) {
+inline std::unique_ptr<engine::Renderer> makeRenderer(std::string& why, int width = 256,
+                                                      int height = 256, int samples = 4) {
   engine::RendererOptions o;
   o.width = width;
   o.height = height;
@@ -36,9 +36,9 @@ inline std::unique_ptr<engine::Renderer> makeRenderer(std::string& why, int widt
 }
 
 // In a test body: `var` becomes the renderer, or the test is skipped (failed in CI).
-#define TH_MAKE_RENDERER(var, ...)                                              \
-  std::string var##Why;                                                         \
-  auto var = ::th::test::makeRenderer(var##Why __VA_OPT__(, ) __VA_ARGS__);     \
+#define TH_MAKE_RENDERER(var, ...)                                                        \
+  std::string var##Why;                                                                   \
+  auto var = ::th::test::makeRenderer(var##Why __VA_OPT__(, ) __VA_ARGS__);               \
   if (!var && ::th::test::vulkanRequired()) FAIL() << "no Vulkan renderer: " << var##Why; \
   if (!var) GTEST_SKIP() << "no Vulkan device here: " << var##Why
 
@@ -46,8 +46,8 @@ inline std::unique_ptr<engine::Renderer> makeRenderer(std::string& why, int widt
 // by more than `threshold` in any channel. TH_UPDATE_GOLDENS=1 (scripts/update-goldens.sh)
 // rewrites the golden instead. On failure the actual and diff images are written to
 // <build>/test_tmp/golden/.
-inline void expectMatchesGolden(const engine::RgbaImage& actual, const std::string& name, int threshold = 12,
-                                double maxFraction = 0.005) {
+inline void expectMatchesGolden(const engine::RgbaImage& actual, const std::string& name,
+                                int threshold = 12, double maxFraction = 0.005) {
   const std::filesystem::path golden = sourceDir() / "tests/engine/golden" / (name + ".png");
   if (const char* up = std::getenv("TH_UPDATE_GOLDENS"); up && std::string(up) == "1") {
     engine::writePng(golden, actual, false);
@@ -64,10 +64,11 @@ inline void expectMatchesGolden(const engine::RgbaImage& actual, const std::stri
     std::filesystem::create_directories(dir);
     engine::writePng(dir / (name + ".actual.png"), actual);
     if (!d.sizeMismatch) engine::writePng(dir / (name + ".diff.png"), d.diff);
-    ADD_FAILURE() << "image differs from golden " << golden << ": max channel diff " << d.maxChannelDiff << ", "
-                  << 100.0 * d.fractionAbove << "% of pixels above " << threshold << " (allowed "
-                  << 100.0 * maxFraction << "%)" << (d.sizeMismatch ? " — size mismatch" : "")
-                  << "; actual and diff images in " << dir;
+    ADD_FAILURE() << "image differs from golden " << golden << ": max channel diff "
+                  << d.maxChannelDiff << ", " << 100.0 * d.fractionAbove << "% of pixels above "
+                  << threshold << " (allowed " << 100.0 * maxFraction << "%)"
+                  << (d.sizeMismatch ? " — size mismatch" : "") << "; actual and diff images in "
+                  << dir;
   }
 }
 

@@ -7,13 +7,14 @@
 
 namespace th::test {
 
-inline std::filesystem::path writeSeedFaceFolder(const std::string& name, const std::filesystem::path& sm) {
+inline std::filesystem::path writeSeedFaceFolder(const std::string& name,
+                                                 const std::filesystem::path& sm) {
   const std::filesystem::path dir = freshTempDir(name);
   std::ofstream(dir / "face.json") << "{\"format\":\"talkinghead-face\",\"version\":1,\"mesh\":\""
                                    << (sm / "generic_model.obj").string() << "\",\"fdp\":\""
                                    << (sm / "generic_model.fdp").string() << "\",\"landmarks\":\""
-                                   << (sm / "generic_landmarks.json").string() << "\",\"texture\":\""
-                                   << (sm / "texture.png").string() << "\"}";
+                                   << (sm / "generic_landmarks.json").string()
+                                   << "\",\"texture\":\"" << (sm / "texture.png").string() << "\"}";
   return dir;
 }
 

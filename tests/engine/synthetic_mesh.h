@@ -42,7 +42,8 @@ inline engine::DeformableMesh syntheticMesh(int stacks = 24, int slices = 32) {
     const float x = m.rest[3 * i], y = m.rest[3 * i + 1], z = m.rest[3 * i + 2];
     const size_t at = 3 * static_cast<size_t>(i);
     // k0: the upper half bulges along the normal; k1: a "jaw" moves down; k2: a sideways shear.
-    if (y > 0) for (int c = 0; c < 3; ++c) m.basis[at + c] = 0.3f * y * m.rest[at + c];
+    if (y > 0)
+      for (int c = 0; c < 3; ++c) m.basis[at + c] = 0.3f * y * m.rest[at + c];
     if (y < -0.3f && z > 0) m.basis[3 * V + at + 1] = -0.4f * z;
     m.basis[6 * V + at + 0] = 0.2f * y * y;
     const bool eye = z > 0.8f && x > 0.15f && y > 0.1f;
@@ -63,7 +64,8 @@ inline engine::DeformableMesh syntheticMesh(int stacks = 24, int slices = 32) {
   for (int y = 0; y < 64; ++y)
     for (int x = 0; x < 64; ++x) {
       const bool check = ((x / 8) + (y / 8)) % 2 == 0;
-      m.texture.insert(m.texture.end(), {static_cast<uint8_t>(check ? 220 : 150), static_cast<uint8_t>(check ? 170 : 120),
+      m.texture.insert(m.texture.end(), {static_cast<uint8_t>(check ? 220 : 150),
+                                         static_cast<uint8_t>(check ? 170 : 120),
                                          static_cast<uint8_t>(check ? 140 : 100), 255});
     }
   return m;
@@ -99,7 +101,8 @@ inline std::vector<double> cpuDeform(const engine::DeformableMesh& m, const engi
     if (!m.calibration.offsets.empty() && cage) {
       q[0] = q[1] = q[2] = 0;
       for (uint32_t e = m.calibration.offsets[i]; e < m.calibration.offsets[i + 1]; ++e)
-        for (int c = 0; c < 3; ++c) q[c] += double(m.calibration.values[e]) * (*cage)[3 * m.calibration.columns[e] + c];
+        for (int c = 0; c < 3; ++c)
+          q[c] += double(m.calibration.values[e]) * (*cage)[3 * m.calibration.columns[e] + c];
     }
     for (int k = 0; k < m.coefficientCount; ++k) {
       const double ck = k < static_cast<int>(in.coefficients.size()) ? in.coefficients[k] : 0.0;
@@ -108,11 +111,13 @@ inline std::vector<double> cpuDeform(const engine::DeformableMesh& m, const engi
     for (int s = 0; s < 4 && !m.skinBone.empty(); ++s) {
       const int b = m.skinBone[4 * i + s];
       if (b < 0) continue;
-      const engine::Bone bone = b < static_cast<int>(in.bones.size()) ? in.bones[b] : engine::Bone{};
+      const engine::Bone bone =
+          b < static_cast<int>(in.bones.size()) ? in.bones[b] : engine::Bone{};
       const double w = m.skinWeight[4 * i + s];
       double moved[3];
       for (int r = 0; r < 3; ++r)
-        moved[r] = bone.m[r * 4] * q[0] + bone.m[r * 4 + 1] * q[1] + bone.m[r * 4 + 2] * q[2] + bone.m[r * 4 + 3];
+        moved[r] = bone.m[r * 4] * q[0] + bone.m[r * 4 + 1] * q[1] + bone.m[r * 4 + 2] * q[2] +
+                   bone.m[r * 4 + 3];
       for (int c = 0; c < 3; ++c) q[c] += w * (moved[c] - q[c]);
     }
     for (int c = 0; c < 3; ++c) p[3 * i + c] = q[c];

@@ -35,18 +35,20 @@ const LoadedFace& defaultFace() {
 }
 
 std::vector<std::array<double, faps::kFapCount>> demoFrames() {
-  const auto resolved = faps::resolveFrames(faps::readFap(th::test::sourceDir() / "content/faps/demo.fap"));
+  const auto resolved =
+      faps::resolveFrames(faps::readFap(th::test::sourceDir() / "content/faps/demo.fap"));
   std::vector<std::array<double, faps::kFapCount>> out;
   for (const auto& f : resolved) out.push_back(faps::lowLevelValues(f));
   return out;
 }
 
-#define TH_REQUIRE_DEFAULT_FACE()                                                 \
-  if (!fs::exists(app::defaultFacePath() / "face.json"))                           \
+#define TH_REQUIRE_DEFAULT_FACE()                        \
+  if (!fs::exists(app::defaultFacePath() / "face.json")) \
   GTEST_SKIP() << "no built-in face at " << app::defaultFacePath() << " (TH_WITH_CONTENT=OFF?)"
 
 engine::Camera camera(engine::CameraPreset preset, int width, int height) {
-  return engine::presetCamera(preset, defaultFace().box, static_cast<float>(width) / static_cast<float>(height), 0, 1);
+  return engine::presetCamera(preset, defaultFace().box,
+                              static_cast<float>(width) / static_cast<float>(height), 0, 1);
 }
 
 TEST(EngineGolden, DefaultFaceNeutralAndTwoDemoFrames) {
@@ -57,12 +59,13 @@ TEST(EngineGolden, DefaultFaceNeutralAndTwoDemoFrames) {
   const auto frames = demoFrames();
   ASSERT_EQ(frames.size(), 150u);
   const std::array<double, faps::kFapCount> neutral{};
-  th::test::expectMatchesGolden(r->render(app::frameInput(f.rig, neutral), camera(engine::CameraPreset::Front, 256, 256)),
-                                "default_face_neutral_front");
-  // Frame 20: a viseme of the greeting, brows up. Frame 110: the smile, head turned.
   th::test::expectMatchesGolden(
-      r->render(app::frameInput(f.rig, frames[20]), camera(engine::CameraPreset::ThreeQuarter, 256, 256)),
-      "default_face_demo20_three_quarter");
+      r->render(app::frameInput(f.rig, neutral), camera(engine::CameraPreset::Front, 256, 256)),
+      "default_face_neutral_front");
+  // Frame 20: a viseme of the greeting, brows up. Frame 110: the smile, head turned.
+  th::test::expectMatchesGolden(r->render(app::frameInput(f.rig, frames[20]),
+                                          camera(engine::CameraPreset::ThreeQuarter, 256, 256)),
+                                "default_face_demo20_three_quarter");
   th::test::expectMatchesGolden(
       r->render(app::frameInput(f.rig, frames[110]), camera(engine::CameraPreset::Front, 256, 256)),
       "default_face_demo110_front");
@@ -71,9 +74,10 @@ TEST(EngineGolden, DefaultFaceNeutralAndTwoDemoFrames) {
 
 // Every frame of `streams` deformed on the GPU and by the CPU rig; returns the worst difference
 // relative to the head height.
-double worstGpuCpuDifference(engine::Renderer& r, const faps::FaceRig& rig, double headHeight,
-                             const std::vector<std::vector<std::array<double, faps::kFapCount>>>& streams,
-                             double& worstMotion) {
+double worstGpuCpuDifference(
+    engine::Renderer& r, const faps::FaceRig& rig, double headHeight,
+    const std::vector<std::vector<std::array<double, faps::kFapCount>>>& streams,
+    double& worstMotion) {
   double worst = 0;
   th::MatX3d cpu;
   for (const auto& frames : streams)
@@ -112,7 +116,8 @@ TEST(EngineFace, DefaultFaceGpuMatchesCpuReferenceOnEveryFrame) {
     std::sort(paths.begin(), paths.end());
     for (const fs::path& p : paths) {
       std::vector<std::array<double, faps::kFapCount>> frames;
-      for (const auto& fr : faps::resolveFrames(faps::readFap(p, ro))) frames.push_back(faps::lowLevelValues(fr));
+      for (const auto& fr : faps::resolveFrames(faps::readFap(p, ro)))
+        frames.push_back(faps::lowLevelValues(fr));
       streams.push_back(std::move(frames));
     }
   } else {

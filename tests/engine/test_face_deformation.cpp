@@ -58,8 +58,8 @@ TEST(EngineFace, GpuMatchesCpuReferenceOnEverySharedStream) {
         }
       ++frames;
     }
-    std::cout << path.filename().string() << ": " << resolved.size() << " frames, max |GPU − CPU| / head height = "
-              << worst / headHeight << "\n";
+    std::cout << path.filename().string() << ": " << resolved.size()
+              << " frames, max |GPU − CPU| / head height = " << worst / headHeight << "\n";
     EXPECT_LT(worst, 1e-5 * headHeight) << path.filename() << ": max |GPU − CPU| = " << worst;
   }
   EXPECT_GT(frames, 100);

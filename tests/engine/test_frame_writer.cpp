@@ -25,7 +25,9 @@ TEST(FrameWriter, WritesEveryPushedFrameWhole) {
   const fs::path dir = th::test::freshTempDir("frame_writer_ok");
   {
     app::FrameWriter writer(2);
-    for (int i = 0; i < 12; ++i) writer.push(dir / ("f" + std::to_string(i) + ".png"), patternImage(33, 17, static_cast<uint8_t>(i)));
+    for (int i = 0; i < 12; ++i)
+      writer.push(dir / ("f" + std::to_string(i) + ".png"),
+                  patternImage(33, 17, static_cast<uint8_t>(i)));
     writer.finish();
   }
   for (int i = 0; i < 12; ++i) {
@@ -41,9 +43,11 @@ TEST(FrameWriter, DestructorDrainsTheQueue) {
   const fs::path dir = th::test::freshTempDir("frame_writer_drain");
   {
     app::FrameWriter writer(4);
-    for (int i = 0; i < 4; ++i) writer.push(dir / ("f" + std::to_string(i) + ".png"), patternImage(8, 8, 1));
+    for (int i = 0; i < 4; ++i)
+      writer.push(dir / ("f" + std::to_string(i) + ".png"), patternImage(8, 8, 1));
   }
-  for (int i = 0; i < 4; ++i) EXPECT_TRUE(fs::exists(dir / ("f" + std::to_string(i) + ".png"))) << i;
+  for (int i = 0; i < 4; ++i)
+    EXPECT_TRUE(fs::exists(dir / ("f" + std::to_string(i) + ".png"))) << i;
 }
 
 TEST(FrameWriter, WriteErrorIsRethrown) {
@@ -51,11 +55,7 @@ TEST(FrameWriter, WriteErrorIsRethrown) {
   std::ofstream(dir / "file") << "x";  // a file where a directory is needed
   app::FrameWriter writer(2);
   writer.push(dir / "file" / "f0.png", patternImage(8, 8, 1));
-  EXPECT_THROW(
-      {
-        writer.finish();
-      },
-      std::exception);
+  EXPECT_THROW({ writer.finish(); }, std::exception);
 }
 
 }  // namespace

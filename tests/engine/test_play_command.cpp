@@ -23,9 +23,10 @@ TEST(PlayCommand, WindowPlaysResizesAndClosesUnderXvfb) {
     if (th::test::vulkanRequired()) FAIL() << "xvfb-run is not installed (Debian: xvfb)";
     GTEST_SKIP() << "xvfb-run not installed";
   }
-  const CommandResult r = runCommand("timeout 120 xvfb-run -a -s '-screen 0 1024x768x24' " +
-                                     std::string(TH_TALKINGHEAD_EXE) + " play --fap '" + fap.string() +
-                                     "' --size 320x240 --exit-after-frames 30 --test-resize 400x300 --overlay --validation");
+  const CommandResult r = runCommand(
+      "timeout 120 xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(TH_TALKINGHEAD_EXE) +
+      " play --fap '" + fap.string() +
+      "' --size 320x240 --exit-after-frames 30 --test-resize 400x300 --overlay --validation");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("presented 30 frames"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("1 swapchain recreations"), std::string::npos) << r.output;
@@ -34,8 +35,9 @@ TEST(PlayCommand, WindowPlaysResizesAndClosesUnderXvfb) {
 
 TEST(PlayCommand, WithoutDisplayFailsClearly) {
   const auto fap = th::test::sourceDir() / "content/faps/demo.fap";
-  const CommandResult r = runCommand("env -u DISPLAY -u WAYLAND_DISPLAY timeout 60 " + std::string(TH_TALKINGHEAD_EXE) +
-                                     " play --fap '" + fap.string() + "'");
+  const CommandResult r =
+      runCommand("env -u DISPLAY -u WAYLAND_DISPLAY timeout 60 " + std::string(TH_TALKINGHEAD_EXE) +
+                 " play --fap '" + fap.string() + "'");
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("no display"), std::string::npos) << r.output;
 }

@@ -23,7 +23,9 @@ namespace fs = std::filesystem;
 using th::test::CommandResult;
 using th::test::runCommand;
 
-std::string exe() { return TH_TALKINGHEAD_EXE; }
+std::string exe() {
+  return TH_TALKINGHEAD_EXE;
+}
 
 void writeSilentWav(const fs::path& path, double seconds, int rate = 16000) {
   const uint32_t frames = static_cast<uint32_t>(seconds * rate), bytes = frames * 2;
@@ -42,7 +44,8 @@ void writeSilentWav(const fs::path& path, double seconds, int rate = 16000) {
   u16(16);
   out.write("data", 4);
   u32(bytes);
-  for (uint32_t i = 0; i < frames; ++i) u16(static_cast<uint16_t>(static_cast<int16_t>(1000 * std::sin(i * 0.05))));
+  for (uint32_t i = 0; i < frames; ++i)
+    u16(static_cast<uint16_t>(static_cast<int16_t>(1000 * std::sin(i * 0.05))));
 }
 
 int countPngs(const fs::path& dir) {
@@ -53,24 +56,29 @@ int countPngs(const fs::path& dir) {
 }
 
 double probeDuration(const fs::path& file, const char* stream) {
-  const CommandResult r = runCommand(std::string("ffprobe -v error -select_streams ") + stream +
-                    " -show_entries stream=duration -of default=nw=1:nk=1 '" + file.string() + "'");
+  const CommandResult r =
+      runCommand(std::string("ffprobe -v error -select_streams ") + stream +
+                 " -show_entries stream=duration -of default=nw=1:nk=1 '" + file.string() + "'");
   return r.status == 0 && !r.output.empty() ? std::atof(r.output.c_str()) : -1.0;
 }
 
 // The project's own stream: 150 frames at 25 fps (content/faps/demo.fap).
-fs::path demoFap() { return th::test::sourceDir() / "content/faps/demo.fap"; }
+fs::path demoFap() {
+  return th::test::sourceDir() / "content/faps/demo.fap";
+}
 
 TEST(RenderCommand, FramesAndMp4WithAudioMatchTheStreamOnTheDefaultFace) {
-  if (runCommand("command -v ffprobe").status != 0) GTEST_SKIP() << "ffprobe (ffmpeg) not installed";
+  if (runCommand("command -v ffprobe").status != 0)
+    GTEST_SKIP() << "ffprobe (ffmpeg) not installed";
   const fs::path dir = th::test::freshTempDir("render_cmd_out");
   writeSilentWav(dir / "a.wav", 6.0);
-  const CommandResult r = runCommand(exe() + " render --fap '" + demoFap().string() +
-                                     "' --size 96x80 --camera orbit --out '" + (dir / "frames").string() +
-                                     "' --wav '" + (dir / "a.wav").string() + "' --mp4 '" +
-                                     (dir / "demo.mp4").string() + "'");
+  const CommandResult r =
+      runCommand(exe() + " render --fap '" + demoFap().string() +
+                 "' --size 96x80 --camera orbit --out '" + (dir / "frames").string() + "' --wav '" +
+                 (dir / "a.wav").string() + "' --mp4 '" + (dir / "demo.mp4").string() + "'");
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("default-face"), std::string::npos) << "the built-in face is used: " << r.output;
+  EXPECT_NE(r.output.find("default-face"), std::string::npos)
+      << "the built-in face is used: " << r.output;
   EXPECT_EQ(countPngs(dir / "frames"), 150);
   EXPECT_NEAR(probeDuration(dir / "demo.mp4", "v:0"), 6.0, 0.05);
   EXPECT_NEAR(probeDuration(dir / "demo.mp4", "a:0"), 6.0, 0.1);
@@ -96,14 +104,15 @@ TEST(RenderCommand, FittedSharedHeadRendersASharedStream) {
   TH_REQUIRE_SHARED(head, "heads/standardizeme_example.obj");
   TH_REQUIRE_SHARED(landmarks, "heads/standardizeme_example.landmarks.json");
   TH_REQUIRE_SHARED(fap, "faps/xface_joy.fap");  // 108 frames at 25 fps
-  if (runCommand("command -v ffprobe").status != 0) GTEST_SKIP() << "ffprobe (ffmpeg) not installed";
+  if (runCommand("command -v ffprobe").status != 0)
+    GTEST_SKIP() << "ffprobe (ffmpeg) not installed";
   const fs::path dir = th::test::freshTempDir("render_cmd_fitted");
-  CommandResult r = runCommand(exe() + " fit --input '" + head.string() + "' --landmarks '" + landmarks.string() +
-                               "' --out '" + (dir / "face").string() + "'");
+  CommandResult r = runCommand(exe() + " fit --input '" + head.string() + "' --landmarks '" +
+                               landmarks.string() + "' --out '" + (dir / "face").string() + "'");
   ASSERT_EQ(r.status, 0) << r.output;
-  r = runCommand(exe() + " render --model '" + (dir / "face").string() + "' --fap '" + fap.string() +
-                 "' --size 64x64 --camera three-quarter --out '" + (dir / "frames").string() + "' --mp4 '" +
-                 (dir / "joy.mp4").string() + "'");
+  r = runCommand(exe() + " render --model '" + (dir / "face").string() + "' --fap '" +
+                 fap.string() + "' --size 64x64 --camera three-quarter --out '" +
+                 (dir / "frames").string() + "' --mp4 '" + (dir / "joy.mp4").string() + "'");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(countPngs(dir / "frames"), 108);
   EXPECT_NEAR(probeDuration(dir / "joy.mp4", "v:0"), 108 / 25.0, 0.05);
@@ -122,8 +131,9 @@ TEST(RenderCommand, BadInputExitsCleanlyWithoutOutput) {
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("ffmpeg"), std::string::npos) << r.output;
 
-  r = runCommand("VK_DRIVER_FILES=/nonexistent/icd.json VK_ICD_FILENAMES=/nonexistent/icd.json timeout 60 " + exe() +
-                 base);
+  r = runCommand(
+      "VK_DRIVER_FILES=/nonexistent/icd.json VK_ICD_FILENAMES=/nonexistent/icd.json timeout 60 " +
+      exe() + base);
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("Vulkan"), std::string::npos) << r.output;
 
@@ -131,8 +141,8 @@ TEST(RenderCommand, BadInputExitsCleanlyWithoutOutput) {
                  (dir / "frames").string() + "'");
   EXPECT_EQ(r.status, 2) << r.output;
 
-  r = runCommand(exe() + " render --model '" + (dir / "no_such_face").string() + "' --fap '" + demoFap().string() +
-                 "' --out '" + (dir / "frames").string() + "'");
+  r = runCommand(exe() + " render --model '" + (dir / "no_such_face").string() + "' --fap '" +
+                 demoFap().string() + "' --out '" + (dir / "frames").string() + "'");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("no_such_face"), std::string::npos) << r.output;
 
@@ -146,9 +156,10 @@ TEST(RenderCommand, BadInputExitsCleanlyWithoutOutput) {
 TEST(RenderCommand, DeviceLostMidStreamStopsCleanly) {
   if (runCommand("command -v ffmpeg").status != 0) GTEST_SKIP() << "ffmpeg not installed";
   const fs::path dir = th::test::freshTempDir("render_cmd_lost");
-  const CommandResult r = runCommand("TH_VK_INJECT_DEVICE_LOST=40 timeout 120 " + exe() + " render --fap '" +
-                                     demoFap().string() + "' --size 64x64 --out '" + (dir / "frames").string() +
-                                     "' --mp4 '" + (dir / "demo.mp4").string() + "'");
+  const CommandResult r =
+      runCommand("TH_VK_INJECT_DEVICE_LOST=40 timeout 120 " + exe() + " render --fap '" +
+                 demoFap().string() + "' --size 64x64 --out '" + (dir / "frames").string() +
+                 "' --mp4 '" + (dir / "demo.mp4").string() + "'");
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("device lost"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("no MP4 written"), std::string::npos) << r.output;

@@ -247,13 +247,16 @@ TEST(FaceRig, AWeightProfileReplacesTheRaisedCosine) {
   // weights: the same deformation.
   double dmax = 0;
   for (int v : jaw.indices) dmax = std::max(dmax, (s.V.row(v).transpose() - c).norm());
-  for (int v : jaw.indices) jaw.weights.push_back(0.5 * (1 + std::cos(std::numbers::pi * (s.V.row(v).transpose() - c).norm() / dmax)));
+  for (int v : jaw.indices)
+    jaw.weights.push_back(
+        0.5 * (1 + std::cos(std::numbers::pi * (s.V.row(v).transpose() - c).norm() / dmax)));
   const FaceRig plain = faps::buildFaceRig(s.V, s.F, makeSynthetic().fdp, s.points, s.fapu);
   const FaceRig weighted = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu);
   EXPECT_LT((plain.basis - weighted.basis).cwiseAbs().maxCoeff(), 1e-15);
   // Any profile: each vertex moves by its weight relative to the control vertex's, which moves
   // by value × FAPU (Standard) or 2·coef·weight × value × FAPU (Xface).
-  for (size_t k = 0; k < jaw.weights.size(); ++k) jaw.weights[k] = jaw.indices[k] == jaw.controlVertex ? 0.8 : 0.1 * static_cast<double>(k % 7);
+  for (size_t k = 0; k < jaw.weights.size(); ++k)
+    jaw.weights[k] = jaw.indices[k] == jaw.controlVertex ? 0.8 : 0.1 * static_cast<double>(k % 7);
   const FaceRig standard = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu);
   faps::RigOptions xface;
   xface.gain = faps::GainMode::Xface;
@@ -261,8 +264,12 @@ TEST(FaceRig, AWeightProfileReplacesTheRaisedCosine) {
   const double mns = 2.0 / 1024;
   for (size_t k = 0; k < jaw.indices.size(); ++k) {
     const int v = jaw.indices[k];
-    EXPECT_NEAR(displacement(standard, frame({{3, 512}}), v).y(), -512 * mns * jaw.weights[k] / 0.8, 1e-12) << v;
-    EXPECT_NEAR(displacement(raw, frame({{3, 512}}), v).y(), -2 * 0.3 * jaw.weights[k] * 512 * mns, 1e-12) << v;
+    EXPECT_NEAR(displacement(standard, frame({{3, 512}}), v).y(), -512 * mns * jaw.weights[k] / 0.8,
+                1e-12)
+        << v;
+    EXPECT_NEAR(displacement(raw, frame({{3, 512}}), v).y(), -2 * 0.3 * jaw.weights[k] * 512 * mns,
+                1e-12)
+        << v;
   }
   EXPECT_NEAR(displacement(standard, frame({{3, 512}}), jaw.controlVertex).y(), -512 * mns, 1e-12);
   // A profile that does not match its zone is refused.
@@ -275,11 +282,13 @@ TEST(FaceRig, RangesOfMotionClampTheValuesDeformUses) {
   s.fdp.ranges.push_back({3, -100, 200});
   const FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu);
   const double mns = 2.0 / 1024;
-  EXPECT_NEAR(displacement(rig, frame({{3, 150}}), gridId(0, -6)).y(), -150 * mns, 1e-12);  // inside: linear
+  EXPECT_NEAR(displacement(rig, frame({{3, 150}}), gridId(0, -6)).y(), -150 * mns,
+              1e-12);  // inside: linear
   EXPECT_NEAR(displacement(rig, frame({{3, 512}}), gridId(0, -6)).y(), -200 * mns, 1e-12);
   EXPECT_NEAR(displacement(rig, frame({{3, -512}}), gridId(0, -6)).y(), 100 * mns, 1e-12);
   EXPECT_EQ(rig.limited(frame({{3, 512}, {31, 5000}}))[2], 200);
-  EXPECT_EQ(rig.limited(frame({{3, 512}, {31, 5000}}))[30], 5000);  // FAPs without a range: as given
+  EXPECT_EQ(rig.limited(frame({{3, 512}, {31, 5000}}))[30],
+            5000);  // FAPs without a range: as given
   // deformLinear is the plain linear map (callers limit first).
   th::MatX3d lin;
   rig.deformLinear(frame({{3, 512}}), lin);

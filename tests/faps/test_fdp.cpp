@@ -141,25 +141,33 @@ TEST(Fdp, PerVertexWeightsFollowTheirIndicesAndRoundTrip) {
   EXPECT_EQ(faps::formatFdp(again), once);
   // Files without the element read as before: no weights.
   EXPECT_TRUE(faps::parseFdp(kXfaceStyle, "x.fdp").items[0].weights.empty());
-  EXPECT_EQ(faps::formatFdp(faps::parseFdp(kXfaceStyle, "x.fdp")).find("<weights>"), std::string::npos);
+  EXPECT_EQ(faps::formatFdp(faps::parseFdp(kXfaceStyle, "x.fdp")).find("<weights>"),
+            std::string::npos);
 }
 
 TEST(Fdp, BadPerVertexWeightsAreNamed) {
   auto err = [](const std::string& text) { return errorOf(text, 4); };
-  EXPECT_NE(err(replaced(kWeighted, "0.25 1 0.5 0<", "0.25 1 0.5<")).find("3 weights for 4 zone indices"),
+  EXPECT_NE(
+      err(replaced(kWeighted, "0.25 1 0.5 0<", "0.25 1 0.5<")).find("3 weights for 4 zone indices"),
+      std::string::npos);
+  EXPECT_NE(
+      err(replaced(kWeighted, "0.25 1 0.5 0<", "0.25 1 1.5 0<")).find("fdp[name=2.1]/weights"),
+      std::string::npos);
+  EXPECT_NE(err(replaced(kWeighted, "0.25 1 0.5 0<", "0.25 1 nan 0<")).find("bad weight 'nan'"),
             std::string::npos);
-  EXPECT_NE(err(replaced(kWeighted, "0.25 1 0.5 0<", "0.25 1 1.5 0<")).find("fdp[name=2.1]/weights"),
+  EXPECT_NE(err(replaced(kWeighted, "<indices>3 1 2 0", "<indices>3 1 2 2")).find("given twice"),
             std::string::npos);
-  EXPECT_NE(err(replaced(kWeighted, "0.25 1 0.5 0<", "0.25 1 nan 0<")).find("bad weight 'nan'"), std::string::npos);
-  EXPECT_NE(err(replaced(kWeighted, "<indices>3 1 2 0", "<indices>3 1 2 2")).find("given twice"), std::string::npos);
-  EXPECT_NE(err(replaced(kWeighted, "0.25 1 0.5 0<", "0.25 0 0.5 0<")).find("control vertex 1 needs a weight"),
+  EXPECT_NE(err(replaced(kWeighted, "0.25 1 0.5 0<", "0.25 0 0.5 0<"))
+                .find("control vertex 1 needs a weight"),
             std::string::npos);
-  EXPECT_NE(err(replaced(kWeighted, "0.25 1 0.5 0<", "0.25 1 -1 0<")).find("bad.fdp:8"), std::string::npos);
+  EXPECT_NE(err(replaced(kWeighted, "0.25 1 0.5 0<", "0.25 1 -1 0<")).find("bad.fdp:8"),
+            std::string::npos);
 }
 
 TEST(Fdp, RangesOfMotionRoundTripAndBadOnesAreNamed) {
   const std::string text = replaced(kWeighted, "</xfdp>",
-                                    "  <range fap=\"36\" max=\"100\" />\n  <range fap=\"13\" min=\"-407\" max=\"407\" />\n</xfdp>");
+                                    "  <range fap=\"36\" max=\"100\" />\n  <range fap=\"13\" "
+                                    "min=\"-407\" max=\"407\" />\n</xfdp>");
   const faps::Fdp f = faps::parseFdp(text, "r.fdp", 4);
   ASSERT_EQ(f.ranges.size(), 2u);
   EXPECT_EQ(f.ranges[0].fap, 37);  // 0-based attribute → FAP number
@@ -170,10 +178,14 @@ TEST(Fdp, RangesOfMotionRoundTripAndBadOnesAreNamed) {
   EXPECT_EQ(f, again);
   EXPECT_TRUE(faps::parseFdp(kXfaceStyle, "x.fdp").ranges.empty());
   auto err = [](const std::string& t) { return errorOf(t, 4); };
-  EXPECT_NE(err(replaced(text, "max=\"100\"", "min=\"10\"")).find("must contain 0"), std::string::npos);
-  EXPECT_NE(err(replaced(text, "fap=\"13\"", "fap=\"36\"")).find("a second range"), std::string::npos);
-  EXPECT_NE(err(replaced(text, "fap=\"13\"", "fap=\"68\"")).find("outside 0..67"), std::string::npos);
-  EXPECT_NE(err(replaced(text, "max=\"100\"", "max=\"x\"")).find("range[fap=36]"), std::string::npos);
+  EXPECT_NE(err(replaced(text, "max=\"100\"", "min=\"10\"")).find("must contain 0"),
+            std::string::npos);
+  EXPECT_NE(err(replaced(text, "fap=\"13\"", "fap=\"36\"")).find("a second range"),
+            std::string::npos);
+  EXPECT_NE(err(replaced(text, "fap=\"13\"", "fap=\"68\"")).find("outside 0..67"),
+            std::string::npos);
+  EXPECT_NE(err(replaced(text, "max=\"100\"", "max=\"x\"")).find("range[fap=36]"),
+            std::string::npos);
 }
 
 }  // namespace

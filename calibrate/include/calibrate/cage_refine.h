@@ -49,12 +49,12 @@ struct LandmarkConstraint {
 
 struct RefineOptions {
   int iterations = 15;
-  double smoothness = 1e-3;     // α, relative to the data term's total weight (scale-free)
+  double smoothness = 1e-3;    // α, relative to the data term's total weight (scale-free)
   double landmarkWeight = 10;  // μ per landmark, relative to one data vertex
-  double maxDistance = 0;       // absolute; 0 → 5 % of the input's bounding-box diagonal
-  double minNormalDot = 0.3;    // reject pairs whose normals differ by more than ~73°
-  double pointToPoint = 0.1;    // β
-  double convergence = 1e-6;    // stop when the cage moves less than this × diagonal
+  double maxDistance = 0;      // absolute; 0 → 5 % of the input's bounding-box diagonal
+  double minNormalDot = 0.3;   // reject pairs whose normals differ by more than ~73°
+  double pointToPoint = 0.1;   // β
+  double convergence = 1e-6;   // stop when the cage moves less than this × diagonal
 };
 
 struct RefineIteration {
@@ -135,12 +135,12 @@ std::vector<bool> invertedTriangles(const th::MatX3d& rest, const th::MatX3i& F,
 // relaxation of their corners, kept only while the count drops. Vertex order and F unchanged.
 struct FoldRepairResult {
   th::MatX3d V;
-  int rounds = 0;            // repair rounds that changed something
-  int verticesPulled = 0;    // vertices with s < 1
-  int newInversions = 0;     // before the repair: inverted in V, not in reference
-  int remaining = 0;         // after: inverted in X, not in reference (0 unless maxRounds ran out)
-  int untangleRounds = 0;    // relaxation rounds kept
-  int inverted = 0;          // inverted triangles of the result
+  int rounds = 0;          // repair rounds that changed something
+  int verticesPulled = 0;  // vertices with s < 1
+  int newInversions = 0;   // before the repair: inverted in V, not in reference
+  int remaining = 0;       // after: inverted in X, not in reference (0 unless maxRounds ran out)
+  int untangleRounds = 0;  // relaxation rounds kept
+  int inverted = 0;        // inverted triangles of the result
 };
 // What a repair round pulls back: the folds' corners and their 1-ring, faded over two more
 // rings (Neighbourhood), or the folds' corners alone (Corners: a fold next to a held feature
@@ -182,9 +182,9 @@ struct TightenOptions {
   RepairReach repairReach = RepairReach::Neighbourhood;
 };
 struct TightenResult {
-  int rounds = 0;          // rounds kept
-  int untangleMoves = 0;   // summed over the rounds
-  int repairPulled = 0;    // vertices repairFolds pulled back, summed
+  int rounds = 0;         // rounds kept
+  int untangleMoves = 0;  // summed over the rounds
+  int repairPulled = 0;   // vertices repairFolds pulled back, summed
 };
 th::MatX3d tightenToSurface(const th::MatX3d& V, const th::MatX3i& F, const th::MatX3d& rest,
                             const std::vector<bool>& movable, const TriangleBvh& input,

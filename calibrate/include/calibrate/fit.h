@@ -131,15 +131,15 @@ struct FitResult {
   th::MatX3d paperV;
   std::vector<RefineIteration> refineIterations;
   double truncatedMass = 0;
-  FoldRepairResult foldRepair;    // its V left empty
+  FoldRepairResult foldRepair;      // its V left empty
   bool repairedTowardCage = false;  // the fold repair kept toward the refined cage's face
-  int rigidParts = 0;           // parts that are not skin, moved by one similarity each
-  UntangleResult untangle;       // after the projection, before repairFolds
+  int rigidParts = 0;               // parts that are not skin, moved by one similarity each
+  UntangleResult untangle;          // after the projection, before repairFolds
   TightenResult tighten;
   TightenResult slideTighten;
   TightenResult sampleTighten;
-  SlideResult slide;            // its V left empty
-  int partsPlaced = 0;          // parts translated onto their feature point
+  SlideResult slide;    // its V left empty
+  int partsPlaced = 0;  // parts translated onto their feature point
   double refineSeconds = 0;
   // Refined only: wall seconds of each stage, in the order they ran (report.json's
   // refine.stage_seconds), so a slow head shows where its time went.

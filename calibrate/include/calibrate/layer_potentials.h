@@ -33,7 +33,7 @@ TriangleGeometry triangleGeometry(const Eigen::Vector3d& v0, const Eigen::Vector
                                   const Eigen::Vector3d& v2);
 
 struct TriangleLayers {
-  double single = 0;                          // ∫_T G
+  double single = 0;                              // ∫_T G
   Eigen::Vector3d dbl = Eigen::Vector3d::Zero();  // double layer of φ_0, φ_1, φ_2
 };
 
@@ -41,7 +41,7 @@ struct TriangleLayers {
 // value (0: the kernel vanishes in the plane) and the single layer its finite limit.
 // Inline: it is the inner loop of the boundary method (#points × #faces calls).
 inline TriangleLayers triangleLayers(const TriangleGeometry& T, const Eigen::Vector3d& eta,
-                              bool selfTerm = false) {
+                                     bool selfTerm = false) {
   constexpr double kInv4Pi = 0.25 / std::numbers::pi;
   Eigen::Vector3d a[3];
   double R[3];
@@ -54,8 +54,8 @@ inline TriangleLayers triangleLayers(const TriangleGeometry& T, const Eigen::Vec
   double omega = 0;
   if (!selfTerm) {
     const double num = a[0].dot(a[1].cross(a[2]));
-    const double den = R[0] * R[1] * R[2] + a[0].dot(a[1]) * R[2] + a[0].dot(a[2]) * R[1] +
-                       a[1].dot(a[2]) * R[0];
+    const double den =
+        R[0] * R[1] * R[2] + a[0].dot(a[1]) * R[2] + a[0].dot(a[2]) * R[1] + a[1].dot(a[2]) * R[0];
     omega = 2 * std::atan2(num, den);
   }
   double sumDL = 0;

@@ -6,8 +6,8 @@
 namespace engine {
 
 struct Camera {
-  std::array<float, 16> viewProj{};  // column-major (GLSL mat4)
-  std::array<float, 3> position{};   // world
+  std::array<float, 16> viewProj{};    // column-major (GLSL mat4)
+  std::array<float, 3> position{};     // world
   std::array<float, 3> right{}, up{};  // world, unit; forward = up × right
 };
 
@@ -23,8 +23,8 @@ CameraPreset parseCameraPreset(const char* name);
 // A perspective camera at `yawDeg` around the box's vertical axis (0: looking at the +z face,
 // positive: camera moves towards +x) and `pitchDeg` above it, far enough that the whole box
 // fits the view with a small margin. fovYDeg is the vertical field of view.
-Camera orbitCamera(const Box& box, float yawDeg, float pitchDeg, float aspect, float fovYDeg = 25.0f,
-                   float zoom = 1.0f);
+Camera orbitCamera(const Box& box, float yawDeg, float pitchDeg, float aspect,
+                   float fovYDeg = 25.0f, float zoom = 1.0f);
 
 // The preset's camera for frame `frame` of `frameCount` (Orbit turns once around over the
 // whole stream, others ignore the frame).

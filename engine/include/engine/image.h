@@ -21,10 +21,10 @@ RgbaImage readPng(const std::filesystem::path& path);
 void downscaleToFit(RgbaImage& image, int maxSide);
 
 struct ImageDiff {
-  int maxChannelDiff = 0;         // over all pixels and channels
-  double fractionAbove = 0;       // pixels whose max channel diff exceeds the threshold
+  int maxChannelDiff = 0;    // over all pixels and channels
+  double fractionAbove = 0;  // pixels whose max channel diff exceeds the threshold
   bool sizeMismatch = false;
-  RgbaImage diff;                 // |a−b| per channel ×4, opaque (for a human to look at)
+  RgbaImage diff;  // |a−b| per channel ×4, opaque (for a human to look at)
 };
 ImageDiff compareImages(const RgbaImage& a, const RgbaImage& b, int threshold);
 

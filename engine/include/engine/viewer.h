@@ -17,13 +17,36 @@ struct ViewerOptions {
   int width = 960, height = 720;
   std::string title = "talkinghead";
   bool validation = false;  // see RendererOptions::validation
-  int samples = 4;  // see RendererOptions::samples (0 = auto)
+  int samples = 4;          // see RendererOptions::samples (0 = auto)
 };
 
 enum class Key {
-  Space, Left, Right, Home, End, L, O, F, C, R, Plus, Minus, Escape, Q,
+  Space,
+  Left,
+  Right,
+  Home,
+  End,
+  L,
+  O,
+  F,
+  C,
+  R,
+  Plus,
+  Minus,
+  Escape,
+  Q,
   // Used by `edit`.
-  Z, Y, S, M, H, D, N, P, Tab, Delete, Backspace
+  Z,
+  Y,
+  S,
+  M,
+  H,
+  D,
+  N,
+  P,
+  Tab,
+  Delete,
+  Backspace
 };
 
 struct KeyPress {

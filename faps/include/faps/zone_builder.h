@@ -57,7 +57,8 @@ struct ZoneBuildReport {
 // non-manifold mesh (naming an offending edge), a feature point that is not an MPEG-4 name, a
 // vertex index outside the mesh, or a missing point that the FAPU needs (3.1 3.3 3.5 3.6 9.15
 // 2.2 8.3 8.4 — the error names it). 9.15 alone may be absent: it is then estimated from the
-// mid-line profile (estimateSubnasale) and the estimate is reported in `notes`. `meshName` goes into each item's `affects`.
+// mid-line profile (estimateSubnasale) and the estimate is reported in `notes`. `meshName` goes
+// into each item's `affects`.
 Fdp buildFdp(const th::Mesh& mesh, const FeaturePointVertices& points, const std::string& meshName,
              const std::string& source, ZoneBuildReport* report = nullptr);
 
