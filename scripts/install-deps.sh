@@ -3,7 +3,7 @@
 # nothing when all packages are present. Run as root (or with sudo available).
 set -euo pipefail
 packages=(
-  build-essential cmake ninja-build pkg-config clang libclang-rt-14-dev
+  build-essential cmake ninja-build pkg-config clang clang-format libclang-rt-14-dev
   libvulkan-dev vulkan-tools mesa-vulkan-drivers vulkan-validationlayers
   glslang-tools glslang-dev glslc spirv-tools spirv-headers
   libglfw3-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libeigen3-dev

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# The whole test suite: dependencies, build, unit/integration/render tests (ctest), then the
-# short fuzzing runs. This is what .ci/run executes.
+# The whole test suite: dependencies, the format check, build, unit/integration/render tests
+# (ctest), then the short fuzzing runs. This is what .ci/run executes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
+bash scripts/check-format.sh
 bash scripts/build.sh
 # Force lavapipe so a developer's GPU cannot change golden images.
 export VK_DRIVER_FILES=/usr/share/vulkan/icd.d/lvp_icd.x86_64.json
