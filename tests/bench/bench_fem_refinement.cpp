@@ -24,7 +24,6 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <map>
 #include <numeric>
 #include <string>
@@ -32,7 +31,6 @@
 #include <vector>
 
 #include "calibrate/fit.h"
-#include "calibrate/point_triangle.h"
 #include "calibrate/triangle_bvh.h"
 #include "common/obj_io.h"
 #include "common/stopwatch.h"
