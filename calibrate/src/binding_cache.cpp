@@ -1,5 +1,6 @@
 #include "calibrate/binding_cache.h"
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <vector>
@@ -163,15 +164,22 @@ std::optional<GenericBinding> readBindingCache(const std::filesystem::path& path
   if (!p.bytes(dims, sizeof dims)) return fail("cache payload too short");
   for (std::int64_t d : dims)
     if (d < 0 || d > (1ll << 31)) return fail("cache dimensions out of range");
+  // The sizes are checked against the payload before anything is allocated: a file whose
+  // checksum holds can still claim a 2³¹ × 2³¹ H. With every dimension ≤ 2³¹ none of these
+  // products overflows 64 bits, and H's bytes are formed only once its cells fit the payload.
+  const auto u = [](std::int64_t d) { return static_cast<std::uint64_t>(d); };
+  const std::uint64_t left = p.remaining();
+  const std::uint64_t fixedBytes = sizeof(double) * 3 * u(dims[0]) + sizeof(int) * 3 * u(dims[1]) +
+                                   2 * sizeof(double) + 6 * sizeof(std::int32_t);
+  const std::uint64_t weights = u(dims[2]) * u(dims[3]);
+  if (fixedBytes > left || weights > (left - fixedBytes) / sizeof(float) ||
+      fixedBytes + sizeof(float) * weights != left)
+    return fail("cache payload size does not match its dimensions");
+  if (dims[3] != dims[0]) return fail("cache weights do not match its cage's vertex count");
   GenericBinding b;
   b.cage.V.resize(dims[0], 3);
   b.cage.F.resize(dims[1], 3);
   b.H.resize(dims[2], dims[3]);
-  const size_t need = sizeof(double) * static_cast<size_t>(b.cage.V.size()) +
-                      sizeof(float) * static_cast<size_t>(b.H.size()) +
-                      sizeof(int) * static_cast<size_t>(b.cage.F.size()) + 2 * sizeof(double) +
-                      6 * sizeof(std::int32_t);
-  if (need != p.remaining()) return fail("cache payload size does not match its dimensions");
   p.bytes(b.cage.V.data(), sizeof(double) * static_cast<size_t>(b.cage.V.size()));
   p.bytes(b.cage.F.data(), sizeof(int) * static_cast<size_t>(b.cage.F.size()));
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Hf(b.H.rows(), b.H.cols());
@@ -186,6 +194,9 @@ std::optional<GenericBinding> readBindingCache(const std::filesystem::path& path
   for (Eigen::Index i = 0; i < b.cage.F.size(); ++i)
     if (b.cage.F.data()[i] < 0 || b.cage.F.data()[i] >= b.cage.V.rows())
       return fail("cache cage face index out of range");
+  if (!b.cage.V.allFinite() || !b.H.allFinite() || !std::isfinite(b.cage.scale) ||
+      !std::isfinite(b.cage.offset))
+    return fail("cache holds non-finite values");
   return b;
 }
 

@@ -2,7 +2,9 @@
 // stale or broken is detected (the caller rebuilds).
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <fstream>
+#include <limits>
 
 #include "calibrate/binding_cache.h"
 #include "test_support.h"
@@ -82,6 +84,62 @@ TEST(BindingCache, StaleOrBrokenFilesAreRejected) {
 
   writeAll(path, good);
   EXPECT_TRUE(readBindingCache(path, 42, &why)) << why;
+}
+
+// A cache file around `payload` whose header and checksum are valid, so that only the payload's
+// own checks stand between it and the caller.
+template <class T>
+void append(std::string& s, const T& v) {
+  s.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+void writeChecksummed(const std::filesystem::path& path, std::uint64_t key,
+                      const std::string& payload) {
+  std::string file = "THHCACHE";
+  append(file, kBindingCacheVersion);
+  append(file, key);
+  append(file, static_cast<std::uint64_t>(payload.size()));
+  file += payload;
+  append(file, hashBytes(payload.data(), payload.size()));
+  writeAll(path, file);
+}
+std::string payloadOf(const GenericBinding& b, std::int64_t hRows, std::int64_t hCols, float fill) {
+  std::string s;
+  for (std::int64_t d :
+       {std::int64_t{b.cage.V.rows()}, std::int64_t{b.cage.F.rows()}, hRows, hCols})
+    append(s, d);
+  s.append(reinterpret_cast<const char*>(b.cage.V.data()), sizeof(double) * b.cage.V.size());
+  s.append(reinterpret_cast<const char*>(b.cage.F.data()), sizeof(int) * b.cage.F.size());
+  if (hRows * hCols < 1000000)
+    for (std::int64_t i = 0; i < hRows * hCols; ++i) append(s, fill);
+  append(s, b.cage.scale);
+  append(s, b.cage.offset);
+  for (int i = 0; i < 6; ++i) append(s, std::int32_t{0});
+  return s;
+}
+
+TEST(BindingCache, PayloadsWithAValidChecksumAreStillChecked) {
+  const auto dir = th::test::freshTempDir("binding_cache_payload");
+  const auto path = dir / "c.bin";
+  const GenericBinding b = sample();
+  std::string why;
+  // The layout this test writes is the reader's: with sane contents it loads.
+  writeChecksummed(path, 42, payloadOf(b, 20, 10, 0.1f));
+  ASSERT_TRUE(readBindingCache(path, 42, &why)) << why;
+
+  // Dimensions that would need 2⁶² weights: rejected before any allocation.
+  writeChecksummed(path, 42, payloadOf(b, std::int64_t{1} << 31, std::int64_t{1} << 31, 0));
+  EXPECT_FALSE(readBindingCache(path, 42, &why));
+  EXPECT_NE(why.find("size does not match"), std::string::npos) << why;
+
+  // H with a column per vertex of some other cage.
+  writeChecksummed(path, 42, payloadOf(b, 10, 20, 0.1f));
+  EXPECT_FALSE(readBindingCache(path, 42, &why));
+  EXPECT_NE(why.find("cage's vertex count"), std::string::npos) << why;
+
+  // Non-finite weights.
+  writeChecksummed(path, 42, payloadOf(b, 20, 10, std::numeric_limits<float>::quiet_NaN()));
+  EXPECT_FALSE(readBindingCache(path, 42, &why));
+  EXPECT_NE(why.find("non-finite"), std::string::npos) << why;
 }
 
 TEST(BindingCache, KeyDependsOnEveryInput) {
