@@ -347,7 +347,7 @@ void registerEditCommand(CLI::App& cli) {
       "edit",
       "Mark the 56 points on a head, preview and correct the fit live (window or --script)");
   static EditArgs a;
-  cmd->add_option("--input", a.input, "input head (OBJ)")->required();
+  cmd->add_option("--input", a.input, "input head (OBJ, glTF or GLB)")->required();
   cmd->add_option("--landmarks", a.landmarks, "landmarks JSON to resume from (may be partial)");
   cmd->add_option("--generic", a.generic,
                   "generic face folder (default: the built-in generic face)");

@@ -24,7 +24,7 @@ void registerFitCommand(CLI::App& cli) {
   static std::string harmonic = calibrate::harmonicMethodName(calibrate::HarmonicOptions{}.method);
   cmd->add_option("--generic", generic,
                   "generic face folder (or its face.json); default: the built-in generic face");
-  cmd->add_option("--input", input, "input head (OBJ)")->required();
+  cmd->add_option("--input", input, "input head (OBJ, glTF or GLB)")->required();
   cmd->add_option("--landmarks", landmarks, "the head's 56 landmarks (JSON)")->required();
   cmd->add_option("--out", out, "output face folder")->required();
   cmd->add_option(

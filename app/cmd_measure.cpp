@@ -8,6 +8,7 @@
 #include "calibrate/measure.h"
 #include "commands.h"
 #include "common/error.h"
+#include "common/gltf_io.h"
 #include "common/obj_io.h"
 #include "measure_json.h"
 
@@ -21,8 +22,8 @@ void registerMeasureCommand(CLI::App& cli) {
   static bool json = false, noEdges = false, noFaces = false;
   static long long samples = 0;
   static double height = 0;
-  cmd->add_option("A", a, "first mesh (OBJ)")->required();
-  cmd->add_option("B", b, "second mesh (OBJ)")->required();
+  cmd->add_option("A", a, "first mesh (OBJ, glTF or GLB)")->required();
+  cmd->add_option("B", b, "second mesh (OBJ, glTF or GLB)")->required();
   cmd->add_flag("--json", json, "machine-readable output");
   cmd->add_option("--samples", samples,
                   "edge and face samples each (default: the sampled mesh's vertex count)");
@@ -31,7 +32,7 @@ void registerMeasureCommand(CLI::App& cli) {
   cmd->add_option("--landmarks", landmarks, "A's landmarks: percentages of top of head to 2.1");
   cmd->add_option("--height", height, "reference height for the percentages (model units of A)");
   cmd->callback([] {
-    const th::Mesh A = th::readObj(a), B = th::readObj(b);
+    const th::Mesh A = th::readMesh(a), B = th::readMesh(b);
     if (samples < 0) throw th::InputError("--samples", 0, "must be ≥ 0");
     calibrate::SamplingOptions o;
     o.samples = samples;

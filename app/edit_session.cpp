@@ -7,6 +7,7 @@
 
 #include "calibrate/winding_number.h"
 #include "common/error.h"
+#include "common/gltf_io.h"
 #include "common/json_file.h"
 #include "common/obj_io.h"
 
@@ -55,7 +56,7 @@ struct EditSession::Impl {
 EditSession::EditSession(const EditConfig& config) : m_impl(std::make_unique<Impl>()) {
   Impl& s = *m_impl;
   s.config = config;
-  s.head = th::readObj(config.input);
+  s.head = th::readMesh(config.input);  // OBJ, glTF or GLB
   if (s.head.F.rows() == 0) throw th::InputError(config.input.string(), 0, "the head has no faces");
   s.bvh = std::make_unique<calibrate::TriangleBvh>(s.head.V, s.head.F);
   s.headDiagonal = diagonal(s.head.V);

@@ -8,6 +8,7 @@
 
 #include "calibrate/measure.h"
 #include "common/error.h"
+#include "common/gltf_io.h"
 #include "common/json_file.h"
 #include "common/obj_io.h"
 #include "common/stopwatch.h"
@@ -182,7 +183,7 @@ nlohmann::json fitFace(const FitRequest& req) {
   timings["load_generic"] = th::secondsSince(t);
 
   t = Clock::now();
-  const th::Mesh input = th::readObj(req.input);
+  const th::Mesh input = th::readMesh(req.input);  // OBJ, glTF or GLB
   const calibrate::Landmarks inputLandmarks = calibrate::readLandmarks(req.landmarks, input);
   timings["load_input"] = th::secondsSince(t);
 

@@ -1,4 +1,4 @@
-# common: error type, atomic output, text/JSON helpers, triangle-mesh type and OBJ I/O.
+# common: error type, atomic output, text/JSON helpers, triangle-mesh type, OBJ and glTF input.
 add_library(th_common STATIC
   src/error.cpp
   src/atomic_file.cpp
@@ -6,6 +6,11 @@ add_library(th_common STATIC
   src/obj_io.cpp
   src/mesh.cpp
   src/json_file.cpp
+  src/gltf_io.cpp
 )
 target_include_directories(th_common PUBLIC include)
+# tinygltf (libtinygltf-dev) header-only in gltf_io.cpp: TINYGLTF_IMPLEMENTATION there, its JSON
+# through nlohmann-json, its image decoding compiled out (no libstb needed).
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
+target_include_directories(th_common SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR})
 target_link_libraries(th_common PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE th_warnings)

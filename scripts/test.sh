@@ -12,8 +12,8 @@ export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
 chmod 700 "$XDG_RUNTIME_DIR"
 log=$(mktemp)
 ctest --test-dir build --output-on-failure -j 2 2>&1 | tee "$log"
-# Short libFuzzer runs of the FAP, FDP, OBJ, landmarks and binding-cache readers on the committed
-# seed corpus.
+# Short libFuzzer runs of the FAP, FDP, OBJ, glTF, landmarks and binding-cache readers on the
+# committed seed corpus.
 FUZZ_SECONDS="${FUZZ_SECONDS:-10}" bash scripts/fuzz.sh
 # One closing summary line for whoever reads the end of the log.
 summary=$(grep -E "tests passed, [0-9]+ tests failed out of [0-9]+" "$log" | tail -n 1)

@@ -10,6 +10,7 @@
 #include "common/obj_io.h"
 #include "face_folder.h"
 #include "fit_face.h"
+#include "glb_writer.h"
 #include "seed_binding.h"
 #include "test_support.h"
 
@@ -90,6 +91,30 @@ TEST(Fit, WritesALoadableFaceFolderAndReusesTheCache) {
   EXPECT_FALSE(rep3["cache"]["used"].get<bool>());
   EXPECT_NE(rep3["cache"]["note"].get<std::string>().find("truncated"), std::string::npos);
   EXPECT_TRUE(app::fitFace(r)["cache"]["used"].get<bool>());
+}
+
+// A head given as GLB (common/gltf_io.h) fits as its OBJ does: the reader keeps the vertex
+// order, so the same landmarks apply, and the fitted face differs only by the GLB's float32
+// positions.
+TEST(Fit, AGlbHeadFitsAsItsObjDoes) {
+  TH_REQUIRE_SHARED(sm, "standardizeme");
+  TH_REQUIRE_SHARED(heads, "heads");
+  const fs::path generic = seedGenericFace(sm, "fit_generic_glb");
+  const fs::path tmp = th::test::freshTempDir("fit_glb");
+  const th::Mesh head = th::readObj(heads / "ict_neutral.obj");
+  std::ofstream(tmp / "ict_neutral.glb", std::ios::binary) << th::test::glbFromMesh(head);
+  app::FitRequest r = request(generic, heads, "ict_neutral", tmp / "from_obj");
+  r.cacheDir = tmp / "cache";
+  app::fitFace(r);
+  r.input = tmp / "ict_neutral.glb";
+  r.out = tmp / "from_glb";
+  const nlohmann::json rep = app::fitFace(r);
+  EXPECT_TRUE(rep["cache"]["used"].get<bool>());
+  const th::Mesh a = th::readObj(tmp / "from_obj" / "mesh.obj");
+  const th::Mesh b = th::readObj(tmp / "from_glb" / "mesh.obj");
+  ASSERT_EQ(a.vertexCount(), b.vertexCount());
+  const double size = th::boundingBox(a.V).extent().norm();
+  EXPECT_LT((a.V - b.V).rowwise().norm().maxCoeff(), 1e-5 * size);
 }
 
 TEST(Fit, EveryHeadFitsWithTheSeedTopologyToo) {

@@ -1,6 +1,6 @@
 # libFuzzer targets for the untrusted-input readers (built only with -DTH_FUZZ=ON and clang).
 # scripts/fuzz.sh builds and runs them briefly on the committed seed corpus.
-foreach(name fuzz_fap_reader fuzz_fdp_reader fuzz_obj_reader)
+foreach(name fuzz_fap_reader fuzz_fdp_reader fuzz_obj_reader fuzz_gltf_reader)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE th_faps th_common th_warnings)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
