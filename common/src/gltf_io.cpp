@@ -24,9 +24,10 @@
 namespace th {
 namespace {
 
-// More vertices than any head; keeps a file of many nodes instancing one big mesh from asking
-// for unbounded memory.
-constexpr size_t kMaxVertices = size_t{1} << 26;
+// Far more than any head (8.4M vertices, 16.8M triangles, ~1 GB at the peak); they keep a small
+// file of many nodes instancing one mesh, or of long strips, from asking for unbounded memory.
+constexpr size_t kMaxVertices = size_t{1} << 23;
+constexpr size_t kMaxFaces = size_t{1} << 24;
 
 struct Context {
   const tinygltf::Model& model;
@@ -242,6 +243,11 @@ class MeshBuilder {
       corners.resize(pv.count);
       for (size_t i = 0; i < pv.count; ++i) corners[i] = static_cast<std::uint32_t>(i);
     }
+    const size_t triangles = mode == TINYGLTF_MODE_TRIANGLES ? corners.size() / 3
+                             : corners.size() >= 3           ? corners.size() - 2
+                                                             : 0;
+    if (triangles > kMaxFaces - faces_.size())
+      c_.fail("more than " + std::to_string(kMaxFaces) + " triangles", field);
     // A mirroring transform reverses the winding (glTF 2.0 §3.7.4); keep faces counter-clockwise.
     const bool mirrored = world.topLeftCorner<3, 3>().determinant() < 0;
     auto emit = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
