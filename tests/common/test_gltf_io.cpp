@@ -14,6 +14,7 @@
 #include "common/error.h"
 #include "common/gltf_io.h"
 #include "common/obj_io.h"
+#include "glb_writer.h"
 #include "test_support.h"
 
 namespace {
@@ -74,23 +75,11 @@ struct Doc {
                        {"uri", "data:application/octet-stream;base64," + base64(bin)}}};
     return out.dump();
   }
-  // The same as a GLB: JSON chunk, then the BIN chunk (glTF 2.0 §4.4).
+  // The same as a GLB (glTF 2.0 §4.4).
   std::string glb() const {
     json out = j;
     out["buffers"] = {{{"byteLength", bin.size()}}};
-    std::string text = out.dump();
-    while (text.size() % 4) text += ' ';
-    auto u32 = [](std::string& s, std::uint32_t v) { s.append(reinterpret_cast<char*>(&v), 4); };
-    std::string file = "glTF";
-    u32(file, 2);
-    u32(file, static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
-    u32(file, static_cast<std::uint32_t>(text.size()));
-    file += "JSON";
-    file += text;
-    u32(file, static_cast<std::uint32_t>(bin.size()));
-    file += std::string("BIN\0", 4);
-    file += bin;
-    return file;
+    return th::test::glbContainer(out, bin);
   }
 };
 

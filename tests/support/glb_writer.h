@@ -10,6 +10,22 @@
 
 namespace th::test {
 
+// The GLB container: header, the JSON chunk (space-padded), the BIN chunk (zero-padded).
+inline std::string glbContainer(const nlohmann::json& j, std::string bin) {
+  auto put32 = [](std::string& s, std::uint32_t v) { s.append(reinterpret_cast<char*>(&v), 4); };
+  std::string text = j.dump();
+  while (text.size() % 4) text += ' ';
+  while (bin.size() % 4) bin += '\0';
+  std::string file = "glTF";
+  put32(file, 2);
+  put32(file, static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
+  put32(file, static_cast<std::uint32_t>(text.size()));
+  file += "JSON" + text;
+  put32(file, static_cast<std::uint32_t>(bin.size()));
+  file += std::string("BIN\0", 4) + bin;
+  return file;
+}
+
 inline std::string glbFromMesh(const th::Mesh& mesh) {
   std::string bin;
   auto put32 = [](std::string& s, std::uint32_t v) { s.append(reinterpret_cast<char*>(&v), 4); };
@@ -39,16 +55,7 @@ inline std::string glbFromMesh(const th::Mesh& mesh) {
       {"nodes", {{{"mesh", 0}}}},
       {"scenes", {{{"nodes", {0}}}}},
       {"scene", 0}};
-  std::string text = j.dump();
-  while (text.size() % 4) text += ' ';
-  std::string file = "glTF";
-  put32(file, 2);
-  put32(file, static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
-  put32(file, static_cast<std::uint32_t>(text.size()));
-  file += "JSON" + text;
-  put32(file, static_cast<std::uint32_t>(bin.size()));
-  file += std::string("BIN\0", 4) + bin;
-  return file;
+  return glbContainer(j, bin);
 }
 
 }  // namespace th::test
