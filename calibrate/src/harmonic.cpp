@@ -145,12 +145,7 @@ Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> gridHarmo
     // The band is a length of the cage (its mean edge), not of the grid, so that the corrected
     // coordinates are one function of the cage refined by the grid: a band in cells made
     // the 32→64 refinement change worse just inside it (measured, calibrate/README.md).
-    double edge = 0;
-    for (Eigen::Index f = 0; f < cageF.rows(); ++f)
-      for (int c = 0; c < 3; ++c)
-        edge += (cageV.row(cageF(f, c)) - cageV.row(cageF(f, (c + 1) % 3))).norm();
-    edge /= 3.0 * static_cast<double>(cageF.rows());
-    const double band = options.boundaryBand * edge;
+    const double band = options.boundaryBand * th::meanEdgeLength(cageV, cageF);
     std::vector<SurfacePoint> closest(static_cast<size_t>(points.rows()));
     parallelFor(static_cast<long long>(points.rows()), [&](long long r) {
       closest[static_cast<size_t>(r)] = bvh.closest(points.row(r).transpose());

@@ -7,6 +7,14 @@
 
 namespace th {
 
+double meanEdgeLength(const MatX3d& V, const MatX3i& F) {
+  if (F.rows() == 0) return 0;
+  double sum = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) sum += (V.row(F(f, c)) - V.row(F(f, (c + 1) % 3))).norm();
+  return sum / (3.0 * static_cast<double>(F.rows()));
+}
+
 Aabb boundingBox(const MatX3d& V) {
   Aabb box;
   for (Eigen::Index i = 0; i < V.rows(); ++i) {

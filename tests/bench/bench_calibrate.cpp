@@ -145,11 +145,7 @@ int refine(calibrate::HarmonicMethod method, int r1, int r2, double band) {
   // in cage edges (mean edge length) and in cells of the coarser grid.
   {
     const calibrate::TriangleBvh bvh(a.cage.V, a.cage.F);
-    double edge = 0;
-    for (Eigen::Index f = 0; f < a.cage.F.rows(); ++f)
-      for (int k = 0; k < 3; ++k)
-        edge += (a.cage.V.row(a.cage.F(f, k)) - a.cage.V.row(a.cage.F(f, (k + 1) % 3))).norm();
-    edge /= 3.0 * static_cast<double>(a.cage.F.rows());
+    const double edge = th::meanEdgeLength(a.cage.V, a.cage.F);
     const double cell = th::boundingBox(a.cage.V).extent().maxCoeff() / std::max(r1, 1);
     const Eigen::Index nv = g.mesh.V.rows();
     std::vector<double> change(static_cast<size_t>(nv)), dist(static_cast<size_t>(nv));

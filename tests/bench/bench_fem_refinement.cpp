@@ -393,11 +393,7 @@ int main(int argc, char** argv) {
 
   // Where the largest changes sit: their distance to the cage and to its nearest reentrant
   // edge, in mean cage edge lengths.
-  double edge = 0;
-  for (Eigen::Index f = 0; f < cageF.rows(); ++f)
-    for (int c = 0; c < 3; ++c)
-      edge += (cageV.row(cageF(f, c)) - cageV.row(cageF(f, (c + 1) % 3))).norm();
-  edge /= 3.0 * static_cast<double>(cageF.rows());
+  const double edge = th::meanEdgeLength(cageV, cageF);
   const std::vector<ReentrantEdge> reentrant = reentrantEdges(cageV, cageF);
   std::vector<int> order10(static_cast<size_t>(perVertex.size()));
   std::iota(order10.begin(), order10.end(), 0);

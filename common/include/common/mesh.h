@@ -41,6 +41,10 @@ struct Aabb {
 
 Aabb boundingBox(const MatX3d& V);
 
+// Mean length of the faces' edges, each edge counted once per face that has it (shared
+// interior edges twice); 0 for no faces. A scale of the mesh's triangles, e.g. of a cage.
+double meanEdgeLength(const MatX3d& V, const MatX3i& F);
+
 // Per-vertex area-weighted normals (#V×3, unit length; zero for isolated vertices).
 MatX3d vertexNormals(const MatX3d& V, const MatX3i& F);
 
