@@ -1,11 +1,11 @@
-// `talkinghead render [--model FACE] --fap STREAM [--wav AUDIO] --size WxH --out DIR
+// `talkinghead render [--model FACE] --fap STREAM [--wav AUDIO] --size WxH [--out DIR]
 //                     [--mp4 FILE] [--camera front|three-quarter|profile|orbit] [--frames A:B]`
 // Headless and deterministic: the GPU (or lavapipe) deforms the face by each FAP frame and
-// renders it; one PNG per frame (frame_NNNNN.png, NNNNN = stream frame index), and optionally
-// an MP4 (ffmpeg) with the WAV muxed so audio and video start together at the first frame.
+// renders it (render_job.h); frames go straight to ffmpeg for the MP4 (the WAV muxed so audio
+// and video start together at the first frame) and, when --out is given, to PNG files
+// (frame_NNNNN.png, NNNNN = stream frame index).
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -15,14 +15,14 @@
 #include "common/error.h"
 #include "engine/camera.h"
 #include "engine/image.h"
-#include "engine/renderer.h"
 #include "engine_face.h"
 #include "face_folder.h"
 #include "faps/fap_stream.h"
 #include "faps/high_level.h"
 #include "frame_range.h"
-#include "frame_writer.h"
+#include "interrupt.h"
 #include "play_options.h"
+#include "render_job.h"
 #include "video_export.h"
 #include "wav_info.h"
 
@@ -65,8 +65,8 @@ class ProgressBar {
 };
 
 void registerRenderCommand(CLI::App& cli) {
-  CLI::App* cmd =
-      cli.add_subcommand("render", "Render a FAP stream on a face headless: PNG frames and an MP4");
+  CLI::App* cmd = cli.add_subcommand(
+      "render", "Render a FAP stream on a face headless: an MP4 and/or PNG frames");
   static std::string model, fap, wav, size = "512x512", out, mp4, camera = "front", frames;
   static bool validation = false, allowAudioMismatch = false;
   static int samples = 4;
@@ -75,8 +75,9 @@ void registerRenderCommand(CLI::App& cli) {
   cmd->add_option("--fap", fap, "the .fap stream")->required();
   cmd->add_option("--wav", wav, "audio to mux into the MP4 (its length must match the stream)");
   cmd->add_option("--size", size, "image size WxH")->capture_default_str();
-  cmd->add_option("--out", out, "output folder for frame_NNNNN.png")->required();
-  cmd->add_option("--mp4", mp4, "also encode an MP4 (needs ffmpeg on PATH)");
+  cmd->add_option("--out", out,
+                  "write frame_NNNNN.png into this folder (replaced whole when the render ends)");
+  cmd->add_option("--mp4", mp4, "encode an MP4, frames piped straight to ffmpeg");
   cmd->add_option("--camera", camera, "front | three-quarter | profile | orbit")
       ->capture_default_str();
   cmd->add_option("--frames", frames, "inclusive frame range A:B (0-based)");
@@ -90,6 +91,9 @@ void registerRenderCommand(CLI::App& cli) {
   cmd->callback([] {
     namespace fs = std::filesystem;
     // Everything is read and checked before anything is written or the GPU is touched.
+    if (out.empty() && mp4.empty())
+      throw th::InputError("--out", 0,
+                           "nothing to write: give --out DIR (PNG frames) and/or --mp4 FILE");
     const auto [width, height] = parseSize(size);
     engine::CameraPreset preset;
     try {
@@ -109,76 +113,52 @@ void registerRenderCommand(CLI::App& cli) {
       if (!allowAudioMismatch)
         checkAudioMatchesStream(*wavPath, info, count / stream.fps, stream.fps);
     }
-    fs::path ffmpeg;
+    RenderRequest request;
     if (!mp4.empty()) {
-      ffmpeg = findExecutable("ffmpeg");
-      if (ffmpeg.empty())
+      request.ffmpeg = findExecutable("ffmpeg");
+      if (request.ffmpeg.empty())
         throw th::EnvironmentError(
             "--mp4 needs the ffmpeg executable on PATH (Debian: apt-get install ffmpeg)");
+      request.mp4 = fs::path(mp4);
     }
+    if (!out.empty()) request.pngDir = fs::path(out);
     const fs::path facePath = faceOrDefault(model, "--model");
     const Face face = loadFace(facePath);
     const faps::FaceRig rig = buildRig(face, play.rig);
     const engine::DeformableMesh mesh = toDeformableMesh(face, rig);
-    const engine::Box box = faceBox(rig);
+    std::vector<std::array<double, faps::kFapCount>> values;
+    values.reserve(resolved.size());
+    for (const auto& frame : resolved) values.push_back(faps::lowLevelValues(frame));
 
-    engine::RendererOptions ro;
-    ro.width = width;
-    ro.height = height;
-    ro.samples = samples;
-    ro.validation = validation;
-    engine::Renderer renderer(ro);
-    std::fprintf(stderr, "render: %s on %s (%s), %d×%d, frames %d..%d of %d at %g fps\n",
-                 facePath.string().c_str(), renderer.device().name.c_str(),
-                 renderer.device().type.c_str(), width, height, first, last, count, stream.fps);
-    renderer.setMesh(mesh);
-
-    std::error_code ec;
-    fs::create_directories(out, ec);
-    if (!fs::is_directory(out))
-      throw th::EnvironmentError("cannot create the output folder " + out);
-    const float aspect = static_cast<float>(width) / static_cast<float>(height);
+    request.rig = &rig;
+    request.mesh = &mesh;
+    request.frames = &values;
+    request.fps = stream.fps;
+    request.first = first;
+    request.last = last;
+    request.width = width;
+    request.height = height;
+    request.samples = samples;
+    request.validation = validation;
+    request.camera = preset;
+    request.wav = wavPath;
     ProgressBar bar(last - first + 1);
-    FrameWriter writer;  // atomic PNG writes on a worker thread; its destructor drains the queue
-    const auto start = std::chrono::steady_clock::now();
-    for (int i = first; i <= last; ++i) {
-      const auto values = faps::lowLevelValues(resolved[static_cast<size_t>(i)]);
-      const engine::Camera cam = engine::presetCamera(preset, box, aspect, i, count);
-      const engine::RgbaImage* image = nullptr;
-      try {
-        image = &renderer.render(frameInput(rig, values), cam);
-      } catch (const th::EnvironmentError& e) {
-        // A lost or hung device: what is on disk stays valid, and no MP4 is started.
-        throw th::EnvironmentError(std::string(e.what()) + "; stopped at frame " +
-                                   std::to_string(i) + ", " + std::to_string(i - first) +
-                                   " complete frames are in " + out +
-                                   (mp4.empty() ? "" : ", no MP4 written"));
-      }
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%05d.png", i);
-      writer.push(fs::path(out) / name, *image);  // encoded while the next frame renders
-      bar.update(i - first + 1);
-    }
-    writer.finish();
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (validation && renderer.validationMessageCount() > 0)
-      std::fprintf(stderr, "render: %d Vulkan validation messages\n",
-                   renderer.validationMessageCount());
-    std::cout << "wrote " << (last - first + 1) << " frames to " << out << " (" << seconds
-              << " s)\n";
-    if (!mp4.empty()) {
-      Mp4Job job;
-      job.framesDir = out;
-      job.firstFrame = first;
-      job.frameCount = last - first + 1;
-      job.fps = stream.fps;
-      job.wav = wavPath;
-      job.audioOffsetSeconds = first / stream.fps;
-      job.output = mp4;
-      encodeMp4(ffmpeg, job);
-      std::cout << "wrote " << mp4 << " (" << job.frameCount / stream.fps << " s)\n";
-    }
+    request.progress = [&bar](int done, int) { bar.update(done); };
+    request.started = [&](const std::string& device) {
+      std::fprintf(stderr, "render: %s on %s, %d×%d, frames %d..%d of %d at %g fps\n",
+                   facePath.string().c_str(), device.c_str(), width, height, first, last, count,
+                   stream.fps);
+    };
+    installInterruptHandlers();
+    const RenderResult result = renderStream(request);
+    if (validation && result.validationMessages > 0)
+      std::fprintf(stderr, "render: %d Vulkan validation messages\n", result.validationMessages);
+    if (!out.empty())
+      std::cout << "wrote " << result.frames << " frames to " << out << " (" << result.seconds
+                << " s)\n";
+    if (!mp4.empty())
+      std::cout << "wrote " << mp4 << " (" << result.frames / stream.fps << " s of video, "
+                << result.seconds << " s, " << result.frames / result.seconds << " fps)\n";
   });
 }
 

@@ -1,9 +1,15 @@
 #include "frame_writer.h"
 
+#include <fstream>
+
+#include "common/error.h"
+
 namespace app {
 
-FrameWriter::FrameWriter(int queueDepth)
-    : m_depth(static_cast<size_t>(queueDepth < 1 ? 1 : queueDepth)), m_thread([this] { run(); }) {}
+FrameWriter::FrameWriter(int threads, int queueDepth)
+    : m_depth(static_cast<size_t>(queueDepth < 1 ? 1 : queueDepth)) {
+  for (int i = 0; i < (threads < 1 ? 1 : threads); ++i) m_threads.emplace_back([this] { run(); });
+}
 
 FrameWriter::~FrameWriter() {
   {
@@ -11,7 +17,7 @@ FrameWriter::~FrameWriter() {
     m_stop = true;
   }
   m_changed.notify_all();
-  m_thread.join();
+  for (std::thread& t : m_threads) t.join();
 }
 
 void FrameWriter::rethrowError() {
@@ -32,7 +38,7 @@ void FrameWriter::push(std::filesystem::path path, const engine::RgbaImage& imag
 
 void FrameWriter::finish() {
   std::unique_lock lock(m_mutex);
-  m_changed.wait(lock, [&] { return (m_queue.empty() && !m_busy) || m_error; });
+  m_changed.wait(lock, [&] { return (m_queue.empty() && m_busy == 0) || m_error; });
   rethrowError();
 }
 
@@ -43,16 +49,20 @@ void FrameWriter::run() {
     if (m_queue.empty()) return;  // stopped, nothing left
     Job job = std::move(m_queue.front());
     m_queue.pop_front();
-    m_busy = true;
+    ++m_busy;
     lock.unlock();
     std::exception_ptr error;
     try {
-      engine::writePng(job.path, job.image);
+      const std::string png = engine::encodePng(job.image, true);
+      std::ofstream out(job.path, std::ios::binary | std::ios::trunc);
+      out.write(png.data(), static_cast<std::streamsize>(png.size()));
+      out.close();
+      if (!out) throw th::EnvironmentError("cannot write " + job.path.string() + " (disk full?)");
     } catch (...) {
       error = std::current_exception();
     }
     lock.lock();
-    m_busy = false;
+    --m_busy;
     if (error && !m_error) m_error = error;
     m_changed.notify_all();
   }

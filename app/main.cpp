@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <iostream>
 
+#include "batch.h"
 #include "commands.h"
 #include "common/error.h"
+#include "interrupt.h"
 
 namespace app {
 std::vector<CommandEntry>& commandRegistry() {
@@ -27,6 +29,11 @@ int main(int argc, char** argv) {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return cli.exit(e);
+  } catch (const app::BatchFailed& e) {
+    return e.code();
+  } catch (const app::Interrupted& e) {
+    std::cerr << "talkinghead: " << e.what() << "\n";
+    return 128 + e.signal();
   } catch (const th::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

@@ -12,10 +12,11 @@
 
 namespace engine {
 
-void writePng(const std::filesystem::path& path, const RgbaImage& image, bool fast) {
-  if (image.width <= 0 || image.height <= 0) throw th::EnvironmentError("writePng: empty image");
-  // libstb reads the filter setting from a global; 0 = no filter (fast), -1 = default search.
+std::string encodePng(const RgbaImage& image, bool fast) {
+  if (image.width <= 0 || image.height <= 0) throw th::EnvironmentError("encodePng: empty image");
+  // libstb reads these settings from globals; 0 = no filter (fast), -1 = default search.
   stbi_write_force_png_filter = fast ? 0 : -1;
+  stbi_write_png_compression_level = fast ? 1 : 8;
   std::string png;
   png.reserve(image.pixels.size() / 2);
   auto append = [](void* context, void* data, int size) {
@@ -24,8 +25,12 @@ void writePng(const std::filesystem::path& path, const RgbaImage& image, bool fa
   };
   if (!stbi_write_png_to_func(append, &png, image.width, image.height, 4, image.pixels.data(),
                               image.width * 4))
-    throw th::EnvironmentError("PNG encoding failed for " + path.string());
-  th::writeFileAtomically(path, png);
+    throw th::EnvironmentError("PNG encoding failed");
+  return png;
+}
+
+void writePng(const std::filesystem::path& path, const RgbaImage& image, bool fast) {
+  th::writeFileAtomically(path, encodePng(image, fast));
 }
 
 RgbaImage readPng(const std::filesystem::path& path) {

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "engine/image.h"
 #include "test_support.h"
@@ -151,8 +152,8 @@ TEST(RenderCommand, BadInputExitsCleanlyWithoutOutput) {
 }
 
 // A device lost mid-stream (injected: a real loss cannot be provoked on demand) ends the render
-// with a clear message and exit code 3; the frames before it are whole PNGs, none after it
-// exists, and no MP4 is written.
+// with a clear message and exit code 3; the frames are staged, so none reaches --out, no
+// staging folder or temporary is left, and no MP4 is written.
 TEST(RenderCommand, DeviceLostMidStreamStopsCleanly) {
   if (runCommand("command -v ffmpeg").status != 0) GTEST_SKIP() << "ffmpeg not installed";
   const fs::path dir = th::test::freshTempDir("render_cmd_lost");
@@ -163,18 +164,98 @@ TEST(RenderCommand, DeviceLostMidStreamStopsCleanly) {
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_NE(r.output.find("device lost"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("no MP4 written"), std::string::npos) << r.output;
-  const int written = countPngs(dir / "frames");
-  EXPECT_GT(written, 0);
-  EXPECT_LT(written, 150);
-  for (int i = 0; i < written; ++i) {
-    char name[32];
-    std::snprintf(name, sizeof name, "frame_%05d.png", i);
-    const engine::RgbaImage image = engine::readPng(dir / "frames" / name);  // whole, decodable
-    EXPECT_EQ(image.width, 64);
-  }
+  EXPECT_FALSE(fs::exists(dir / "frames"));
   EXPECT_FALSE(fs::exists(dir / "demo.mp4"));
-  for (const auto& e : fs::directory_iterator(dir / "frames"))
-    EXPECT_EQ(e.path().extension(), ".png") << "left-over file " << e.path();
+  for (const auto& e : fs::directory_iterator(dir)) ADD_FAILURE() << "left-over " << e.path();
+}
+
+std::string readBytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// --mp4 alone writes no PNG at all; a second, shorter render into the same --out replaces the
+// folder whole (no stale frames of the first); the same frames give the same PNG bytes.
+TEST(RenderCommand, Mp4AloneAndPngFoldersReplacedWholeAndDeterministic) {
+  if (runCommand("command -v ffprobe").status != 0)
+    GTEST_SKIP() << "ffprobe (ffmpeg) not installed";
+  const fs::path dir = th::test::freshTempDir("render_cmd_pipe");
+  CommandResult r =
+      runCommand(exe() + " render --fap '" + demoFap().string() +
+                 "' --size 80x64 --frames 0:49 --mp4 '" + (dir / "only.mp4").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NEAR(probeDuration(dir / "only.mp4", "v:0"), 2.0, 0.05);
+  std::vector<std::string> entries;
+  for (const auto& e : fs::directory_iterator(dir)) entries.push_back(e.path().filename());
+  EXPECT_EQ(entries, std::vector<std::string>{"only.mp4"});  // no frame folder, no temporary
+
+  const std::string frames = (dir / "frames").string();
+  r = runCommand(exe() + " render --fap '" + demoFap().string() +
+                 "' --size 64x64 --frames 0:9 --out '" + frames + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string first = readBytes(dir / "frames" / "frame_00003.png");
+  r = runCommand(exe() + " render --fap '" + demoFap().string() +
+                 "' --size 64x64 --frames 3:5 --out '" + frames + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(countPngs(dir / "frames"), 3);  // frames 3..5, none of the first run's ten
+  EXPECT_FALSE(fs::exists(dir / "frames" / "frame_00000.png"));
+  EXPECT_EQ(readBytes(dir / "frames" / "frame_00003.png"), first);
+
+  r = runCommand(exe() + " render --fap '" + demoFap().string() + "' --size 64x64");
+  EXPECT_EQ(r.status, 2) << r.output;  // nothing to write
+  EXPECT_NE(r.output.find("--out"), std::string::npos) << r.output;
+  r = runCommand(exe() + " render --fap '" + demoFap().string() + "' --size 64x64 --out '" +
+                 (dir / "only.mp4").string() + "'");
+  EXPECT_EQ(r.status, 3) << r.output;  // a file stands where the folder would go
+  EXPECT_GT(fs::file_size(dir / "only.mp4"), 0u);
+}
+
+// SIGINT (and SIGTERM) stop a long `render --mp4` in order: exit 128 + signal, ffmpeg gone, no
+// temporary, no staging folder, no ffmpeg log; SIGKILL takes ffmpeg with it (PDEATHSIG) and the
+// next run sweeps what the killed one left.
+TEST(RenderCommand, InterruptsLeaveNothingBehind) {
+  if (runCommand("command -v ffmpeg").status != 0) GTEST_SKIP() << "ffmpeg not installed";
+  const fs::path dir = th::test::freshTempDir("render_cmd_interrupt");
+  const fs::path tmp = dir / "tmp";
+  fs::create_directories(tmp);
+  CommandResult r =
+      runCommand(exe() + " fap demo --seconds 600 --out '" + (dir / "long.fap").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string render = "TMPDIR='" + tmp.string() + "' " + exe() + " render --fap '" +
+                             (dir / "long.fap").string() + "' --size 128x128 --out '" +
+                             (dir / "out" / "frames").string() + "' --mp4 '" +
+                             (dir / "out" / "long.mp4").string() + "'";
+  for (const char* sig : {"INT", "TERM"}) {
+    // Started in the background, signalled once frames flow (the progress line), then reaped.
+    r = runCommand("(" + render + " 2>'" + (dir / "log").string() +
+                   "' & p=$!; for i in $(seq 200); do grep -q frames '" + (dir / "log").string() +
+                   "' 2>/dev/null && break; sleep 0.1; done; sleep 0.5; kill -" + sig +
+                   " $p; wait $p; echo status=$?)");
+    const int expected = std::string(sig) == "INT" ? 130 : 143;
+    EXPECT_NE(r.output.find("status=" + std::to_string(expected)), std::string::npos)
+        << sig << ": " << r.output << readBytes(dir / "log");
+    EXPECT_EQ(runCommand("pgrep -f '[/]" + (dir / "out").string().substr(1) + "'").status, 1)
+        << "a process still writes into the output folder after SIG" << sig;
+    for (const auto& e : fs::directory_iterator(dir / "out"))
+      ADD_FAILURE() << "SIG" << sig << " left " << e.path();
+    for (const auto& e : fs::directory_iterator(tmp))
+      ADD_FAILURE() << "SIG" << sig << " left " << e.path();
+  }
+  r = runCommand("(" + render + " 2>'" + (dir / "log").string() +
+                 "' & p=$!; for i in $(seq 200); do grep -q frames '" + (dir / "log").string() +
+                 "' 2>/dev/null && break; sleep 0.1; done; sleep 0.5; kill -KILL $p; wait $p; "
+                 "sleep 1; echo status=$?)");
+  EXPECT_EQ(runCommand("pgrep -f '[/]" + (dir / "out").string().substr(1) + "'").status, 1)
+      << "ffmpeg outlived a SIGKILLed render";
+  int leftovers = 0;
+  for (const auto& e : fs::directory_iterator(dir / "out"))
+    leftovers += e.path().filename().string().rfind(".tmp-", 0) == 0;
+  EXPECT_GT(leftovers, 0) << "the kill left nothing to sweep: the test did not test the sweep";
+  r = runCommand(exe() + " render --fap '" + demoFap().string() +
+                 "' --size 64x64 --frames 0:2 --out '" + (dir / "out" / "frames").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const auto& e : fs::directory_iterator(dir / "out"))
+    EXPECT_EQ(e.path().filename(), "frames") << "not swept: " << e.path();
 }
 
 }  // namespace

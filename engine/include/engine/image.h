@@ -2,6 +2,7 @@
 // RGBA8 images: PNG I/O (stb) and tolerant comparison for golden tests.
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace engine {
@@ -14,6 +15,10 @@ struct RgbaImage {
 // Writes atomically (temp file + rename); throws th::EnvironmentError on failure.
 // `fast` skips PNG filtering (larger files, several times faster to encode).
 void writePng(const std::filesystem::path& path, const RgbaImage& image, bool fast = true);
+// The PNG file's bytes. `fast`: no filter search and zlib level 1 (several times faster, about
+// a third larger). Deterministic: the bytes depend only on the pixels and `fast`. Not to be
+// called with different `fast` values from concurrent threads (stb keeps them in globals).
+std::string encodePng(const RgbaImage& image, bool fast = true);
 // Throws th::InputError when the file cannot be read or decoded.
 RgbaImage readPng(const std::filesystem::path& path);
 

@@ -1,0 +1,95 @@
+#include "render_job.h"
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "common/error.h"
+#include "common/staged_folder.h"
+#include "engine/renderer.h"
+#include "engine_face.h"
+#include "frame_writer.h"
+#include "interrupt.h"
+#include "video_export.h"
+
+namespace app {
+
+namespace fs = std::filesystem;
+
+RenderResult renderStream(const RenderRequest& q) {
+  if (!q.rig || !q.mesh || !q.frames || q.frames->empty() || q.first < 0 || q.last < q.first ||
+      q.last >= static_cast<int>(q.frames->size()))
+    throw std::invalid_argument("renderStream: empty or bad request");
+  if (!q.pngDir && !q.mp4) throw std::invalid_argument("renderStream: no output asked for");
+  const int count = static_cast<int>(q.frames->size());
+  const int total = q.last - q.first + 1;
+
+  // Outputs first: a folder that cannot be written fails before the GPU is touched.
+  std::unique_ptr<th::StagedFolder> staged;
+  if (q.pngDir) staged = std::make_unique<th::StagedFolder>(*q.pngDir);
+  if (q.mp4) {
+    std::error_code ec;
+    const fs::path dir = q.mp4->parent_path().empty() ? fs::path(".") : q.mp4->parent_path();
+    fs::create_directories(dir, ec);
+    th::sweepStaleStaging(dir);
+  }
+
+  engine::RendererOptions ro;
+  ro.width = q.width;
+  ro.height = q.height;
+  ro.samples = q.samples;
+  ro.validation = q.validation;
+  engine::Renderer renderer(ro);
+  RenderResult result;
+  result.device = renderer.device().name + " (" + renderer.device().type + ")";
+  if (q.started) q.started(result.device);
+  renderer.setMesh(*q.mesh);
+  const engine::Box box = faceBox(*q.rig);
+  const float aspect = static_cast<float>(q.width) / static_cast<float>(q.height);
+
+  std::unique_ptr<Mp4Encoder> encoder;
+  if (q.mp4) {
+    Mp4Settings s;
+    s.width = q.width;
+    s.height = q.height;
+    s.frameCount = total;
+    s.fps = q.fps;
+    s.wav = q.wav;
+    s.audioOffsetSeconds = q.first / q.fps;
+    s.output = *q.mp4;
+    encoder = std::make_unique<Mp4Encoder>(q.ffmpeg, s);
+  }
+  std::unique_ptr<FrameWriter> writer;
+  if (staged) writer = std::make_unique<FrameWriter>(q.pngThreads);
+
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = q.first; i <= q.last; ++i) {
+    throwIfInterrupted();
+    const engine::Camera cam = engine::presetCamera(q.camera, box, aspect, i, count);
+    const engine::RgbaImage* image = nullptr;
+    try {
+      image = &renderer.render(frameInput(*q.rig, (*q.frames)[static_cast<size_t>(i)]), cam);
+    } catch (const th::EnvironmentError& e) {
+      // A lost or hung device: the outputs of earlier runs stay as they were.
+      throw th::EnvironmentError(std::string(e.what()) + "; stopped at frame " + std::to_string(i) +
+                                 ", nothing written" + (q.mp4 ? " (no MP4 written)" : ""));
+    }
+    if (encoder) encoder->push(image->pixels.data());  // a copy; the pipe is fed meanwhile
+    if (writer) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%05d.png", i);
+      writer->push(staged->path() / name, *image);  // encoded while the next frame renders
+    }
+    if (q.progress) q.progress(i - q.first + 1, total);
+  }
+  throwIfInterrupted();
+  if (writer) writer->finish();
+  if (encoder) encoder->finish();
+  if (staged) staged->commit();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.frames = total;
+  result.validationMessages = renderer.validationMessageCount();
+  return result;
+}
+
+}  // namespace app
