@@ -10,6 +10,7 @@ packages=(
   libpugixml-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   libsuitesparse-dev libopenblas-dev
   xvfb xauth ffmpeg
+  libespeak-ng-dev espeak-ng-data parallel
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -14,7 +14,7 @@ target_compile_definitions(th_test_support INTERFACE
   TH_BINARY_DIR="${PROJECT_BINARY_DIR}")
 target_link_libraries(th_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
-set(TH_TEST_DIRS common faps calibrate app)
+set(TH_TEST_DIRS common faps calibrate speech app)
 if(TH_BUILD_BENCH)
   list(APPEND TH_TEST_DIRS bench)
 endif()

@@ -221,7 +221,7 @@ void appendNumber(std::string& out, double v) {
 }
 }  // namespace
 
-std::string formatFap(const FapStream& s) {
+std::string formatFapHeader(const FapStream& s, size_t frameCount) {
   std::string out;
   out += s.version;
   out += ' ';
@@ -229,39 +229,46 @@ std::string formatFap(const FapStream& s) {
   out += ' ';
   appendNumber(out, s.fps);
   out += ' ';
-  out += std::to_string(s.frames.size());
+  out += std::to_string(frameCount);
   out += '\n';
-  for (const FapFrame& f : s.frames) {
-    for (int k = 0; k < s.maskTokens; ++k) {
-      if (k) out += ' ';
-      out += (k < kFapCount && f.mask[k]) ? '1' : '0';
-    }
-    out += '\n';
-    out += std::to_string(f.frameNumber);
-    if (f.mask[0]) {
-      const Viseme& v = f.viseme;
-      if (f.compactHighLevel)
-        out += " " + std::to_string(v.select1);
-      else
-        out += " " + std::to_string(v.select1) + " " + std::to_string(v.select2) + " " +
-               std::to_string(v.blend) + " " + std::to_string(v.define);
-    }
-    if (f.mask[1]) {
-      const Expression& e = f.expression;
-      if (f.compactHighLevel)
-        out += " " + std::to_string(e.select1);
-      else
-        out += " " + std::to_string(e.select1) + " " + std::to_string(e.intensity1) + " " +
-               std::to_string(e.select2) + " " + std::to_string(e.intensity2) + " " +
-               std::to_string(e.initFace) + " " + std::to_string(e.define);
-    }
-    for (int n = 3; n <= kFapCount; ++n)
-      if (f.mask[n - 1]) {
-        out += ' ';
-        appendNumber(out, f.values[n - 1]);
-      }
-    out += '\n';
+  return out;
+}
+
+void appendFapFrame(std::string& out, const FapFrame& f, int maskTokens) {
+  for (int k = 0; k < maskTokens; ++k) {
+    if (k) out += ' ';
+    out += (k < kFapCount && f.mask[k]) ? '1' : '0';
   }
+  out += '\n';
+  out += std::to_string(f.frameNumber);
+  if (f.mask[0]) {
+    const Viseme& v = f.viseme;
+    if (f.compactHighLevel)
+      out += " " + std::to_string(v.select1);
+    else
+      out += " " + std::to_string(v.select1) + " " + std::to_string(v.select2) + " " +
+             std::to_string(v.blend) + " " + std::to_string(v.define);
+  }
+  if (f.mask[1]) {
+    const Expression& e = f.expression;
+    if (f.compactHighLevel)
+      out += " " + std::to_string(e.select1);
+    else
+      out += " " + std::to_string(e.select1) + " " + std::to_string(e.intensity1) + " " +
+             std::to_string(e.select2) + " " + std::to_string(e.intensity2) + " " +
+             std::to_string(e.initFace) + " " + std::to_string(e.define);
+  }
+  for (int n = 3; n <= kFapCount; ++n)
+    if (f.mask[n - 1]) {
+      out += ' ';
+      appendNumber(out, f.values[n - 1]);
+    }
+  out += '\n';
+}
+
+std::string formatFap(const FapStream& s) {
+  std::string out = formatFapHeader(s, s.frames.size());
+  for (const FapFrame& f : s.frames) appendFapFrame(out, f, s.maskTokens);
   return out;
 }
 

@@ -153,13 +153,13 @@ const char* expressionName(int e) {
 Row lowLevelValues(const ResolvedFrame& frame) {
   Row out = frame.values;
   out[0] = out[1] = 0.0;
-  if (frame.hasViseme) {
+  if (frame.hasViseme && frame.viseme.define == 0) {
     const double a = frame.viseme.blend / 63.0;
     const Row& v1 = visemeTable(frame.viseme.select1);
     const Row& v2 = visemeTable(frame.viseme.select2);
     for (int k = 2; k < kFapCount; ++k) out[k] += a * v1[k] + (1.0 - a) * v2[k];
   }
-  if (frame.hasExpression) {
+  if (frame.hasExpression && frame.expression.define == 0) {
     const Row& e1 = expressionTable(frame.expression.select1);
     const Row& e2 = expressionTable(frame.expression.select2);
     const double i1 = frame.expression.intensity1 / 63.0, i2 = frame.expression.intensity2 / 63.0;

@@ -25,7 +25,7 @@ struct Viseme {
   int select1 = 0;  // 0..14
   int select2 = 0;  // 0..14
   int blend = 63;   // 0..63
-  int define = 0;   // viseme_def: 0/1 (read and kept, not acted on)
+  int define = 0;   // viseme_def: 0/1 (1: the frame's low-level FAPs define it, high_level.h)
 };
 
 // FAP 2 (reference §2.2): face += expr1·intensity1/63 + expr2·intensity2/63.
@@ -35,7 +35,7 @@ struct Expression {
   int select2 = 0;     // 0..6
   int intensity2 = 0;  // 0..63
   int initFace = 0;    // 0/1
-  int define = 0;      // 0/1
+  int define = 0;      // 0/1 (1: the frame's low-level FAPs define it, high_level.h)
 };
 
 struct FapFrame {
@@ -81,6 +81,10 @@ FapStream parseFap(std::string_view text, const std::string& name,
 // FAP 1/2 in the 4/6-value form unless a frame is compactHighLevel). Integral values are
 // written as integers. parseFap(formatFap(s)) reproduces s.
 std::string formatFap(const FapStream& stream);
+// The same, a piece at a time (for streams written as they are made): the header line with
+// NFRAMES = frameCount (stream.frames is not looked at), and one frame's mask and value lines.
+std::string formatFapHeader(const FapStream& stream, size_t frameCount);
+void appendFapFrame(std::string& out, const FapFrame& frame, int maskTokens = 68);
 void writeFap(const std::filesystem::path& path, const FapStream& stream);
 
 // How a FAP that a frame does not send is treated (reference §4, "Masked-out semantics").

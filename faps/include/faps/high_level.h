@@ -10,6 +10,10 @@
 // replacing them, as Xface does), so a stream can refine a viseme with low-level detail.
 // The viseme mix follows the standard (blend = 0 gives pure viseme 2), not Xface's
 // w = 0.5·(1 − blend/63) (reference mpeg4-fa.md §2.1).
+// A frame whose viseme_def (expression_def) is 1 says that its low-level FAPs *define* the
+// viseme (expression) — the standard's reading of the flag — so the table is not added again:
+// such a frame (what `say` writes) plays by its low-level FAPs, and players that read only
+// FAP 1/2 still get the viseme and the expression.
 #include <array>
 
 #include "faps/fap_stream.h"
