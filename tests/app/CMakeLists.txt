@@ -33,3 +33,18 @@ if(TARGET th_engine)
   gtest_discover_tests(test_edit_render DISCOVERY_TIMEOUT 60
     PROPERTIES RESOURCE_LOCK gpu ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
 endif()
+
+add_executable(test_batch test_batch.cpp)
+target_link_libraries(test_batch PRIVATE th_app th_test_support th_warnings)
+target_compile_definitions(test_batch PRIVATE TH_TALKINGHEAD_EXE="$<TARGET_FILE:talkinghead>")
+add_dependencies(test_batch talkinghead)
+gtest_discover_tests(test_batch DISCOVERY_TIMEOUT 60
+  PROPERTIES RESOURCE_LOCK gpu ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
+if(TARGET th_default_face AND TARGET th_engine)
+  # docs/batch.md's GNU parallel, Slurm array and Kubernetes Indexed Job recipes.
+  add_test(NAME batch_recipes
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/batch_recipes.sh $<TARGET_FILE:talkinghead>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/batch_recipes ${TH_DEFAULT_FACE_DIR})
+  set_tests_properties(batch_recipes PROPERTIES RESOURCE_LOCK gpu
+    ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
+endif()
