@@ -101,15 +101,23 @@ const std::bitset<faps::kFapCount>& closureFaps() {
 Coarticulator::Coarticulator(const Utterance& u, const CoarticulationParams& params)
     : m_params(params) {
   double t = 0;
-  auto silence = [&](double a, double b) {
-    if (b > a + 1e-9) m_segments.push_back({a, b, 0.5 * (a + b), 0, PhonemeClass::Silence});
+  // Adjacent pauses (espeak-ng's `_:` then `_`, gaps) are one pause: its length decides.
+  auto add = [&](double a, double b, int viseme, PhonemeClass kind) {
+    if (b <= a + 1e-9) return;
+    if (kind == PhonemeClass::Silence && !m_segments.empty() &&
+        m_segments.back().kind == PhonemeClass::Silence) {
+      m_segments.back().end = b;
+      m_segments.back().centre = 0.5 * (m_segments.back().start + b);
+      return;
+    }
+    m_segments.push_back({a, b, 0.5 * (a + b), viseme, kind});
   };
   for (const TimedPhoneme& p : u.phonemes) {
-    silence(t, p.start);
-    m_segments.push_back({p.start, p.end, 0.5 * (p.start + p.end), p.viseme, p.kind});
+    add(t, p.start, 0, PhonemeClass::Silence);
+    add(p.start, p.end, p.viseme, p.kind);
     t = std::max(t, p.end);
   }
-  silence(t, u.duration);
+  add(t, u.duration, 0, PhonemeClass::Silence);
 }
 
 MouthFrame Coarticulator::at(double t, double framePeriod) const {

@@ -57,11 +57,16 @@ Liveliness::Liveliness(const Utterance& u, const LivelinessOptions& options) : m
     }
   // Phrase ends: the start of a pause of ≥ 150 ms that follows speech.
   bool spoke = false;
+  double pauseStart = -1;
   for (const TimedPhoneme& p : u.phonemes) {
     if (p.kind != PhonemeClass::Silence) {
       spoke = true;
-    } else if (spoke && p.end - p.start >= 0.15) {
-      m_phraseEnds.push_back(p.start);
+      pauseStart = -1;
+      continue;
+    }
+    if (pauseStart < 0) pauseStart = p.start;  // adjacent pauses are one
+    if (spoke && p.end - pauseStart >= 0.15) {
+      m_phraseEnds.push_back(pauseStart);
       m_phraseSigns.push_back(rng.uniform() < 0.5 ? -1.0 : 1.0);
       spoke = false;
     }
