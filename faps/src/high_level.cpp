@@ -55,18 +55,19 @@ const std::array<Row, kVisemeCount> kVisemes = {
     row({}),                                                     // 0 none
     row({{4, 60}, {5, 80}, {51, 60}, {52, 80}}),                 // 1 p, b, m: lips pressed
     row({{3, 120}, {5, 260}, {52, 200}, {16, -120}, {4, -60}}),  // 2 f, v: lip to teeth
-    row({{3, 180}, {45, 250}, {5, -40}}),                        // 3 th: tongue between teeth
-    row({{3, 170}, {44, 300}, STRETCH(40)}),                     // 4 t, d
-    row({{3, 260}, {46, 300}}),                                  // 5 k, g
-    row({{3, 150}, PUSH_LIPS(260), STRETCH(-160), {4, -100}, {5, -100}}),  // 6 tS, dZ, S
-    row({{3, 90}, STRETCH(120)}),                                          // 7 s, z
-    row({{3, 160}, {44, 260}}),                                            // 8 n, l
-    row({{3, 160}, PUSH_LIPS(160), STRETCH(-110)}),                        // 9 r
-    row({{3, 720}, {4, -100}, {5, -150}, STRETCH(60)}),                    // 10 A: (car)
-    row({{3, 360}, STRETCH(200), RAISE_CORNERS(60)}),                      // 11 e (bed)
-    row({{3, 210}, STRETCH(300), RAISE_CORNERS(80)}),                      // 12 I (tip)
-    row({{3, 520}, STRETCH(-260), PUSH_LIPS(200)}),                        // 13 Q (top)
-    row({{3, 260}, STRETCH(-360), PUSH_LIPS(360)}),                        // 14 U (book)
+    // 3 th: tongue between the teeth (a thrust of 150 MW: the default face's tongue folds past
+    // ~200)
+    row({{3, 180}, {45, 150}, {5, -40}}), row({{3, 170}, {44, 300}, STRETCH(40)}),  // 4 t, d
+    row({{3, 260}, {46, 300}}),                                                     // 5 k, g
+    row({{3, 150}, PUSH_LIPS(260), STRETCH(-160), {4, -100}, {5, -100}}),           // 6 tS, dZ, S
+    row({{3, 90}, STRETCH(120)}),                                                   // 7 s, z
+    row({{3, 160}, {44, 260}}),                                                     // 8 n, l
+    row({{3, 160}, PUSH_LIPS(160), STRETCH(-110)}),                                 // 9 r
+    row({{3, 720}, {4, -100}, {5, -150}, STRETCH(60)}),                             // 10 A: (car)
+    row({{3, 360}, STRETCH(200), RAISE_CORNERS(60)}),                               // 11 e (bed)
+    row({{3, 210}, STRETCH(300), RAISE_CORNERS(80)}),                               // 12 I (tip)
+    row({{3, 520}, STRETCH(-260), PUSH_LIPS(200)}),                                 // 13 Q (top)
+    row({{3, 260}, STRETCH(-360), PUSH_LIPS(360)}),                                 // 14 U (book)
 };
 
 const std::array<Row, kExpressionCount> kExpressions = {
