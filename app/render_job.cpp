@@ -63,24 +63,30 @@ RenderResult renderStream(const RenderRequest& q) {
   if (staged) writer = std::make_unique<FrameWriter>(q.pngThreads);
 
   const auto start = std::chrono::steady_clock::now();
-  for (int i = q.first; i <= q.last; ++i) {
-    throwIfInterrupted();
+  // Double-buffered: frame i+1 is submitted before frame i is read back, so the device renders
+  // it while the host copies frame i to the encoder and the PNG writers.
+  auto submit = [&](int i) {
     const engine::Camera cam = engine::presetCamera(q.camera, box, aspect, i, count);
-    const engine::RgbaImage* image = nullptr;
-    try {
-      image = &renderer.render(frameInput(*q.rig, (*q.frames)[static_cast<size_t>(i)]), cam);
-    } catch (const th::EnvironmentError& e) {
-      // A lost or hung device: the outputs of earlier runs stay as they were.
-      throw th::EnvironmentError(std::string(e.what()) + "; stopped at frame " + std::to_string(i) +
-                                 ", nothing written" + (q.mp4 ? " (no MP4 written)" : ""));
+    renderer.submit(frameInput(*q.rig, (*q.frames)[static_cast<size_t>(i)]), cam);
+  };
+  try {
+    submit(q.first);
+    for (int i = q.first; i <= q.last; ++i) {
+      throwIfInterrupted();
+      if (i < q.last) submit(i + 1);
+      const engine::RgbaImage& image = renderer.collect();
+      if (encoder) encoder->push(image.pixels.data());  // a copy; the pipe is fed meanwhile
+      if (writer) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%05d.png", i);
+        writer->push(staged->path() / name, image);  // encoded on the writer threads
+      }
+      if (q.progress) q.progress(i - q.first + 1, total);
     }
-    if (encoder) encoder->push(image->pixels.data());  // a copy; the pipe is fed meanwhile
-    if (writer) {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%05d.png", i);
-      writer->push(staged->path() / name, *image);  // encoded while the next frame renders
-    }
-    if (q.progress) q.progress(i - q.first + 1, total);
+  } catch (const th::EnvironmentError& e) {
+    // A lost or hung device: the outputs of earlier runs stay as they were.
+    throw th::EnvironmentError(std::string(e.what()) + "; nothing written" +
+                               (q.mp4 ? " (no MP4 written)" : ""));
   }
   throwIfInterrupted();
   if (writer) writer->finish();

@@ -1,5 +1,5 @@
 // The offscreen renderer (see engine/renderer.h): compute deformation, normals, MSAA shading,
-// resolve and readback, one frame per submit.
+// resolve and readback; one frame per submit, up to two submits in flight (submit/collect).
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -97,6 +97,10 @@ Renderer::Impl::Impl(const RendererOptions& opts) : options(opts) {
                                  .level = VK_COMMAND_BUFFER_LEVEL_PRIMARY,
                                  .commandBufferCount = 1};
   VK_CHECK(vkAllocateCommandBuffers(dev, &ai, &frameCmd));
+  for (Slot& slot : slots) {
+    VK_CHECK(vkCreateFence(dev, &fi, nullptr, &slot.fence));
+    VK_CHECK(vkAllocateCommandBuffers(dev, &ai, &slot.cmd));
+  }
   VkSamplerCreateInfo si{
       .sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO,
       .magFilter = VK_FILTER_LINEAR,
@@ -108,7 +112,8 @@ Renderer::Impl::Impl(const RendererOptions& opts) : options(opts) {
       .addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT,
       .maxLod = VK_LOD_CLAMP_NONE};
   VK_CHECK(vkCreateSampler(dev, &si, nullptr, &sampler));
-  frameParams = Buffer(*ctx, sizeof(gpu::FrameParams), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  frameParams = Buffer(*ctx, sizeof(gpu::FrameParams),
+                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
   std::memset(frameParams.mapped, 0, sizeof(gpu::FrameParams));
   createPipelines();
   createTargets(opts.width, opts.height);
@@ -132,10 +137,14 @@ Renderer::Impl::~Impl() {
   if (descriptorPool) vkDestroyDescriptorPool(dev, descriptorPool, nullptr);
   if (sampler) vkDestroySampler(dev, sampler, nullptr);
   if (frameFence) vkDestroyFence(dev, frameFence, nullptr);
+  for (Slot& slot : slots) {
+    if (slot.fence) vkDestroyFence(dev, slot.fence, nullptr);
+    slot.readback.reset();
+  }
   // Buffers and images release themselves (members) before ctx, which is declared first.
   for (Buffer* b : {&frameParams, &rest, &basisOffsets, &basisEntries, &calOffsets, &calEntries,
                     &cage, &skin, &positions, &normals, &adjOffsets, &adjEdges, &corners,
-                    &renderIndices, &lineIndices, &marked, &readback})
+                    &renderIndices, &lineIndices, &marked})
     b->reset();
   for (Image* i : {&texture, &msaaColor, &depth, &resolved, &layerColor, &layerDepth}) i->reset();
 }
@@ -338,7 +347,10 @@ void Renderer::Impl::createTargets(int w, int h) {
   layerColor.reset();
   layerDepth.reset();
   layerValid = false;
-  readback = Buffer(*ctx, static_cast<VkDeviceSize>(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  discardInFlight();
+  for (Slot& slot : slots)
+    slot.readback =
+        Buffer(*ctx, static_cast<VkDeviceSize>(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
   image.width = w;
   image.height = h;
   image.pixels.assign(static_cast<size_t>(w) * h * 4, 0);
@@ -440,20 +452,23 @@ Buffer uploadArray(vk::Context& ctx, const std::vector<T>& data, VkBufferUsageFl
 }
 }  // namespace
 
-void Renderer::Impl::writeFrame(const FrameInput& frame) {
-  auto* p = static_cast<gpu::FrameParams*>(frameParams.mapped);
-  p->vertexCount = vertexCount;
-  p->coefficientCount = coefficientCount;
-  p->cageCount = cageCount;
-  p->boneCount = boneCount;
+void Renderer::Impl::fillFrameParams(const FrameInput& frame, gpu::FrameParams& p) const {
+  p.vertexCount = vertexCount;
+  p.coefficientCount = coefficientCount;
+  p.cageCount = cageCount;
+  p.boneCount = boneCount;
   for (uint32_t k = 0; k < coefficientCount; ++k)
-    p->coefficients[k] = k < frame.coefficients.size() ? frame.coefficients[k] : 0.0f;
+    p.coefficients[k] = k < frame.coefficients.size() ? frame.coefficients[k] : 0.0f;
   const Bone identity;
   for (uint32_t b = 0; b < boneCount; ++b) {
     const Bone& bone = b < frame.bones.size() ? frame.bones[b] : identity;
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) p->bones[3 * b + static_cast<uint32_t>(r)][c] = bone.m[r * 4 + c];
+      for (int c = 0; c < 4; ++c) p.bones[3 * b + static_cast<uint32_t>(r)][c] = bone.m[r * 4 + c];
   }
+}
+
+void Renderer::Impl::writeFrame(const FrameInput& frame) {
+  fillFrameParams(frame, *static_cast<gpu::FrameParams*>(frameParams.mapped));
 }
 
 void Renderer::Impl::recordDeform(VkCommandBuffer cmd) {
@@ -728,6 +743,7 @@ void Renderer::setMesh(const DeformableMesh& mesh) {
   Impl& s = *m_impl;
   vk::Context& ctx = *s.ctx;
   vkDeviceWaitIdle(ctx.device);
+  s.discardInFlight();
   const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
   const auto V = static_cast<uint32_t>(mesh.vertexCount());
   const auto F = static_cast<uint32_t>(mesh.triangleCount());
@@ -909,11 +925,29 @@ void Renderer::setMarkedVertices(const std::vector<uint32_t>& vertices) {
   if (s.hasMesh) s.updateDescriptors();
 }
 
-const RgbaImage& Renderer::render(const FrameInput& frame, const Camera& camera) {
+void Renderer::submit(const FrameInput& frame, const Camera& camera) {
   Impl& s = *m_impl;
-  VkCommandBuffer cmd = s.beginFrame();
+  if (s.inFlightCount >= 2) throw std::logic_error("Renderer::submit: two frames in flight");
+  const int k = s.nextSlot;
+  s.nextSlot ^= 1;
+  Impl::Slot& slot = s.slots[static_cast<size_t>(k)];
+  VK_CHECK(vkResetCommandBuffer(slot.cmd, 0));
+  VkCommandBufferBeginInfo bi{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO,
+                              .flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT};
+  VK_CHECK(vkBeginCommandBuffer(slot.cmd, &bi));
+  VkCommandBuffer cmd = slot.cmd;
+  // The frame before may still be running: all it reads and writes (parameters, positions,
+  // targets) is done before this frame's first command.
+  vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
+                    VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                    VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT);
   if (s.hasMesh) {
-    s.writeFrame(frame);
+    // In the command buffer, not the mapped buffer, which the frame before may still read.
+    gpu::FrameParams p{};
+    s.fillFrameParams(frame, p);
+    vkCmdUpdateBuffer(cmd, s.frameParams.buffer, 0, sizeof p, &p);
+    vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
     s.recordDeform(cmd);
   }
   s.recordDraw(cmd, camera);
@@ -922,17 +956,47 @@ const RgbaImage& Renderer::render(const FrameInput& frame, const Camera& camera)
       .imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1},
       .imageExtent = {static_cast<uint32_t>(s.width), static_cast<uint32_t>(s.height), 1}};
   vkCmdCopyImageToBuffer(cmd, s.resolved.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                         s.readback.buffer, 1, &region);
+                         slot.readback.buffer, 1, &region);
   vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                     VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
-  s.submitFrame(cmd);
-  std::memcpy(s.image.pixels.data(), s.readback.mapped, s.image.pixels.size());
+  VK_CHECK(vkEndCommandBuffer(cmd));
+  VK_CHECK(vkResetFences(s.ctx->device, 1, &slot.fence));
+  VkCommandBufferSubmitInfo cbi{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO,
+                                .commandBuffer = cmd};
+  VkSubmitInfo2 si{.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO_2,
+                   .commandBufferInfoCount = 1,
+                   .pCommandBufferInfos = &cbi};
+  VK_CHECK(vkQueueSubmit2(s.ctx->queue, 1, &si, slot.fence));
+  s.inFlight[static_cast<size_t>(s.inFlightCount++)] = k;
+}
+
+const RgbaImage& Renderer::collect() {
+  Impl& s = *m_impl;
+  if (s.inFlightCount == 0) throw std::logic_error("Renderer::collect: no frame in flight");
+  const int k = s.inFlight[0];
+  s.inFlight[0] = s.inFlight[1];
+  --s.inFlightCount;
+  Impl::Slot& slot = s.slots[static_cast<size_t>(k)];
+  s.ctx->waitFence(slot.fence, "a frame");
+  std::memcpy(s.image.pixels.data(), slot.readback.mapped, s.image.pixels.size());
   return s.image;
+}
+
+int Renderer::framesInFlight() const {
+  return m_impl->inFlightCount;
+}
+
+const RgbaImage& Renderer::render(const FrameInput& frame, const Camera& camera) {
+  if (m_impl->inFlightCount > 0)
+    throw std::logic_error("Renderer::render: collect() the frames in flight first");
+  submit(frame, camera);
+  return collect();
 }
 
 std::vector<float> Renderer::deform(const FrameInput& frame) {
   Impl& s = *m_impl;
   if (!s.hasMesh) throw std::logic_error("Renderer::deform: no mesh");
+  if (s.inFlightCount > 0) throw std::logic_error("Renderer::deform: frames in flight");
   VkCommandBuffer cmd = s.beginFrame();
   s.writeFrame(frame);
   s.recordDeform(cmd);

@@ -64,11 +64,23 @@ struct Renderer::Impl {
   bool layerValid = false;
   std::array<float, 16> layerViewProj{};
   std::array<float, 3> layerPosition{};
-  vk::Buffer readback;
   RgbaImage image;
 
-  VkCommandBuffer frameCmd = VK_NULL_HANDLE;
+  VkCommandBuffer frameCmd = VK_NULL_HANDLE;  // render(), deform(), the window path
   VkFence frameFence = VK_NULL_HANDLE;
+
+  // Pipelined offscreen frames (Renderer::submit/collect): each slot has its own command
+  // buffer, fence and readback buffer; frame parameters travel inside the command buffer.
+  struct Slot {
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    VkFence fence = VK_NULL_HANDLE;
+    vk::Buffer readback;
+  };
+  std::array<Slot, 2> slots;
+  std::array<int, 2> inFlight{};  // slot indices, oldest first
+  int inFlightCount = 0, nextSlot = 0;
+  // Forgets frames in flight (after vkDeviceWaitIdle: their fences are signalled).
+  void discardInFlight() { inFlightCount = 0; }
 
   explicit Impl(const RendererOptions& opts);
   ~Impl();
@@ -77,7 +89,8 @@ struct Renderer::Impl {
   void createTargets(int w, int h);
   void updateDescriptors();
   void uploadTexture(int w, int h, const uint8_t* rgba);
-  void writeFrame(const FrameInput& frame);
+  void writeFrame(const FrameInput& frame);  // into the host-mapped frameParams
+  void fillFrameParams(const FrameInput& frame, gpu::FrameParams& p) const;
   // Dependencies not yet recorded: the record* calls leave their trailing barrier here so the
   // next one merges with it (lavapipe waits at every barrier command). Record before use.
   vk::BarrierBatch pending;

@@ -116,6 +116,35 @@ TEST(EngineRenderer, RenderingIsDeterministicAndShowsTheMesh) {
   EXPECT_EQ(r->validationMessageCount(), 0);
 }
 
+// Two frames in flight (submit/collect, double-buffered readback) give exactly the images of
+// one-at-a-time rendering, in submission order, with zero validation messages; misuse is a
+// logic_error, not a hang.
+TEST(EngineRenderer, PipelinedFramesEqualOneAtATime) {
+  TH_MAKE_RENDERER(r, 96, 80);
+  r->setMesh(syntheticMesh());
+  const engine::Camera cam = engine::orbitCamera(sphereBox(), 20, 10, 96.0f / 80.0f);
+  std::vector<std::vector<uint8_t>> single;
+  for (int f = 0; f < 6; ++f) single.push_back(r->render(syntheticFrame(f), cam).pixels);
+  EXPECT_NE(single[1], single[4]);
+  std::vector<std::vector<uint8_t>> piped;
+  r->submit(syntheticFrame(0), cam);
+  for (int f = 0; f < 6; ++f) {
+    if (f + 1 < 6) r->submit(syntheticFrame(f + 1), cam);
+    EXPECT_EQ(r->framesInFlight(), f + 1 < 6 ? 2 : 1);
+    piped.push_back(r->collect().pixels);
+  }
+  for (int f = 0; f < 6; ++f)
+    EXPECT_EQ(piped[static_cast<size_t>(f)], single[static_cast<size_t>(f)]) << f;
+  EXPECT_THROW(r->collect(), std::logic_error);
+  r->submit(syntheticFrame(0), cam);
+  r->submit(syntheticFrame(1), cam);
+  EXPECT_THROW(r->submit(syntheticFrame(2), cam), std::logic_error);
+  EXPECT_THROW(r->render(syntheticFrame(2), cam), std::logic_error);
+  EXPECT_EQ(r->collect().pixels, single[0]);
+  EXPECT_EQ(r->collect().pixels, single[1]);
+  EXPECT_EQ(r->validationMessageCount(), 0);
+}
+
 TEST(EngineRenderer, ResizeChangesTheImage) {
   TH_MAKE_RENDERER(r, 64, 64);
   r->setMesh(syntheticMesh(6, 8));

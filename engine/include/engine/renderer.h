@@ -2,8 +2,9 @@
 // The offscreen renderer: deformation (compute) + shading (graphics, MSAA) + readback.
 //
 // One Renderer owns a Vulkan instance and device (a real GPU when present, else lavapipe), one
-// mesh, and colour/depth targets of a fixed size. Frames are rendered one at a time (submit,
-// wait with a timeout, read back): deterministic, and fast enough on lavapipe.
+// mesh, and colour/depth targets of a fixed size. Frames are rendered one at a time (render:
+// submit, wait with a timeout, read back) or two in flight (submit/collect, double-buffered
+// readback): deterministic either way.
 //
 // Errors: no Vulkan loader/ICD/device, a missing feature, device lost or a GPU that stops
 // answering -> th::EnvironmentError with a message naming the Vulkan call and result.
@@ -63,8 +64,17 @@ class Renderer {
   void setFrozenParts(uint32_t mask);
   void invalidateFrozenParts();
 
-  // Deforms and renders one frame, and reads the image back.
+  // Deforms and renders one frame, and reads the image back (no frame may be in flight).
   const RgbaImage& render(const FrameInput& frame, const Camera& camera);
+  // Pipelined rendering (video): submit() records and submits a frame and returns at once;
+  // collect() waits for the oldest submitted frame and returns its image (valid until the next
+  // collect() or render()). At most two frames are in flight, each with its own command buffer,
+  // fence and readback buffer, and the frame parameters travel inside the command buffer, so
+  // the host can encode frame N while the device renders N+1. Same pixels as render().
+  // submit() with two in flight, or collect() with none, is a logic_error.
+  void submit(const FrameInput& frame, const Camera& camera);
+  const RgbaImage& collect();
+  int framesInFlight() const;
   // Deforms only and reads back the positions (#V×3) — for tests against a CPU reference.
   std::vector<float> deform(const FrameInput& frame);
   // Resizes the colour/depth targets.
