@@ -9,6 +9,7 @@ add_library(th_speech STATIC
   src/speech_stream.cpp
   src/wav_writer.cpp
   src/espeak_synth.cpp
+  src/lip_sync_metrics.cpp
 )
 target_include_directories(th_speech PUBLIC include)
 target_link_libraries(th_speech PUBLIC th_faps th_common PRIVATE PkgConfig::ESPEAK_NG th_warnings)

@@ -120,8 +120,9 @@ Coarticulator::Coarticulator(const Utterance& u, const CoarticulationParams& par
   add(t, u.duration, 0, PhonemeClass::Silence);
 }
 
-MouthFrame Coarticulator::at(double t, double framePeriod) const {
+MouthFrame Coarticulator::at(double time, double framePeriod) const {
   MouthFrame out;
+  const double t = time + m_params.lead;
   if (m_segments.empty()) return out;
   // Segments whose dominance matters: those within 1.5 s (exp(−18·1.5) ≈ 2e-12).
   constexpr double kReach = 1.5;

@@ -9,12 +9,12 @@
 
 #include <cmath>
 #include <fstream>
-#include <numeric>
 
 #include "common/json_file.h"
 #include "face_folder.h"
 #include "faps/fap_stream.h"
 #include "faps/high_level.h"
+#include "speech/lip_sync_metrics.h"
 #include "speech/phonemes.h"
 #include "test_support.h"
 #include "wav_info.h"
@@ -43,18 +43,11 @@ struct Playback {
     upper = face.fdp.find("2.2")->controlVertex;
     lower = face.fdp.find("2.3")->controlVertex;
   }
-  // Inner-lip distance per frame, as a fraction of MNS0: how far FP 2.2 (upper inner lip) is
-  // above FP 2.3 (lower inner lip) along the face's vertical (y, the axis FAPs 4/5 move them
-  // on), 0 when the lips touch or press. The vertical part, since the two points need not lie
-  // on one vertical line (on the default face they are 0.36 apart sideways).
+  // Inner-lip gap per frame (speech/lip_sync_metrics.h), as a fraction of MNS0.
   std::vector<double> lipGap(const std::vector<faps::ResolvedFrame>& frames) const {
-    std::vector<double> gap;
-    faps::MatX3d out;
-    for (const auto& f : frames) {
-      rig.deform(faps::lowLevelValues(f), out);
-      gap.push_back(std::max(0.0, out(upper, 1) - out(lower, 1)) / rig.fapu.MNS0);
-    }
-    return gap;
+    std::vector<std::array<double, faps::kFapCount>> values;
+    for (const auto& f : frames) values.push_back(faps::lowLevelValues(f));
+    return speech::innerLipGap(rig, upper, lower, values);
   }
 };
 
@@ -165,48 +158,17 @@ TEST(Say, MouthOpeningFollowsTheAudioWithin40ms) {
   ASSERT_EQ(r.status, 0) << r.output;
   const Said s = readSaid(dir / "out");
   const Playback pb(app::defaultFacePath());
-  std::vector<double> mouth = pb.lipGap(s.frames);
+  const std::vector<double> mouth = pb.lipGap(s.frames);
   std::ifstream in(dir / "out" / "speech.wav", std::ios::binary);
   in.seekg(s.wav.dataOffset);
   std::vector<int16_t> pcm(static_cast<size_t>(s.wav.frameCount));
   in.read(reinterpret_cast<char*>(pcm.data()), static_cast<std::streamsize>(pcm.size() * 2));
-  const size_t hop = static_cast<size_t>(s.wav.sampleRate / 100);
-  std::vector<double> env(mouth.size(), 0.0);
-  for (size_t i = 0; i < env.size(); ++i) {
-    double sum = 0;
-    size_t n = 0;
-    for (size_t k = i * hop; k < (i + 1) * hop && k < pcm.size(); ++k, ++n)
-      sum += double(pcm[k]) * pcm[k];
-    env[i] = n ? std::sqrt(sum / n) : 0.0;
-  }
-  auto normalise = [](std::vector<double>& v) {
-    const double mean = std::accumulate(v.begin(), v.end(), 0.0) / v.size();
-    double ss = 0;
-    for (double& x : v) {
-      x -= mean;
-      ss += x * x;
-    }
-    for (double& x : v) x /= std::sqrt(ss / v.size()) + 1e-12;
-  };
-  normalise(mouth);
-  normalise(env);
-  int bestLag = 0;
-  double best = -1e9;
-  for (int lag = -30; lag <= 30; ++lag) {  // ±300 ms
-    double c = 0;
-    for (int i = 0; i < static_cast<int>(env.size()); ++i) {
-      const int j = i + lag;
-      if (j >= 0 && j < static_cast<int>(mouth.size()))
-        c += env[static_cast<size_t>(i)] * mouth[static_cast<size_t>(j)];
-    }
-    if (c > best) {
-      best = c;
-      bestLag = lag;
-    }
-  }
-  std::printf("mouth vs audio: peak correlation %.3f at %+d ms\n", best / env.size(), bestLag * 10);
+  const std::vector<double> env = speech::rmsEnvelope(pcm, s.wav.sampleRate, 100.0, mouth.size());
+  const speech::LagResult lag = speech::correlationLag(env, mouth, 30);  // ±300 ms
+  const int bestLag = lag.lag;
+  std::printf("mouth vs audio: peak correlation %.3f at %+d ms\n", lag.peak, bestLag * 10);
   EXPECT_LE(std::abs(bestLag), 4) << "lag " << bestLag * 10 << " ms";
-  EXPECT_GT(best / env.size(), 0.3) << "the mouth does not follow the audio at all";
+  EXPECT_GT(lag.peak, 0.3) << "the mouth does not follow the audio at all";
 }
 
 TEST(Say, MinuteOfSpeechStaysInRangeWithoutInvertedTriangles) {

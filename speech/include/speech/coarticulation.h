@@ -35,6 +35,10 @@ struct CoarticulationParams {
   double plateau = 0.25;       // half-width of the τ = 0 core, as a fraction of the duration
   double longPause = 0.2;      // s: pauses longer than this close the mouth
   double pauseFade = 0.06;     // s
+  // The mouth at time t shows the articulation of t + lead: lips and jaw move before the sound
+  // they shape (visible speech leads the acoustic signal); 20 ms puts the cross-correlation
+  // peak of mouth opening and loudness at 0 to +20 ms on the five tested languages (bench_say).
+  double lead = 0.02;
 };
 
 // Silence's target: the lips together at rest (FAPU counts).
