@@ -187,7 +187,7 @@ void runSay(const SayArgs& a) {
   throwIfInterrupted();
   {
     std::ofstream out(folder.path() / "phonemes.json", std::ios::binary);
-    out << speech::phonemesJson(u);
+    speech::writePhonemesJson(out, u);
     if (!out) throw th::EnvironmentError("cannot write phonemes.json in " + a.out);
   }
   const speech::SpeechStream stream(u, so);

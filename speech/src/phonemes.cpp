@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 #include "common/atomic_file.h"
 #include "common/error.h"
@@ -132,29 +133,33 @@ Utterance readPhonemesJson(const std::filesystem::path& path) {
   return u;
 }
 
-std::string phonemesJson(const Utterance& u) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const TimedPhoneme& p : u.phonemes) {
+void writePhonemesJson(std::ostream& out, const Utterance& u) {
+  // One small object at a time: memory stays with the phoneme list, whatever the speech's length.
+  // Words come from the user's text: invalid UTF-8 is replaced, never a crash.
+  const auto dump = [](const nlohmann::json& j) {
+    return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  };
+  out << "{\n  \"format\": \"talkinghead-phonemes\",\n  \"version\": 1,\n  \"duration\": "
+      << dump(u.duration) << ",\n  \"phonemes\": [";
+  for (size_t i = 0; i < u.phonemes.size(); ++i) {
+    const TimedPhoneme& p = u.phonemes[i];
     nlohmann::json e = {{"phoneme", p.symbol},
                         {"start", std::round(p.start * 1e6) / 1e6},
                         {"end", std::round(p.end * 1e6) / 1e6},
                         {"viseme", p.viseme}};
-    if (p.word >= 0 && p.word < static_cast<int>(u.words.size())) {
-      e["word"] = u.words[static_cast<size_t>(p.word)].text;
-      e["word_index"] = p.word;
-      e["stressed"] = p.stressed;
-    } else {
-      e["word"] = "";
-      e["word_index"] = -1;
-    }
-    list.push_back(std::move(e));
+    const bool hasWord = p.word >= 0 && p.word < static_cast<int>(u.words.size());
+    e["word"] = hasWord ? u.words[static_cast<size_t>(p.word)].text : std::string();
+    e["word_index"] = hasWord ? p.word : -1;
+    if (hasWord) e["stressed"] = p.stressed;
+    out << (i ? ",\n    " : "\n    ") << dump(e);
   }
-  nlohmann::json j = {{"format", "talkinghead-phonemes"},
-                      {"version", 1},
-                      {"duration", u.duration},
-                      {"phonemes", std::move(list)}};
-  // Words come from the user's text: invalid UTF-8 is replaced, never a crash.
-  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  out << "\n  ]\n}\n";
+}
+
+std::string phonemesJson(const Utterance& u) {
+  std::ostringstream out;
+  writePhonemesJson(out, u);
+  return out.str();
 }
 
 }  // namespace speech

@@ -6,6 +6,7 @@
 // Times are seconds from the start of the audio; phonemes are sorted and do not overlap
 // (end of one ≤ start of the next). Silence is a phoneme too (viseme 0, PhonemeClass::Silence).
 #include <filesystem>
+#include <ostream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -56,6 +57,8 @@ Utterance readPhonemesJson(const std::filesystem::path& path);
 // Checks order, non-overlap, finiteness; throws th::InputError naming `file`.
 void validate(const Utterance& u, const std::string& file);
 
+// Writes that layout, one phoneme object at a time (memory does not grow with the length).
+void writePhonemesJson(std::ostream& out, const Utterance& u);
 std::string phonemesJson(const Utterance& u);
 
 }  // namespace speech
