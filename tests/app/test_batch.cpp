@@ -16,11 +16,12 @@ namespace fs = std::filesystem;
 using th::test::CommandResult;
 using th::test::runCommand;
 
+using th::test::shellQuoted;
 std::string exe() {
-  return TH_TALKINGHEAD_EXE;
+  return th::test::talkinghead();
 }
 std::string q(const fs::path& p) {
-  return "'" + p.string() + "'";
+  return shellQuoted(p);
 }
 fs::path demoFap() {
   return th::test::sourceDir() / "content/faps/demo.fap";
@@ -147,8 +148,7 @@ TEST(Batch, ResumesSkipsRedoesAndReportsFailureClasses) {
   EXPECT_NE(r.output.find("status=143"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "k")) << "an interrupted render left its output";
   EXPECT_FALSE(fs::exists(app::stampPath(fs::absolute(dir / "k").lexically_normal())));
-  EXPECT_EQ(runCommand("pgrep -f '[/]" + (dir / "k").string().substr(1) + "'").status, 1)
-      << "a job outlived the batch";
+  EXPECT_FALSE(th::test::processMentions(dir / "k")) << "a job outlived the batch";
 
   // Failure classes: a missing input is bad input (2); an unwritable output is environment (3).
   const fs::path bad =

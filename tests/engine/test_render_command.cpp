@@ -234,7 +234,7 @@ TEST(RenderCommand, InterruptsLeaveNothingBehind) {
     const int expected = std::string(sig) == "INT" ? 130 : 143;
     EXPECT_NE(r.output.find("status=" + std::to_string(expected)), std::string::npos)
         << sig << ": " << r.output << readBytes(dir / "log");
-    EXPECT_EQ(runCommand("pgrep -f '[/]" + (dir / "out").string().substr(1) + "'").status, 1)
+    EXPECT_FALSE(th::test::processMentions(dir / "out"))
         << "a process still writes into the output folder after SIG" << sig;
     for (const auto& e : fs::directory_iterator(dir / "out"))
       ADD_FAILURE() << "SIG" << sig << " left " << e.path();
@@ -245,8 +245,7 @@ TEST(RenderCommand, InterruptsLeaveNothingBehind) {
                  "' & p=$!; for i in $(seq 200); do grep -q frames '" + (dir / "log").string() +
                  "' 2>/dev/null && break; sleep 0.1; done; sleep 0.5; kill -KILL $p; wait $p; "
                  "sleep 1; echo status=$?)");
-  EXPECT_EQ(runCommand("pgrep -f '[/]" + (dir / "out").string().substr(1) + "'").status, 1)
-      << "ffmpeg outlived a SIGKILLed render";
+  EXPECT_FALSE(th::test::processMentions(dir / "out")) << "ffmpeg outlived a SIGKILLed render";
   int leftovers = 0;
   for (const auto& e : fs::directory_iterator(dir / "out"))
     leftovers += e.path().filename().string().rfind(".tmp-", 0) == 0;

@@ -26,11 +26,11 @@ using th::test::CommandResult;
 using th::test::runCommand;
 
 std::string exe() {
-  return TH_TALKINGHEAD_EXE;
+  return th::test::talkinghead();
 }
 
 std::string q(const fs::path& p) {
-  return "'" + p.string() + "'";
+  return th::test::shellQuoted(p);
 }
 
 // A face, its rig and the CPU deformation of a stream's frames.

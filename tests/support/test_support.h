@@ -54,6 +54,28 @@ inline CommandResult runCommand(const std::string& command) {
   return r;
 }
 
+// The path in single quotes for a shell command line (a ' inside is closed, escaped, reopened).
+inline std::string shellQuoted(const std::filesystem::path& p) {
+  std::string q = "'";
+  for (char c : p.string()) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// True while a process whose command line mentions `path` runs (pgrep -f, with the first
+// character bracketed so that the shell running pgrep does not match itself).
+inline bool processMentions(const std::filesystem::path& path) {
+  const std::string s = path.string();
+  if (s.empty()) return false;
+  return runCommand("pgrep -f " + shellQuoted("[" + s.substr(0, 1) + "]" + s.substr(1))).status == 0;
+}
+
+#ifdef TH_TALKINGHEAD_EXE
+// The talkinghead executable under test.
+inline std::string talkinghead() {
+  return TH_TALKINGHEAD_EXE;
+}
+#endif
+
 }  // namespace th::test
 
 // Skips the current test, visibly, when a shared file is missing.
