@@ -5,6 +5,7 @@ add_library(th_app STATIC
   face_folder.cpp
   fit_face.cpp
   frame_range.cpp
+  gltf_export.cpp
   measure_json.cpp
   play_options.cpp
   synthetic_head.cpp

@@ -8,6 +8,7 @@ add_library(th_faps STATIC
   src/face_rig.cpp
   src/demo_stream.cpp
   src/zone_builder.cpp
+  src/arkit.cpp
 )
 target_include_directories(th_faps PUBLIC include)
 target_link_libraries(th_faps PUBLIC th_common Eigen3::Eigen PRIVATE PkgConfig::PUGIXML th_warnings)

@@ -4,6 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
+bash scripts/install-node-tools.sh
 bash scripts/check-format.sh
 bash scripts/build.sh
 # Force lavapipe so a developer's GPU cannot change golden images.

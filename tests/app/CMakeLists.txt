@@ -33,3 +33,21 @@ if(TARGET th_engine)
   gtest_discover_tests(test_edit_render DISCOVERY_TIMEOUT 60
     PROPERTIES RESOURCE_LOCK gpu ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
 endif()
+
+# `talkinghead export` (glTF): the GLB against the rig; every GLB goes to build/test_gltf for the
+# node checks below (the gtest cases are their fixture).
+add_executable(test_gltf_export test_gltf_export.cpp)
+target_link_libraries(test_gltf_export PRIVATE th_app th_test_support th_warnings)
+target_compile_definitions(test_gltf_export PRIVATE TH_TALKINGHEAD_EXE="$<TARGET_FILE:talkinghead>")
+add_dependencies(test_gltf_export talkinghead)
+if(TARGET th_default_face)
+  add_dependencies(test_gltf_export th_default_face)
+endif()
+gtest_discover_tests(test_gltf_export DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_SETUP gltf_files)
+# The GLBs above, checked by the Khronos glTF-Validator (0 errors, 0 warnings) and loaded by
+# three.js (names, animation, posed vertices against the rig). Skip when node tools are absent.
+foreach(check validate three_check)
+  add_test(NAME gltf_node_${check}
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/node/run_check.sh ${check}.mjs ${CMAKE_BINARY_DIR}/test_gltf)
+  set_tests_properties(gltf_node_${check} PROPERTIES SKIP_RETURN_CODE 77 FIXTURES_REQUIRED gltf_files)
+endforeach()

@@ -1,0 +1,281 @@
+// `talkinghead export` (app/gltf_export.h): the GLB, evaluated by an independent reader
+// (tests/support/gltf_eval.h), reproduces the CPU reference rig (what `animate` writes) at every
+// frame; target sets, names, sparse targets, extras; bad input. Every GLB written here lands in
+// build/test_gltf/, which the node checks (tests/node/, ctest gltf_node_*) validate with the
+// Khronos glTF-Validator and load with three.js.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "common/error.h"
+#include "common/obj_io.h"
+#include "face_folder.h"
+#include "faps/arkit.h"
+#include "faps/fap_stream.h"
+#include "faps/high_level.h"
+#include "gltf_eval.h"
+#include "gltf_export.h"
+#include "test_support.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using th::test::GltfEval;
+
+fs::path outDir() {
+  const fs::path p = th::test::binaryDir() / "test_gltf";
+  fs::create_directories(p);
+  return p;
+}
+
+fs::path defaultFace() {
+  return th::test::binaryDir() / "content" / "default-face";
+}
+
+struct Loaded {
+  app::Face face;
+  faps::FaceRig rig;
+  double height = 0;
+};
+
+const Loaded& loaded() {
+  static const Loaded l = [] {
+    Loaded r{app::loadFace(defaultFace()), {}, 0};
+    r.rig = app::buildRig(r.face);
+    r.height = th::boundingBox(r.rig.neutral).extent().y();
+    return r;
+  }();
+  return l;
+}
+
+app::BakedStream bake(const fs::path& fap) {
+  const faps::FapStream stream = faps::readFap(fap);
+  app::BakedStream b;
+  b.source = fap.string();
+  b.fps = stream.fps;
+  for (const auto& f : faps::resolveFrames(stream)) b.frames.push_back(faps::lowLevelValues(f));
+  return b;
+}
+
+// Exports `fap` with all five sets, then checks every frame against the rig; writes the
+// expected positions of a few frames for the three.js check.
+void checkStream(const fs::path& fap, const std::string& name) {
+  const Loaded& l = loaded();
+  const app::BakedStream baked = bake(fap);
+  app::GltfExportOptions options;
+  options.sets = app::parseTargetSets("faps,visemes,oculus,arkit,vrm", "--targets");
+  const fs::path glb = outDir() / (name + ".glb");
+  app::buildFaceGltf(l.face, l.rig, options, &baked).write(glb);
+  const GltfEval eval(glb);
+  const double tol = 1e-5 * l.height;
+  double worst = 0;
+  int worstFrame = -1;
+  nlohmann::json expected = {{"tolerance", tol}, {"frames", nlohmann::json::array()}};
+  const size_t F = baked.frames.size();
+  ASSERT_GT(F, 1u);
+  th::MatX3d ref;
+  double peak = 0;
+  size_t peakFrame = 0;
+  for (size_t f = 0; f < F; ++f) {
+    l.rig.deform(baked.frames[f], ref);
+    const auto posed = eval.evaluate(static_cast<double>(f) / baked.fps);
+    ASSERT_EQ(posed.size(), static_cast<size_t>(l.rig.vertexCount()));
+    for (const auto& [v, p] : posed) {
+      const double e = (p - ref.row(v).transpose()).norm();
+      if (e > worst) worst = e, worstFrame = static_cast<int>(f);
+    }
+    const double moved = (ref - l.rig.neutral).rowwise().norm().maxCoeff();
+    if (moved > peak) peak = moved, peakFrame = f;
+  }
+  // Expected positions for the three.js check: a third, two thirds and the peak frame.
+  for (size_t f : {F / 3, 2 * F / 3, peakFrame}) {
+    l.rig.deform(baked.frames[f], ref);
+    nlohmann::json pos = nlohmann::json::array();
+    for (int v = 0; v < l.rig.vertexCount(); ++v) pos.push_back({ref(v, 0), ref(v, 1), ref(v, 2)});
+    expected["frames"].push_back(
+        {{"time", static_cast<double>(f) / baked.fps}, {"positions", pos}});
+  }
+  std::cout << name << ": " << F << " frames, worst |glTF − rig| = " << worst / l.height
+            << " head heights (frame " << worstFrame << "), peak displacement " << peak / l.height
+            << "\n";
+  EXPECT_GT(peak, 100 * tol) << "the stream must move the face for this test to mean anything";
+  EXPECT_LE(worst, tol) << "frame " << worstFrame;
+  std::ofstream(outDir() / (name + ".expected.json")) << expected.dump();
+}
+
+TEST(GltfExport, DemoStreamEqualsTheRigAtEveryFrame) {
+  checkStream(th::test::sourceDir() / "content/faps/demo.fap", "demo_all_sets");
+}
+
+TEST(GltfExport, XfaceJoyEqualsTheRigAtEveryFrame) {
+  TH_REQUIRE_SHARED(fap, "faps/xface_joy.fap");
+  checkStream(fap, "xface_joy_all_sets");
+}
+
+TEST(GltfExport, AnimateFramesMatchTheGlb) {
+  // The same check against the OBJ files `talkinghead animate` writes (not the rig in-process).
+  const Loaded& l = loaded();
+  const fs::path fap = th::test::sourceDir() / "content/faps/demo.fap";
+  const fs::path dir = th::test::freshTempDir("gltf_animate");
+  const auto r = th::test::runCommand(std::string(TH_TALKINGHEAD_EXE) + " animate --model " +
+                                      defaultFace().string() + " --fap " + fap.string() +
+                                      " --out " + dir.string() + " --frames 10:12");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path glb = dir / "demo.glb";
+  const auto e = th::test::runCommand(std::string(TH_TALKINGHEAD_EXE) + " export --model " +
+                                      defaultFace().string() + " --fap " + fap.string() +
+                                      " --out " + glb.string());
+  ASSERT_EQ(e.status, 0) << e.output;
+  const GltfEval eval(glb);
+  const double fps = eval.json()["animations"][0]["extras"]["fps"];
+  for (int f = 10; f <= 12; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.obj", f);
+    const th::Mesh frame = th::readObj(dir / name);
+    const auto posed = eval.evaluate(f / fps);
+    double worst = 0;
+    for (const auto& [v, p] : posed)
+      worst = std::max(worst, (p - frame.V.row(v).transpose()).norm());
+    EXPECT_LE(worst, 1e-5 * l.height) << name;
+  }
+}
+
+TEST(GltfExport, TargetSetsNamesAndSparseTargets) {
+  const Loaded& l = loaded();
+  app::GltfExportOptions options;
+  options.sets = app::parseTargetSets("faps,visemes,oculus,arkit,vrm", "--targets");
+  options.normals = true;
+  const fs::path glb = outDir() / "all_sets_normals.glb";
+  app::buildFaceGltf(l.face, l.rig, options, nullptr).write(glb);
+  const GltfEval eval(glb);
+  const auto& j = eval.json();
+  const auto names = j["meshes"][0]["extras"]["targetNames"].get<std::vector<std::string>>();
+  int fapCount = 0;
+  for (int n = 1; n <= faps::kFapCount; ++n) {
+    const auto kind = faps::fapInfo(n).kind;
+    if (l.rig.active[static_cast<size_t>(n - 1)] && kind != faps::FapKind::EyeRotation &&
+        kind != faps::FapKind::HeadRotation && kind != faps::FapKind::HighLevel)
+      ++fapCount;
+  }
+  const auto& sets = j["scenes"][0]["extras"]["mpeg4"]["targetSets"];
+  EXPECT_EQ(sets["faps"].size(), static_cast<size_t>(fapCount));
+  EXPECT_EQ(sets["visemes"].size(), 15u);
+  EXPECT_EQ(sets["oculus"].size(), 15u);
+  EXPECT_EQ(sets["arkit"].size(), 52u);
+  EXPECT_EQ(sets["vrm"].size(), 18u);
+  EXPECT_EQ(names.size(), static_cast<size_t>(fapCount) + 15 + 15 + 52 + 18);
+  for (const char* n : {"viseme_sil", "viseme_PP", "viseme_U", "eyeBlinkLeft", "jawOpen",
+                        "mouthSmileRight", "tongueOut", "aa", "blinkRight", "lookLeft", "neutral"})
+    EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+  int sparse = 0, dense = 0;
+  for (const auto& prim : j["meshes"][0]["primitives"]) {
+    EXPECT_EQ(prim["extras"]["targetNames"].get<std::vector<std::string>>(), names);
+    ASSERT_EQ(prim["targets"].size(), names.size());
+    for (const auto& t : prim["targets"]) {
+      EXPECT_TRUE(t.contains("NORMAL"));
+      (j["accessors"][t["POSITION"].get<size_t>()].contains("bufferView") ? dense : sparse)++;
+    }
+  }
+  EXPECT_GT(sparse, 0);
+  // Parts: the default face's seven parts are seven primitives.
+  EXPECT_EQ(j["meshes"][0]["primitives"].size(), 7u);
+  // Units and FDP summary.
+  EXPECT_EQ(j["asset"]["extras"]["units"], "cm");
+  EXPECT_EQ(j["scenes"][0]["extras"]["mpeg4"]["featurePoints"].size(), l.face.fdp.items.size());
+
+  // A target at weight 1 equals its FAP row on the rig (translational part): jawOpen.
+  const int s = faps::arkitShapeIndex("jawOpen");
+  th::MatX3d ref;
+  l.rig.deformLinear(faps::arkitFapValues(s), ref);
+  const auto posed = eval.evaluate(-1, {{"jawOpen", 1.0}});
+  double worst = 0, moved = 0;
+  for (const auto& [v, p] : posed) {
+    worst = std::max(worst, (p - ref.row(v).transpose()).norm());
+    moved = std::max(moved, (ref.row(v) - l.rig.neutral.row(v)).norm());
+  }
+  EXPECT_GT(moved, 1e-3 * l.height);
+  EXPECT_LE(worst, 1e-5 * l.height);
+}
+
+TEST(GltfExport, EyeLookMorphApproximatesTheRotation) {
+  // eyeLookOutLeft at weight 1 is the exact rotation of the left eyeball (chord at w = 1).
+  const Loaded& l = loaded();
+  app::GltfExportOptions options;
+  options.sets = {app::TargetSet::Arkit};
+  options.texture = false;
+  const fs::path glb = outDir() / "arkit_no_texture.glb";
+  app::buildFaceGltf(l.face, l.rig, options, nullptr).write(glb);
+  const GltfEval eval(glb);
+  const auto posed = eval.evaluate(-1, {{"eyeLookOutLeft", 1.0}});
+  th::MatX3d ref;
+  l.rig.deform(faps::arkitFapValues(faps::arkitShapeIndex("eyeLookOutLeft")), ref);
+  double worst = 0;
+  for (int v : l.rig.leftEye.vertices)
+    worst = std::max(worst, (posed.at(v) - ref.row(v).transpose()).norm());
+  EXPECT_LE(worst, 1e-5 * l.height);
+  EXPECT_FALSE(eval.json().contains("images"));
+  const faps::EyeLookError err = faps::arkitEyeLookError(faps::kArkitEyeYaw);
+  EXPECT_GT(err.angle, 0.0);
+  EXPECT_LT(err.angle, 0.01);  // radians: the chord keeps the gaze direction within 0.6°
+}
+
+TEST(GltfExport, DropEmptyKeepsNamesConsistent) {
+  const Loaded& l = loaded();
+  app::GltfExportOptions options;
+  options.sets = app::parseTargetSets("visemes,oculus,vrm", "--targets");
+  options.dropEmpty = true;
+  const fs::path gltf = outDir() / "drop_empty.gltf";
+  app::buildFaceGltf(l.face, l.rig, options, nullptr).write(gltf);
+  const GltfEval eval(gltf);
+  const auto names =
+      eval.json()["meshes"][0]["extras"]["targetNames"].get<std::vector<std::string>>();
+  EXPECT_EQ(names.size(), 15u + 15u + 18u - 3u);  // none, viseme_sil, neutral dropped
+  EXPECT_EQ(std::find(names.begin(), names.end(), "viseme_sil"), names.end());
+  for (const auto& prim : eval.json()["meshes"][0]["primitives"])
+    EXPECT_EQ(prim["targets"].size(), names.size());
+}
+
+TEST(GltfExport, BadInput) {
+  EXPECT_THROW(app::parseTargetSets("faps,blendshapes", "--targets"), th::InputError);
+  try {
+    app::parseTargetSets("arkit,,vrm", "--targets");
+    FAIL() << "an empty set name must be rejected";
+  } catch (const th::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--targets"), std::string::npos);
+  }
+  const std::string exe = TH_TALKINGHEAD_EXE;
+  const fs::path dir = th::test::freshTempDir("gltf_bad");
+  auto r = th::test::runCommand(exe + " export --model " + defaultFace().string() + " --out " +
+                                (dir / "x.glb").string() + " --targets faps,nope");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("nope"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "x.glb"));
+  r = th::test::runCommand(exe + " export --model " + defaultFace().string() + " --out " +
+                           (dir / "x.fbx").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find(".glb"), std::string::npos) << r.output;
+  std::ofstream(dir / "plain_file") << "an output folder that is a file\n";
+  r = th::test::runCommand(exe + " export --model " + defaultFace().string() + " --out " +
+                           (dir / "plain_file" / "x.glb").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_FALSE(fs::exists(dir / "plain_file" / "x.glb"));
+  // A face whose manifest has no FDP.
+  fs::create_directories(dir / "nofdp");
+  std::ofstream(dir / "nofdp" / "face.json")
+      << R"({"format": "talkinghead-face", "version": 1, "mesh": ")"
+      << (defaultFace() / "generic_head.obj").string() << R"("})";
+  r = th::test::runCommand(exe + " export --model " + (dir / "nofdp").string() + " --out " +
+                           (dir / "y.glb").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("fdp"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "y.glb"));
+  // A truncated stream.
+  std::ofstream(dir / "bad.fap") << "2.1 bad 25 10\n";
+  r = th::test::runCommand(exe + " export --model " + defaultFace().string() + " --fap " +
+                           (dir / "bad.fap").string() + " --out " + (dir / "z.glb").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("bad.fap"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "z.glb"));
+}
+
+}  // namespace
