@@ -6,6 +6,7 @@ add_library(th_app STATIC
   fit_face.cpp
   frame_range.cpp
   gltf_export.cpp
+  arkit_capture.cpp
   measure_json.cpp
   play_options.cpp
   synthetic_head.cpp

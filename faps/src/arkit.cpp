@@ -62,8 +62,10 @@ const std::vector<ArkitShape>& table() {
       {"jawRight", "AU30", "jaw sideways to the right: FAP 15 positive", {{15, 300}}},
       {"jawOpen",
        "AU26/AU27",
-       "jaw drop: FAP 3 (open_jaw); 800 MNS opens a little wider than viseme A: (720)",
-       {{3, 800}}},
+       "jaw drop: FAP 3 (open_jaw) moves the chin; on a zoned face the lower lip is its own "
+       "zone, so the inner and outer lower lip (5, 52, 10, 11, 57, 58) follow the jaw down and "
+       "the mouth opens instead of the chin only lengthening",
+       {{3, 700}, {5, -350}, {52, -350}, {10, -300}, {11, -300}, {57, -300}, {58, -300}}},
       // Mouth.
       {"mouthClose",
        "AU24 (with AU26)",
@@ -92,11 +94,11 @@ const std::vector<ArkitShape>& table() {
       {"mouthSmileLeft",
        "AU12",
        "lip corner puller: left corner back/out (6, 53) and up (12, 59), the cheek lifts (41)",
-       {{6, 200}, {53, 200}, {12, 250}, {59, 250}, {41, 150}}},
+       {{6, 200}, {53, 200}, {12, 300}, {59, 300}, {41, 80}}},
       {"mouthSmileRight",
        "AU12",
        "mirror of mouthSmileLeft on 7, 54, 13, 60, 42",
-       {{7, 200}, {54, 200}, {13, 250}, {60, 250}, {42, 150}}},
+       {{7, 200}, {54, 200}, {13, 300}, {60, 300}, {42, 80}}},
       {"mouthFrownLeft",
        "AU15",
        "lip corner depressor: left corner down (12, 59 negative)",

@@ -1,0 +1,73 @@
+// `talkinghead fap from-arkit CAPTURE --out STREAM.fap [--model FACE] [--fps F]` and
+// `talkinghead fap to-arkit STREAM --out CAPTURE.csv [--model FACE]`: ARKit blendshape captures
+// ↔ FAP streams through faps/arkit.h (app/arkit_capture.h documents the accepted columns).
+#include <iostream>
+
+#include "arkit_capture.h"
+#include "commands.h"
+#include "common/atomic_file.h"
+#include "common/error.h"
+#include "face_folder.h"
+#include "faps/high_level.h"
+#include "play_options.h"
+
+namespace app {
+
+namespace {
+void registerFapArkitCommands(CLI::App& cli) {
+  CLI::App* fap = cli.get_subcommand("fap");  // made by cmd_fap.cpp (registered before: order 10)
+  CLI::App* from = fap->add_subcommand(
+      "from-arkit", "Turn an ARKit capture (Live Link Face CSV, JSON lines) into a FAP stream");
+  static std::string capture, out, model;
+  static double fps = 0, timecodeRate = 60;
+  from->add_option("CAPTURE", capture, "Live Link Face .csv or JSON-lines capture")->required();
+  from->add_option("--out", out, "output .fap")->required();
+  from->add_option("--model", model,
+                   "face whose rig should play the stream (FAPs it lacks are listed)");
+  from->add_option("--fps", fps, "resample to this frame rate (default: the capture's)")
+      ->check(CLI::Range(1.0, 1000.0));
+  from->add_option("--timecode-rate", timecodeRate, "frames per second of HH:MM:SS:FF timecodes")
+      ->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str();
+  from->callback([] {
+    const ArkitCapture c = readArkitCapture(capture, timecodeRate);
+    const faps::FapStream stream = arkitToFap(c, fps, capture);
+    if (!model.empty()) {
+      const Face face = loadFace(faceOrDefault(model, "--model"));
+      const faps::FaceRig rig = buildRig(face);
+      const auto used = stream.fapsUsed();
+      std::string missing;
+      for (int n = 1; n <= faps::kFapCount; ++n)
+        if (used[static_cast<size_t>(n - 1)] && !rig.active[static_cast<size_t>(n - 1)])
+          missing += " " + std::to_string(n);
+      if (!missing.empty()) std::cerr << "note: the face does not animate FAPs" << missing << "\n";
+    }
+    faps::writeFap(out, stream);
+    std::cout << "wrote " << out << ": " << stream.frames.size() << " frames at " << stream.fps
+              << " fps from " << c.times.size() << " capture rows\n";
+  });
+
+  CLI::App* to = fap->add_subcommand(
+      "to-arkit", "Fit ARKit blendshape weights to a FAP stream (least squares); Live Link CSV");
+  static std::string stream, toOut, toModel;
+  static PlayOptions play;
+  to->add_option("STREAM", stream, "the .fap stream")->required();
+  to->add_option("--out", toOut, "output .csv")->required();
+  to->add_option("--model", toModel, "face whose FAPU weigh the fit (default: the built-in face)");
+  to->callback([] {
+    const faps::FapStream s = faps::readFap(stream, play.read);
+    const Face face = loadFace(faceOrDefault(toModel, "--model"));
+    const faps::FaceRig rig = buildRig(face);
+    std::vector<std::array<double, faps::kFapCount>> frames;
+    for (const auto& f : faps::resolveFrames(s, play.resolve))
+      frames.push_back(faps::lowLevelValues(f));
+    const ArkitCapture c = fapToArkit(frames, s.fps, rig);
+    th::writeFileAtomically(toOut, formatArkitCsv(c));
+    std::cout << "wrote " << toOut << ": " << c.times.size() << " rows\n";
+  });
+}
+
+const CommandRegistrar kRegistrar(11, registerFapArkitCommands);
+}  // namespace
+
+}  // namespace app

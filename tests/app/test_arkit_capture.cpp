@@ -1,0 +1,248 @@
+// ARKit captures ↔ FAP streams (app/arkit_capture.h, faps/arkit.h): the round trip through a
+// capture the project writes itself, the forward map against the exported GLB's ARKit targets,
+// JSON lines, and bad input naming line and column.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <random>
+
+#include "arkit_capture.h"
+#include "common/error.h"
+#include "face_folder.h"
+#include "faps/arkit.h"
+#include "faps/high_level.h"
+#include "gltf_eval.h"
+#include "gltf_export.h"
+#include "test_support.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Loaded {
+  app::Face face;
+  faps::FaceRig rig;
+  double height = 0;
+};
+const Loaded& loaded() {
+  static const Loaded l = [] {
+    Loaded r{app::loadFace(th::test::binaryDir() / "content" / "default-face"), {}, 0};
+    r.rig = app::buildRig(r.face);
+    r.height = th::boundingBox(r.rig.neutral).extent().y();
+    return r;
+  }();
+  return l;
+}
+
+std::vector<std::array<double, faps::kFapCount>> lowLevel(const faps::FapStream& s) {
+  std::vector<std::array<double, faps::kFapCount>> out;
+  for (const auto& f : faps::resolveFrames(s)) out.push_back(faps::lowLevelValues(f));
+  return out;
+}
+
+// A stream's ARKit capture (least squares, `fap to-arkit`) read back (`fap from-arkit`).
+faps::FapStream throughArkit(const faps::FapStream& stream) {
+  const Loaded& l = loaded();
+  const std::string csv = app::formatArkitCsv(app::fapToArkit(lowLevel(stream), stream.fps, l.rig));
+  return app::arkitToFap(app::parseArkitCapture(csv, "capture.csv"), stream.fps, "capture.csv");
+}
+
+double peakAndWorst(const faps::FapStream& a, const faps::FapStream& b, double* peakOut) {
+  const Loaded& l = loaded();
+  const auto fa = lowLevel(a), fb = lowLevel(b);
+  EXPECT_EQ(fa.size(), fb.size());
+  th::MatX3d pa, pb;
+  double peak = 0, worst = 0;
+  for (size_t f = 0; f < std::min(fa.size(), fb.size()); ++f) {
+    l.rig.deform(fa[f], pa);
+    l.rig.deform(fb[f], pb);
+    peak = std::max(peak, (pa - l.rig.neutral).rowwise().norm().maxCoeff());
+    worst = std::max(worst, (pa - pb).rowwise().norm().maxCoeff());
+  }
+  *peakOut = peak;
+  return worst;
+}
+
+// The stream made from a capture (S0 = from-arkit(to-arkit(stream)), an ARKit performance) goes
+// through a capture of its own ARKit weights and back within 2 % of its peak displacement. The
+// first projection of an arbitrary FAP stream onto the 52 shapes is reported, not bounded: the
+// shapes span only part of the 60-odd translational FAPs.
+void roundTrip(const fs::path& fap) {
+  const Loaded& l = loaded();
+  const faps::FapStream stream = faps::readFap(fap);
+  const faps::FapStream s0 = throughArkit(stream);
+  const faps::FapStream s1 = throughArkit(s0);
+  double peak0 = 0, peak = 0;
+  const double projection = peakAndWorst(stream, s0, &peak0);
+  const double worst = peakAndWorst(s0, s1, &peak);
+  std::cout << fap.filename().string() << ": ARKit capture of the stream read back: worst "
+            << worst / peak * 100 << " % of the peak displacement (" << peak / l.height * 100
+            << " % of the head); the first projection of the original stream onto the 52 shapes "
+            << projection / peak0 * 100 << " %\n";
+  EXPECT_GT(peak, 1e-3 * l.height);
+  EXPECT_LE(worst, 0.02 * peak);
+}
+
+TEST(ArkitCapture, DemoRoundTripWithinTwoPercent) {
+  roundTrip(th::test::sourceDir() / "content/faps/demo.fap");
+}
+
+TEST(ArkitCapture, XfaceJoyRoundTripWithinTwoPercent) {
+  TH_REQUIRE_SHARED(fap, "faps/xface_joy.fap");
+  roundTrip(fap);
+}
+
+TEST(ArkitCapture, ForwardMapEqualsTheGlbArkitTargets) {
+  // A capture of random non-eye weights: its FAP stream on the rig equals the exported GLB's
+  // ARKit targets mixed with the same weights (up to the FAP values' integer rounding).
+  const Loaded& l = loaded();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  app::ArkitCapture c;
+  std::map<std::string, double> weights;
+  std::array<double, faps::kArkitShapeCount> w{};
+  for (int s = 0; s < faps::kArkitShapeCount; ++s)
+    if (!faps::arkitIsEyeLook(s) && u(rng) < 0.3) {
+      w[static_cast<size_t>(s)] = u(rng);
+      weights[std::string(faps::arkitShapes()[static_cast<size_t>(s)].name)] =
+          w[static_cast<size_t>(s)];
+    }
+  c.times = {0.0, 0.04};
+  c.weights = {w, w};
+  const faps::FapStream stream = app::arkitToFap(c, 25, "random.csv");
+  ASSERT_EQ(stream.frames.size(), 2u);
+  app::GltfExportOptions options;
+  options.sets = {app::TargetSet::Arkit};
+  options.texture = false;
+  const fs::path glb = th::test::binaryDir() / "test_gltf" / "arkit_forward.glb";
+  fs::create_directories(glb.parent_path());
+  app::buildFaceGltf(l.face, l.rig, options, nullptr).write(glb);
+  const auto posed = th::test::GltfEval(glb).evaluate(-1, weights);
+  th::MatX3d ref;
+  l.rig.deformLinear(lowLevel(stream)[0], ref);  // unclamped, as the targets
+  double worst = 0, moved = 0;
+  for (const auto& [v, p] : posed) {
+    worst = std::max(worst, (p - ref.row(v).transpose()).norm());
+    moved = std::max(moved, (ref.row(v) - l.rig.neutral.row(v)).norm());
+  }
+  EXPECT_GT(moved, 1e-3 * l.height);
+  // The FAP values are rounded to integers: at most half a count of each FAP's field.
+  double bound = 0;
+  for (int v = 0; v < l.rig.vertexCount(); ++v) {
+    double b = 0;
+    for (int n = 0; n < faps::kFapCount; ++n)
+      b += 0.5 * Eigen::Vector3d(l.rig.basis(3 * v, n), l.rig.basis(3 * v + 1, n),
+                                 l.rig.basis(3 * v + 2, n))
+                     .norm();
+    bound = std::max(bound, b);
+  }
+  EXPECT_LE(worst, bound + 1e-6 * l.height) << "rounding to integer FAP values only";
+  EXPECT_LT(bound, 0.05 * moved);  // the bound itself is small against the motion
+}
+
+std::string header() {
+  std::string h = "Timecode,BlendShapeCount";
+  for (const auto& s : faps::arkitShapes()) {
+    std::string n(s.name);
+    n[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(n[0])));
+    h += "," + n;
+  }
+  return h +
+         ",HeadYaw,HeadPitch,HeadRoll,LeftEyeYaw,LeftEyePitch,LeftEyeRoll,RightEyeYaw,"
+         "RightEyePitch,RightEyeRoll";
+}
+std::string row(const std::string& time, double jaw) {
+  std::string r = time + ",61";
+  for (const auto& s : faps::arkitShapes())
+    r += s.name == "jawOpen" ? "," + std::to_string(jaw) : ",0";
+  return r + ",0.1,0,0,0,0,0,0,0,0";
+}
+
+TEST(ArkitCapture, LiveLinkTimecodesJsonLinesAndMediapipe) {
+  const std::string csv = header() + "\n" + row("20:38:44:28.000", 0.0) + "\n" +
+                          row("20:38:44:29.000", 0.5) + "\n" + row("20:38:45:00.000", 1.0) + "\n";
+  const app::ArkitCapture c = app::parseArkitCapture(csv, "live.csv", 30);
+  ASSERT_EQ(c.times.size(), 3u);
+  EXPECT_NEAR(c.times[1] - c.times[0], 1.0 / 30, 1e-9);
+  EXPECT_NEAR(c.times[2] - c.times[1], 1.0 / 30, 1e-9);
+  const faps::FapStream s = app::arkitToFap(c, 0, "live.csv");
+  EXPECT_DOUBLE_EQ(s.fps, 30.0);
+  ASSERT_EQ(s.frames.size(), 3u);
+  const double jaw = faps::arkitFapValues(faps::arkitShapeIndex("jawOpen"))[2];  // FAP 3
+  ASSERT_GT(jaw, 0);
+  EXPECT_EQ(s.frames[2].values[2], std::round(jaw));  // jawOpen = 1
+  EXPECT_EQ(s.frames[1].values[2], std::round(0.5 * jaw));
+  EXPECT_EQ(s.frames[0].values[48], 10000);  // HeadYaw 0.1 rad → FAP 49
+  // The same capture as JSON lines: ARKit dictionary form and MediaPipe category list.
+  std::string jl;
+  for (int f = 0; f < 3; ++f) {
+    nlohmann::json j = {{"time", f / 30.0}, {"head", {{"yaw", 0.1}, {"pitch", 0}, {"roll", 0}}}};
+    nlohmann::json list = nlohmann::json::array({{{"categoryName", "_neutral"}, {"score", 1.0}}});
+    for (const auto& sh : faps::arkitShapes())
+      list.push_back({{"categoryName", std::string(sh.name)},
+                      {"score", sh.name == "jawOpen" ? f * 0.5 : 0.0}});
+    j["blendshapes"] = list;
+    jl += j.dump() + "\n";
+  }
+  const faps::FapStream s2 = app::arkitToFap(app::parseArkitCapture(jl, "mp.jsonl"), 0, "mp.jsonl");
+  ASSERT_EQ(s2.frames.size(), 3u);
+  for (size_t f = 0; f < 3; ++f) EXPECT_EQ(s2.frames[f].values, s.frames[f].values) << f;
+}
+
+void expectError(const std::string& text, const std::string& line, const std::string& field) {
+  try {
+    app::parseArkitCapture(text, "bad.csv");
+    ADD_FAILURE() << "accepted: expected an error naming " << field;
+  } catch (const th::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("bad.csv"), std::string::npos) << what;
+    if (!line.empty()) {
+      EXPECT_NE(what.find(line), std::string::npos) << what;
+    }
+    EXPECT_NE(what.find(field), std::string::npos) << what;
+  }
+}
+
+TEST(ArkitCapture, BadInputNamesLineAndColumn) {
+  const std::string h = header();
+  const std::string good = row("0.0", 0) + "\n" + row("0.1", 0.2) + "\n";
+  // Missing column.
+  std::string missing = h;
+  missing.replace(missing.find(",JawOpen"), 8, "");
+  std::string r0 = row("0.0", 0);
+  r0 = r0.substr(0, r0.rfind(','));
+  expectError(missing + "\n" + r0 + "\n", "", "jawOpen");
+  // Extra column.
+  expectError(h + ",Sparkle\n" + row("0.0", 0) + ",1\n", "1", "Sparkle");
+  // A row with one cell too many.
+  expectError(h + "\n" + row("0.0", 0) + ",1\n", "2", "cells");
+  // Non-numeric cell.
+  std::string nn = row("0.1", 0.2);
+  nn.replace(nn.find(",0.200000"), 9, ",abc");
+  expectError(h + "\n" + row("0.0", 0) + "\n" + nn + "\n", "3", "JawOpen");
+  // Non-monotonic timecodes.
+  expectError(h + "\n" + row("0.5", 0) + "\n" + row("0.4", 0) + "\n", "3", "Timecode");
+  // Out-of-range weight.
+  expectError(h + "\n" + row("0.0", 3.0) + "\n", "2", "JawOpen");
+  // JSON lines: unknown blendshape.
+  expectError("{\"time\": 0, \"blendshapes\": {\"sparkle\": 1}}\n", "1", "sparkle");
+  EXPECT_NO_THROW(app::parseArkitCapture(h + "\n" + good, "good.csv"));
+
+  // The command: no partial output.
+  const fs::path dir = th::test::freshTempDir("arkit_bad");
+  std::ofstream(dir / "bad.csv") << h << "\n" << row("0.5", 0) << "\n" << row("0.4", 0) << "\n";
+  const auto r =
+      th::test::runCommand(std::string(TH_TALKINGHEAD_EXE) + " fap from-arkit " +
+                           (dir / "bad.csv").string() + " --out " + (dir / "x.fap").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("bad.csv:3"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "x.fap"));
+  std::ofstream(dir / "good.csv") << h << "\n" << good;
+  const auto ok = th::test::runCommand(std::string(TH_TALKINGHEAD_EXE) + " fap from-arkit " +
+                                       (dir / "good.csv").string() + " --out " +
+                                       (dir / "y.fap").string() + " --fps 50");
+  EXPECT_EQ(ok.status, 0) << ok.output;
+  EXPECT_EQ(faps::readFap(dir / "y.fap").frames.size(), 6u);  // 0.1 s at 50 fps: 0, 0.02, … 0.1
+}
+
+}  // namespace
