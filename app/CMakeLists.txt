@@ -7,6 +7,7 @@ add_library(th_app STATIC
   frame_range.cpp
   gltf_export.cpp
   arkit_capture.cpp
+  gltf_face.cpp
   measure_json.cpp
   play_options.cpp
   synthetic_head.cpp

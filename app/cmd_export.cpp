@@ -1,5 +1,6 @@
 // `talkinghead export --model FACE --out FILE.glb|.gltf [--fap STREAM] [--targets SETS]
-//  [--normals] [--no-texture] [--drop-empty]`: the face as a glTF 2.0 scene with morph targets
+//  [--normals] [--quantize] [--no-texture] [--drop-empty]`: the face as a glTF 2.0 scene with morph
+//  targets
 // and, with --fap, the stream baked as an animation (app/gltf_export.h).
 #include <chrono>
 #include <iostream>
@@ -29,7 +30,9 @@ void registerExportCommand(CLI::App& cli) {
                   "comma-separated morph target sets: faps, visemes, oculus, arkit, vrm "
                   "(default faps)");
   cmd->add_flag("--normals", normals, "write NORMAL and per-target normal deltas");
-  cmd->add_flag("--quantize", quantize, "(not implemented yet: rejected)");
+  cmd->add_flag(
+      "--quantize", quantize,
+      "KHR_mesh_quantization: int16 positions/targets/normals, uint16 UVs, uint8 weights");
   cmd->add_flag("--no-texture", noTexture, "leave out the face's texture");
   cmd->add_flag("--drop-empty", dropEmpty, "leave out morph targets that move nothing");
   addPlayOptions(*cmd, play);
@@ -41,8 +44,7 @@ void registerExportCommand(CLI::App& cli) {
     options.normals = normals;
     options.texture = !noTexture;
     options.dropEmpty = dropEmpty;
-    if (quantize)
-      throw th::InputError("--quantize", 0, "--quantize is not implemented yet", "--quantize");
+    options.quantize = quantize;
     {
       std::string ext = std::filesystem::path(out).extension().string();
       for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

@@ -1,5 +1,7 @@
 #include "face_folder.h"
 
+#include "gltf_face.h"
+
 #include <cstdlib>
 
 #include "common/error.h"
@@ -83,10 +85,14 @@ void writeFaceManifest(const fs::path& folder, const FaceManifest& m) {
 
 Face loadFace(const fs::path& folderOrManifest) {
   Face face;
-  face.manifest = readFaceManifest(folderOrManifest);
-  face.mesh = th::readObj(face.manifest.mesh);
-  face.fdp = faps::readFdp(face.manifest.fdp, face.mesh.vertexCount());
-  face.landmarks = calibrate::readLandmarks(face.manifest.landmarks, face.mesh);
+  if (isGltfFacePath(folderOrManifest)) {
+    face = loadGltfFace(folderOrManifest);  // a GLB written by `talkinghead export`
+  } else {
+    face.manifest = readFaceManifest(folderOrManifest);
+    face.mesh = th::readObj(face.manifest.mesh);
+    face.fdp = faps::readFdp(face.manifest.fdp, face.mesh.vertexCount());
+    face.landmarks = calibrate::readLandmarks(face.manifest.landmarks, face.mesh);
+  }
   for (const calibrate::Landmark& l : face.landmarks.points) face.points[l.name] = l.position;
   for (const auto& [name, p] : faps::featurePointsFromFdp(face.fdp, face.mesh.V))
     face.points[name] = p;

@@ -382,6 +382,16 @@ th::GltfBuilder buildFaceGltf(const Face& face, const faps::FaceRig& rig,
     for (float& w : wgt) w /= s;
   };
 
+  // Quantization grid (options.quantize): p = qOrigin + qStep·q.
+  const th::Aabb box = th::boundingBox(rig.neutral);
+  const Eigen::Vector3d qOrigin = box.center();
+  double qStep = 0.5 * box.extent().maxCoeff();
+  for (const MorphTarget& t : targets)
+    if (t.delta.size()) qStep = std::max(qStep, t.delta.cwiseAbs().maxCoeff());
+  qStep /= 32767.0;
+  bool uvInUnit = true;
+  if (mesh.hasUV()) uvInUnit = mesh.UV.minCoeff() >= 0 && mesh.UV.maxCoeff() <= 1;
+
   // Primitives per part; vertices split per (vertex, uv) corner.
   std::vector<std::string> partNames;
   const std::vector<int> part = vertexParts(face, rig, partNames);
@@ -440,14 +450,51 @@ th::GltfBuilder buildFaceGltf(const Face& face, const faps::FaceRig& rig,
         jnt[4 * k + c] = jj[static_cast<size_t>(c)], wgt[4 * k + c] = ww[static_cast<size_t>(c)];
     }
     nlohmann::json attributes;
-    attributes["POSITION"] = b.addFloatAccessor(pos, 3, true, 34962);
-    if (options.normals) attributes["NORMAL"] = b.addFloatAccessor(nrm, 3, false, 34962);
-    if (uv) attributes["TEXCOORD_0"] = b.addFloatAccessor(tex, 2, false, 34962);
-    attributes["JOINTS_0"] = b.addUintAccessor(jnt, 4, th::GltfComponent::UnsignedByte, 34962);
-    attributes["WEIGHTS_0"] = b.addFloatAccessor(wgt, 4, false, 34962);
+    auto quantized = [](const std::vector<float>& v, double scale, double offset = 0.0,
+                        size_t comps = 1, const Eigen::Vector3d* origin = nullptr) {
+      std::vector<int> q(v.size());
+      for (size_t i = 0; i < v.size(); ++i)
+        q[i] = static_cast<int>(std::lround(
+            (v[i] - (origin ? (*origin)(static_cast<int>(i % comps)) : offset)) / scale));
+      return q;
+    };
+    if (options.quantize) {
+      attributes["POSITION"] = b.addIntAccessor(quantized(pos, qStep, 0, 3, &qOrigin), 3,
+                                                th::GltfComponent::Short, false, true);
+      if (options.normals)
+        attributes["NORMAL"] =
+            b.addIntAccessor(quantized(nrm, 1.0 / 32767), 3, th::GltfComponent::Short, true, false);
+      if (uv && uvInUnit)
+        attributes["TEXCOORD_0"] = b.addIntAccessor(quantized(tex, 1.0 / 65535), 2,
+                                                    th::GltfComponent::UnsignedShort, true, false);
+      else if (uv)
+        attributes["TEXCOORD_0"] = b.addFloatAccessor(tex, 2, false, 34962);
+      // Weights: uint8 normalized summing to exactly 255.
+      std::vector<int> w8(wgt.size());
+      for (size_t k = 0; k < n; ++k) {
+        int total = 0, largest = 0;
+        for (int c = 0; c < 4; ++c) {
+          w8[4 * k + c] = static_cast<int>(std::lround(wgt[4 * k + c] * 255.0f));
+          total += w8[4 * k + c];
+          if (w8[4 * k + c] > w8[4 * k + largest]) largest = c;
+        }
+        w8[4 * k + largest] += 255 - total;
+        for (int c = 0; c < 4; ++c)
+          if (w8[4 * k + c] == 0) jnt[4 * k + c] = 0;
+      }
+      attributes["JOINTS_0"] = b.addUintAccessor(jnt, 4, th::GltfComponent::UnsignedByte, 34962);
+      attributes["WEIGHTS_0"] =
+          b.addIntAccessor(w8, 4, th::GltfComponent::UnsignedByte, true, false);
+    } else {
+      attributes["POSITION"] = b.addFloatAccessor(pos, 3, true, 34962);
+      if (options.normals) attributes["NORMAL"] = b.addFloatAccessor(nrm, 3, false, 34962);
+      if (uv) attributes["TEXCOORD_0"] = b.addFloatAccessor(tex, 2, false, 34962);
+      attributes["JOINTS_0"] = b.addUintAccessor(jnt, 4, th::GltfComponent::UnsignedByte, 34962);
+      attributes["WEIGHTS_0"] = b.addFloatAccessor(wgt, 4, false, 34962);
+    }
     attributes["_TH_VERTEX"] = b.addFloatAccessor(src, 1, false, 34962);
     nlohmann::json targetList = nlohmann::json::array();
-    auto targetAccessor = [&](const th::MatX3d& delta) {
+    auto targetAccessor = [&](const th::MatX3d& delta, double step) {
       std::vector<std::uint32_t> touched;
       std::vector<float> values;
       std::vector<float> dense(3 * n);
@@ -464,14 +511,28 @@ th::GltfBuilder buildFaceGltf(const Face& face, const faps::FaceRig& rig,
         }
       }
       const size_t indexBytes = n <= 65535 ? 2 : 4;
-      if (touched.size() * (indexBytes + 12) < n * 12 * 3 / 4)
-        return b.addSparseVec3(static_cast<int>(n), touched, values);
+      const size_t valueBytes = step > 0 ? 8 : 12;
+      const bool sparseIt = touched.size() * (indexBytes + valueBytes) < n * valueBytes * 3 / 4;
+      if (step > 0) {  // quantized: int16 on the grid (positions) or normalized (normals)
+        const bool normalized = step != qStep;
+        auto q = [&](const std::vector<float>& v) {
+          std::vector<int> r(v.size());
+          for (size_t i = 0; i < v.size(); ++i) r[i] = static_cast<int>(std::lround(v[i] / step));
+          return r;
+        };
+        if (sparseIt)
+          return b.addSparseIntVec3(static_cast<int>(n), touched, q(values),
+                                    th::GltfComponent::Short, normalized);
+        return b.addIntAccessor(q(dense), 3, th::GltfComponent::Short, normalized, true);
+      }
+      if (sparseIt) return b.addSparseVec3(static_cast<int>(n), touched, values);
       return b.addFloatAccessor(dense, 3, true, 34962);
     };
     for (size_t t = 0; t < T; ++t) {
       nlohmann::json target;
-      target["POSITION"] = targetAccessor(targets[t].delta);
-      if (options.normals) target["NORMAL"] = targetAccessor(targetNormals[t]);
+      target["POSITION"] = targetAccessor(targets[t].delta, options.quantize ? qStep : 0.0);
+      if (options.normals)
+        target["NORMAL"] = targetAccessor(targetNormals[t], options.quantize ? 1.0 / 32767 : 0.0);
       targetList.push_back(target);
     }
     nlohmann::json prim = {
@@ -520,8 +581,14 @@ th::GltfBuilder buildFaceGltf(const Face& face, const faps::FaceRig& rig,
   std::vector<int> joints;
   for (int k = 0; k < jointCount; ++k) {
     joints.push_back(jointNode(k));
-    Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
-    for (int c = 0; c < 3; ++c) m(c, 3) = static_cast<float>(-bind[static_cast<size_t>(k)](c));
+    Eigen::Matrix4d md = Eigen::Matrix4d::Identity();
+    for (int c = 0; c < 3; ++c) md(c, 3) = -bind[static_cast<size_t>(k)](c);
+    if (options.quantize) {  // IBM · T(o) · S(s): dequantization folded in
+      Eigen::Matrix4d a = Eigen::Matrix4d::Identity();
+      for (int c = 0; c < 3; ++c) a(c, c) = qStep, a(c, 3) = qOrigin(c);
+      md = md * a;
+    }
+    const Eigen::Matrix4f m = md.cast<float>();
     for (int col = 0; col < 4; ++col)
       for (int row = 0; row < 4; ++row) ibm.push_back(m(row, col));  // column-major
   }
@@ -595,6 +662,10 @@ th::GltfBuilder buildFaceGltf(const Face& face, const faps::FaceRig& rig,
   // extras.
   nlohmann::json sets = nlohmann::json::array();
   for (TargetSet s : options.sets) sets.push_back(targetSetName(s));
+  if (options.quantize) {
+    j["extensionsUsed"] = {"KHR_mesh_quantization"};
+    j["extensionsRequired"] = {"KHR_mesh_quantization"};
+  }
   j["asset"]["extras"] = {{"format", "talkinghead-gltf"},
                           {"version", 1},
                           {"units", manifestUnits(face)},
@@ -616,6 +687,20 @@ th::GltfBuilder buildFaceGltf(const Face& face, const faps::FaceRig& rig,
                      {"faps", std::vector<int>(itemFaps.begin(), itemFaps.end())}});
   }
   mpeg4["featurePoints"] = fps;
+  // What reading the file back as a face needs (app/gltf_face.h): the FDP itself and the
+  // landmarks, by face-mesh vertex index.
+  mpeg4["vertexCount"] = V;
+  mpeg4["fdpXml"] = faps::formatFdp(face.fdp);
+  nlohmann::json marks = nlohmann::json::array();
+  for (const calibrate::Landmark& l : face.landmarks.points) {
+    nlohmann::json m = {{"name", l.name}};
+    if (l.vertex >= 0)
+      m["vertex"] = l.vertex;
+    else
+      m["position"] = vec(l.position);
+    marks.push_back(m);
+  }
+  mpeg4["landmarks"] = {{"index_base", 0}, {"landmarks", marks}};
   mpeg4["zones"] = zones;
   mpeg4["headPivot"] = vec(rig.headPivot);
   mpeg4["leftEyePivot"] = vec(rig.leftEye.pivot);

@@ -46,6 +46,7 @@
 //   scenes[0].extras.mpeg4 {
 //     fapu {IRISD0, ES0, ENS0, MNS0, MW0 (model units), AU (rad)},
 //     featurePoints [{name, vertex (face-mesh index), position [x,y,z]}],
+//     vertexCount, fdpXml (the face's xfdp, faps/fdp.h), landmarks ({landmarks: [{name, vertex}]}),
 //     zones [{featurePoint, vertices (count), faps [n…]}],
 //     headPivot [x,y,z], leftEyePivot, rightEyePivot,
 //     fapTargets [{target, fap, name, reference, minWeight, maxWeight}],
@@ -88,6 +89,11 @@ struct GltfExportOptions {
   bool normals = false;
   bool texture = true;
   bool dropEmpty = false;
+  // KHR_mesh_quantization: positions and position targets as int16 on one grid
+  // p = o + s·q (o the centre of the face's box, s = max(half extent, largest target)/32767, the
+  // affine folded into the inverse bind matrices), normals and normal targets int16 normalized,
+  // UVs uint16 normalized, weights uint8 normalized. Error ≤ s/2 per coordinate and target.
+  bool quantize = false;
 };
 
 // A stream to bake: per frame the low-level values (faps::lowLevelValues, not yet limited).

@@ -159,6 +159,95 @@ int GltfBuilder::addSparseVec3(int count, std::span<const std::uint32_t> indices
   return index;
 }
 
+namespace {
+size_t widthOf(GltfComponent c) {
+  return c == GltfComponent::Byte || c == GltfComponent::UnsignedByte     ? 1
+         : c == GltfComponent::Short || c == GltfComponent::UnsignedShort ? 2
+                                                                          : 4;
+}
+int clampTo(GltfComponent c, int v) {
+  switch (c) {
+    case GltfComponent::Byte:
+      return std::clamp(v, -127, 127);
+    case GltfComponent::UnsignedByte:
+      return std::clamp(v, 0, 255);
+    case GltfComponent::Short:
+      return std::clamp(v, -32767, 32767);
+    case GltfComponent::UnsignedShort:
+      return std::clamp(v, 0, 65535);
+    default:
+      return v;
+  }
+}
+}  // namespace
+
+int GltfBuilder::addIntAccessor(std::span<const int> data, int components, GltfComponent component,
+                                bool normalized, bool withMinMax, int target) {
+  const size_t w = widthOf(component), comps = static_cast<size_t>(components);
+  const size_t stride = (w * comps + 3) / 4 * 4;
+  const size_t count = data.size() / comps;
+  std::vector<std::uint8_t> bytes(count * stride, 0);
+  std::vector<int> lo(comps, std::numeric_limits<int>::max()),
+      hi(comps, std::numeric_limits<int>::min());
+  for (size_t i = 0; i < count; ++i)
+    for (size_t c = 0; c < comps; ++c) {
+      const int v = clampTo(component, data[i * comps + c]);
+      lo[c] = std::min(lo[c], v);
+      hi[c] = std::max(hi[c], v);
+      std::memcpy(bytes.data() + i * stride + c * w, &v, w);  // little-endian low bytes
+    }
+  const int view = addBufferView(bytes, target);
+  if (stride != w * comps) m_json["bufferViews"][static_cast<size_t>(view)]["byteStride"] = stride;
+  const int index =
+      addAccessor(view, component, static_cast<int>(count), gltfAccessorType(components));
+  nlohmann::json& a = m_json["accessors"][static_cast<size_t>(index)];
+  if (normalized) a["normalized"] = true;
+  if (withMinMax) {
+    a["min"] = lo;
+    a["max"] = hi;
+  }
+  return index;
+}
+
+int GltfBuilder::addSparseIntVec3(int count, std::span<const std::uint32_t> indices,
+                                  std::span<const int> values, GltfComponent component,
+                                  bool normalized) {
+  const int index = addAccessor(-1, component, count, "VEC3");
+  nlohmann::json& a = m_json["accessors"][static_cast<size_t>(index)];
+  if (normalized) a["normalized"] = true;
+  std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};  // the implicit zeros count when sparse
+  if (indices.size() == static_cast<size_t>(count) && !values.empty())
+    lo = hi = {clampTo(component, values[0]), clampTo(component, values[1]),
+               clampTo(component, values[2])};
+  for (size_t i = 0; i < values.size(); ++i) {
+    lo[i % 3] = std::min(lo[i % 3], clampTo(component, values[i]));
+    hi[i % 3] = std::max(hi[i % 3], clampTo(component, values[i]));
+  }
+  a["min"] = lo;
+  a["max"] = hi;
+  if (indices.empty()) return index;
+  const size_t w = widthOf(component);
+  std::vector<std::uint8_t> idx(indices.size() * (count <= 65535 ? 2 : 4));
+  const bool shortIdx = count <= 65535;
+  for (size_t i = 0; i < indices.size(); ++i)
+    std::memcpy(idx.data() + i * (shortIdx ? 2 : 4), &indices[i], shortIdx ? 2 : 4);
+  std::vector<std::uint8_t> val(values.size() * w);
+  for (size_t i = 0; i < values.size(); ++i) {
+    const int v = clampTo(component, values[i]);
+    std::memcpy(val.data() + i * w, &v, w);
+  }
+  const int iv = addBufferView(idx);
+  const int vv = addBufferView(val);
+  m_json["accessors"][static_cast<size_t>(index)]["sparse"] = {
+      {"count", indices.size()},
+      {"indices",
+       {{"bufferView", iv},
+        {"componentType",
+         static_cast<int>(shortIdx ? GltfComponent::UnsignedShort : GltfComponent::UnsignedInt)}}},
+      {"values", {{"bufferView", vv}}}};
+  return index;
+}
+
 int GltfBuilder::addPngImage(std::span<const std::uint8_t> png, const std::string& name) {
   const int view = addBufferView(png);
   m_json["images"].push_back({{"bufferView", view}, {"mimeType", "image/png"}, {"name", name}});

@@ -7,12 +7,14 @@
 
 #include <fstream>
 
+#include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/obj_io.h"
 #include "face_folder.h"
 #include "faps/arkit.h"
 #include "faps/fap_stream.h"
 #include "faps/high_level.h"
+#include "glb_writer.h"
 #include "gltf_eval.h"
 #include "gltf_export.h"
 #include "test_support.h"
@@ -233,6 +235,114 @@ TEST(GltfExport, DropEmptyKeepsNamesConsistent) {
   EXPECT_EQ(std::find(names.begin(), names.end(), "viseme_sil"), names.end());
   for (const auto& prim : eval.json()["meshes"][0]["primitives"])
     EXPECT_EQ(prim["targets"].size(), names.size());
+}
+
+TEST(GltfExport, QuantizedStaysWithinATenthOfAPercent) {
+  // KHR_mesh_quantization: int16 on one grid; every frame of the demo within 1e-3 of the head
+  // height of the rig, and a smaller file than float32.
+  const Loaded& l = loaded();
+  const app::BakedStream baked = bake(th::test::sourceDir() / "content/faps/demo.fap");
+  app::GltfExportOptions options;
+  options.sets = app::parseTargetSets("faps,visemes,oculus,arkit,vrm", "--targets");
+  options.normals = true;
+  options.quantize = true;
+  const fs::path glb = outDir() / "demo_quantized.glb";
+  app::buildFaceGltf(l.face, l.rig, options, &baked).write(glb);
+  options.quantize = false;
+  const fs::path plain = th::test::freshTempDir("gltf_plain") / "demo_float.glb";
+  app::buildFaceGltf(l.face, l.rig, options, &baked).write(plain);
+  const GltfEval eval(glb);
+  EXPECT_EQ(eval.json()["extensionsRequired"][0], "KHR_mesh_quantization");
+  th::MatX3d ref;
+  double worst = 0;
+  for (size_t f = 0; f < baked.frames.size(); f += 5) {
+    l.rig.deform(baked.frames[f], ref);
+    for (const auto& [v, p] : eval.evaluate(static_cast<double>(f) / baked.fps))
+      worst = std::max(worst, (p - ref.row(v).transpose()).norm());
+  }
+  // For the three.js check: the quantized file posed by three.js within the same tolerance.
+  nlohmann::json expected = {{"tolerance", 1e-3 * l.height}, {"frames", nlohmann::json::array()}};
+  for (size_t f : {baked.frames.size() / 3, 2 * baked.frames.size() / 3}) {
+    l.rig.deform(baked.frames[f], ref);
+    nlohmann::json pos = nlohmann::json::array();
+    for (int v = 0; v < l.rig.vertexCount(); ++v) pos.push_back({ref(v, 0), ref(v, 1), ref(v, 2)});
+    expected["frames"].push_back(
+        {{"time", static_cast<double>(f) / baked.fps}, {"positions", pos}});
+  }
+  std::ofstream(outDir() / "demo_quantized.expected.json") << expected.dump();
+  std::cout << "quantized: " << fs::file_size(glb) << " bytes (float32 " << fs::file_size(plain)
+            << "), worst " << worst / l.height << " head heights\n";
+  EXPECT_GT(worst, 0.0);  // it is quantized
+  EXPECT_LE(worst, 1e-3 * l.height);
+  EXPECT_LT(fs::file_size(glb), fs::file_size(plain));
+}
+
+TEST(GltfExport, StreamLongerThanAnHourIsRefused) {
+  const fs::path dir = th::test::freshTempDir("gltf_long");
+  {
+    std::ofstream f(dir / "long.fap");
+    f << "2.1 long 1 3602\n";
+    for (int i = 0; i < 3602; ++i) {
+      for (int k = 0; k < 68; ++k) f << (k ? " 0" : "0");
+      f << "\n" << i << "\n";
+    }
+  }
+  const auto r = th::test::runCommand(
+      std::string(TH_TALKINGHEAD_EXE) + " export --model " + defaultFace().string() + " --fap " +
+      (dir / "long.fap").string() + " --out " + (dir / "long.glb").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("hour"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "long.glb"));
+}
+
+TEST(GltfExport, AnExportedGlbIsAFace) {
+  // --model face.glb: the face read back (mesh in its vertex order, FDP, landmarks) plays the
+  // demo exactly as the original face does.
+  const Loaded& l = loaded();
+  app::GltfExportOptions options;
+  const fs::path dir = th::test::freshTempDir("gltf_face");
+  const fs::path glb = dir / "face.glb";
+  app::buildFaceGltf(l.face, l.rig, options, nullptr).write(glb);
+  const app::Face back = app::loadFace(glb);
+  ASSERT_EQ(back.mesh.vertexCount(), l.face.mesh.vertexCount());
+  EXPECT_EQ(back.mesh.faceCount(), l.face.mesh.faceCount());
+  EXPECT_EQ(back.fdp, l.face.fdp);
+  EXPECT_TRUE(back.mesh.hasUV());
+  const faps::FaceRig rig = app::buildRig(back);
+  const app::BakedStream baked = bake(th::test::sourceDir() / "content/faps/demo.fap");
+  th::MatX3d a, b;
+  double worst = 0;
+  for (size_t f = 0; f < baked.frames.size(); f += 7) {
+    l.rig.deform(baked.frames[f], a);
+    rig.deform(baked.frames[f], b);
+    worst = std::max(worst, (a - b).rowwise().norm().maxCoeff());
+  }
+  EXPECT_LE(worst, 1e-5 * l.height);  // float32 positions only
+  const auto r =
+      th::test::runCommand(std::string(TH_TALKINGHEAD_EXE) + " animate --model " + glb.string() +
+                           " --fap " + (th::test::sourceDir() / "content/faps/demo.fap").string() +
+                           " --out " + (dir / "frames").string() + " --frames 0:1");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "frames" / "frame_00001.obj"));
+  // Not ours, or quantized: clear errors.
+  th::Mesh m;
+  m.V = l.face.mesh.V;
+  m.F = l.face.mesh.F;
+  th::writeFileAtomically(dir / "plain.glb", th::test::glbFromMesh(m));
+  try {
+    app::loadFace(dir / "plain.glb");
+    ADD_FAILURE() << "a GLB not written by talkinghead must be refused";
+  } catch (const th::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("asset"), std::string::npos) << e.what();
+  }
+  options.quantize = true;
+  app::buildFaceGltf(l.face, l.rig, options, nullptr).write(dir / "q.glb");
+  try {
+    app::loadFace(dir / "q.glb");
+    ADD_FAILURE() << "a quantized GLB must be refused";
+  } catch (const th::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("quantize"), std::string::npos) << e.what();
+  }
 }
 
 TEST(GltfExport, BadInput) {

@@ -47,6 +47,16 @@ class GltfBuilder {
   int addSparseVec3(int count, std::span<const std::uint32_t> indices,
                     std::span<const float> values);
 
+  // Integer vertex attribute (KHR_mesh_quantization §"Extending Mesh Attributes"): `components`
+  // values per element of component Byte/Short/UnsignedByte/UnsignedShort, each element padded
+  // to a multiple of 4 bytes (byteStride) as vertex attributes require. withMinMax: integer
+  // min/max (POSITION). Values are clamped to the component's range.
+  int addIntAccessor(std::span<const int> data, int components, GltfComponent component,
+                     bool normalized, bool withMinMax, int target = 34962);
+  // As addSparseVec3 with the values stored as `component` integers (quantized morph targets).
+  int addSparseIntVec3(int count, std::span<const std::uint32_t> indices,
+                       std::span<const int> values, GltfComponent component, bool normalized);
+
   // Appends an image (PNG bytes) as a buffer view and an `images` entry; returns the image index.
   int addPngImage(std::span<const std::uint8_t> png, const std::string& name);
 

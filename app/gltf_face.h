@@ -1,0 +1,18 @@
+#pragma once
+// A GLB/.gltf written by `talkinghead export` read back as a face (`--model face.glb`), so FAP
+// streams play on an exported head: the face's mesh in its own vertex order (from each
+// primitive's _TH_VERTEX), its UVs, and the FDP and landmarks the exporter embeds in
+// scenes[0].extras.mpeg4 (fdpXml, landmarks; app/gltf_export.h). The texture is not read back.
+// Only float32 POSITION is accepted (a --quantize export is refused with a clear error).
+#include <filesystem>
+
+#include "face_folder.h"
+
+namespace app {
+
+// True for a path ending in .glb or .gltf (case-insensitive).
+bool isGltfFacePath(const std::filesystem::path& path);
+// Throws th::InputError naming the file and the glTF field.
+Face loadGltfFace(const std::filesystem::path& path);
+
+}  // namespace app
