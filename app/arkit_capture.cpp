@@ -237,7 +237,12 @@ ArkitCapture parseJsonLines(const std::string& text, const std::string& name) {
 ArkitCapture parseArkitCapture(const std::string& text, const std::string& name, double rate) {
   const size_t first = text.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) throw th::InputError(name, 0, "empty capture");
-  ArkitCapture c = text[first] == '{' ? parseJsonLines(text, name) : parseCsv(text, name, rate);
+  ArkitCapture c;
+  try {
+    c = text[first] == '{' ? parseJsonLines(text, name) : parseCsv(text, name, rate);
+  } catch (const nlohmann::json::exception& e) {  // a field of the wrong JSON type
+    throw th::InputError(name, 0, std::string("malformed JSON field: ") + e.what());
+  }
   if (c.times.empty()) throw th::InputError(name, 0, "the capture has no frames");
   return c;
 }

@@ -112,7 +112,17 @@ Doc readDoc(const fs::path& path) {
 
 }  // namespace
 
+Face loadGltfFaceUnchecked(const fs::path& path);
+
 Face loadGltfFace(const fs::path& path) {
+  try {
+    return loadGltfFaceUnchecked(path);
+  } catch (const nlohmann::json::exception& e) {  // a field of the wrong JSON type
+    throw InputError(path.string(), 0, std::string("malformed glTF field: ") + e.what());
+  }
+}
+
+Face loadGltfFaceUnchecked(const fs::path& path) {
   const Doc d = readDoc(path);
   const nlohmann::json& j = d.json;
   const nlohmann::json assetExtras = d.at(j, "asset", "").value("extras", nlohmann::json::object());

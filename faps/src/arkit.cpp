@@ -239,7 +239,6 @@ std::array<double, kArkitShapeCount> arkitWeightsFromFaps(const std::array<doubl
                                                           std::span<const double> scale) {
   // Columns a_s = row_s (scaled), target b = x (scaled); minimise ‖A w − b‖² with 0 ≤ w ≤ 1 by
   // cyclic coordinate descent (convex, box-constrained: converges to the minimiser).
-  const auto& t = table();
   constexpr int S = kArkitShapeCount;
   std::array<std::array<double, kFapCount>, S> a{};
   std::array<double, kFapCount> b{};
@@ -253,7 +252,6 @@ std::array<double, kArkitShapeCount> arkitWeightsFromFaps(const std::array<doubl
       a[static_cast<size_t>(s)][static_cast<size_t>(n)] *=
           scale.empty() ? 1.0 : scale[static_cast<size_t>(n)];
   }
-  (void)t;
   std::array<double, S> w{}, norm2{};
   std::array<double, kFapCount> r = b;  // residual b − A w
   for (int s = 0; s < S; ++s)

@@ -245,4 +245,47 @@ TEST(ArkitCapture, BadInputNamesLineAndColumn) {
   EXPECT_EQ(faps::readFap(dir / "y.fap").frames.size(), 6u);  // 0.1 s at 50 fps: 0, 0.02, … 0.1
 }
 
+TEST(ArkitCapture, MutatedCapturesFailCleanly) {
+  // Deterministic mutations of a valid CSV and JSON-lines capture: each parses or throws
+  // th::InputError, nothing else (no other exception type, no crash, no hang).
+  std::string jl;
+  for (int f = 0; f < 3; ++f) {
+    nlohmann::json j = {{"time", f / 30.0}, {"head", {{"yaw", 0.1}, {"pitch", 0}, {"roll", 0}}}};
+    for (const auto& sh : faps::arkitShapes()) j["blendshapes"][std::string(sh.name)] = 0.25;
+    jl += j.dump() + "\n";
+  }
+  const std::string seeds[2] = {header() + "\n" + row("0.0", 0) + "\n" + row("0.1", 0.5) + "\n",
+                                jl};
+  std::mt19937 rng(11);
+  const std::string alphabet = "0123456789.,-:{}[]\"e\n abcXYZ";
+  int parsed = 0, rejected = 0;
+  for (const std::string& seed : seeds)
+    for (int i = 0; i < 1500; ++i) {
+      std::string t = seed;
+      const int edits = 1 + static_cast<int>(rng() % 4);
+      for (int e = 0; e < edits && !t.empty(); ++e) {
+        const size_t at = rng() % t.size();
+        switch (rng() % 3) {
+          case 0:
+            t[at] = alphabet[rng() % alphabet.size()];
+            break;
+          case 1:
+            t.erase(at, 1 + rng() % 8);
+            break;
+          default:
+            t.insert(at, 1, alphabet[rng() % alphabet.size()]);
+        }
+      }
+      try {
+        const app::ArkitCapture c = app::parseArkitCapture(t, "mutated");
+        (void)app::arkitToFap(c, 0, "mutated");
+        ++parsed;
+      } catch (const th::InputError&) {
+        ++rejected;
+      }
+    }
+  EXPECT_GT(rejected, 0);
+  std::cout << "mutated captures: " << parsed << " parsed, " << rejected << " rejected\n";
+}
+
 }  // namespace

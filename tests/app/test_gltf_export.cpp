@@ -5,7 +5,9 @@
 // Khronos glTF-Validator and load with three.js.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
+#include <random>
 
 #include "common/atomic_file.h"
 #include "common/error.h"
@@ -343,6 +345,40 @@ TEST(GltfExport, AnExportedGlbIsAFace) {
   } catch (const th::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("quantize"), std::string::npos) << e.what();
   }
+}
+
+TEST(GltfExport, MutatedGlbFacesFailCleanly) {
+  // A small talkinghead GLB (the default face, no targets) with bytes of its JSON chunk mutated:
+  // loadFace either reads it or throws th::InputError.
+  const Loaded& l = loaded();
+  app::GltfExportOptions options;
+  options.sets = {};
+  options.texture = false;
+  const std::string good = app::buildFaceGltf(l.face, l.rig, options, nullptr).glb();
+  std::uint32_t jsonLen = 0;
+  std::memcpy(&jsonLen, good.data() + 12, 4);
+  const fs::path dir = th::test::freshTempDir("gltf_mutated");
+  std::mt19937 rng(5);
+  const std::string alphabet = "0123456789.,-:{}[]\"aeltrux ";
+  int read = 0, rejected = 0;
+  for (int i = 0; i < 60; ++i) {
+    std::string t = good;
+    for (int e = 0; e < 3; ++e) {
+      // Mutate the JSON chunk in place (length kept) or the header/BIN bytes.
+      const size_t at = rng() % 2 ? 20 + rng() % jsonLen : rng() % t.size();
+      t[at] = alphabet[rng() % alphabet.size()];
+    }
+    if (i % 10 == 9) t.resize(rng() % t.size());  // truncated
+    th::writeFileAtomically(dir / "m.glb", t);
+    try {
+      (void)app::loadFace(dir / "m.glb");
+      ++read;
+    } catch (const th::InputError&) {
+      ++rejected;
+    }
+  }
+  EXPECT_GT(rejected, 0);
+  std::cout << "mutated GLB faces: " << read << " read, " << rejected << " rejected\n";
 }
 
 TEST(GltfExport, BadInput) {

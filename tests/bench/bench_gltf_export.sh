@@ -31,3 +31,5 @@ run "all five" --targets faps,visemes,oculus,arkit,vrm
 run "all five --normals" --targets faps,visemes,oculus,arkit,vrm --normals
 run "all five --no-texture" --targets faps,visemes,oculus,arkit,vrm --no-texture
 run "all five --fap demo.fap" --targets faps,visemes,oculus,arkit,vrm --fap content/faps/demo.fap
+run "all five --quantize" --targets faps,visemes,oculus,arkit,vrm --quantize
+run "all five --normals --quantize" --targets faps,visemes,oculus,arkit,vrm --normals --quantize
