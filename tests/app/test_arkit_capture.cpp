@@ -245,6 +245,29 @@ TEST(ArkitCapture, BadInputNamesLineAndColumn) {
   EXPECT_EQ(faps::readFap(dir / "y.fap").frames.size(), 6u);  // 0.1 s at 50 fps: 0, 0.02, … 0.1
 }
 
+TEST(ArkitCapture, CommandsToAndFromArkit) {
+  const fs::path dir = th::test::freshTempDir("arkit_cli");
+  const std::string exe = TH_TALKINGHEAD_EXE;
+  const fs::path demo = th::test::sourceDir() / "content/faps/demo.fap";
+  auto r = th::test::runCommand(exe + " fap to-arkit " + demo.string() + " --out " +
+                                (dir / "demo.csv").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = th::test::runCommand(exe + " fap from-arkit " + (dir / "demo.csv").string() + " --out " +
+                           (dir / "demo.fap").string() + " --model " +
+                           (th::test::binaryDir() / "content" / "default-face").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const faps::FapStream a = faps::readFap(demo), b = faps::readFap(dir / "demo.fap");
+  EXPECT_EQ(b.frames.size(), a.frames.size());
+  EXPECT_DOUBLE_EQ(b.fps, a.fps);
+  // Same as the library path.
+  const faps::FapStream c = throughArkit(a);
+  ASSERT_EQ(c.frames.size(), b.frames.size());
+  for (size_t f = 0; f < b.frames.size(); ++f) {
+    EXPECT_EQ(b.frames[f].values, c.frames[f].values) << f;
+    EXPECT_EQ(b.frames[f].mask, c.frames[f].mask) << f;
+  }
+}
+
 TEST(ArkitCapture, MutatedCapturesFailCleanly) {
   // Deterministic mutations of a valid CSV and JSON-lines capture: each parses or throws
   // th::InputError, nothing else (no other exception type, no crash, no hang).

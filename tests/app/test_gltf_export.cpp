@@ -116,6 +116,41 @@ TEST(GltfExport, XfaceJoyEqualsTheRigAtEveryFrame) {
   checkStream(fap, "xface_joy_all_sets");
 }
 
+TEST(GltfExport, LargeRotationsThrustAndRangesStayExact) {
+  // A synthetic stream that turns the head and both eyes far, thrusts the eyes (their pivots
+  // move: the eye joints' translation channels) and drives FAPs past their ranges of motion (the
+  // rig clamps; the baked weights must clamp the same way).
+  const Loaded& l = loaded();
+  app::BakedStream baked;
+  baked.source = "synthetic.fap";
+  baked.fps = 10;
+  for (int f = 0; f < 20; ++f) {
+    std::array<double, faps::kFapCount> v{};
+    const double s = std::sin(f * 0.4);
+    v[22] = 30000 * s, v[23] = -25000 * s;                     // eye yaw
+    v[24] = 20000 * s, v[25] = 15000 * s;                      // eye pitch
+    v[26] = 300 * s, v[27] = -200 * s;                         // eye thrust
+    v[47] = 20000 * s, v[48] = -35000 * s, v[49] = 15000 * s;  // head pitch, yaw, roll
+    v[2] = 3000 * std::abs(s);                                 // open_jaw, past its range
+    v[18] = 2000 * s;                                          // close_t_l_eyelid
+    baked.frames.push_back(v);
+  }
+  app::GltfExportOptions options;
+  const fs::path glb = outDir() / "synthetic_rotations.glb";
+  app::buildFaceGltf(l.face, l.rig, options, &baked).write(glb);
+  const GltfEval eval(glb);
+  th::MatX3d ref;
+  double worst = 0, peak = 0;
+  for (size_t f = 0; f < baked.frames.size(); ++f) {
+    l.rig.deform(baked.frames[f], ref);
+    peak = std::max(peak, (ref - l.rig.neutral).rowwise().norm().maxCoeff());
+    for (const auto& [v, p] : eval.evaluate(static_cast<double>(f) / baked.fps))
+      worst = std::max(worst, (p - ref.row(v).transpose()).norm());
+  }
+  EXPECT_GT(peak, 0.05 * l.height);
+  EXPECT_LE(worst, 1e-5 * l.height);
+}
+
 TEST(GltfExport, AnimateFramesMatchTheGlb) {
   // The same check against the OBJ files `talkinghead animate` writes (not the rig in-process).
   const Loaded& l = loaded();
