@@ -79,6 +79,32 @@ double fapReference(const faps::FaceRig& rig, int n) {
   return std::isfinite(hi) && hi > 0 ? hi : 1000.0;
 }
 
+// The PNG with only its critical chunks (IHDR, PLTE, IDAT, IEND) and tRNS: colour-space,
+// gamma, ICC, pixel-aspect and text chunks are dropped, as glTF images are sRGB with square
+// pixels (the Khronos validator warns IMAGE_FEATURES_UNSUPPORTED otherwise).
+std::string pngForGltf(const std::string& png, const std::string& file) {
+  std::string out = png.substr(0, 8);
+  size_t at = 8;
+  bool ended = false;
+  auto byte = [&](size_t i) {
+    return static_cast<std::uint32_t>(static_cast<unsigned char>(png[i]));
+  };
+  while (at < png.size() && !ended) {
+    if (at + 12 > png.size()) throw th::InputError(file, 0, "truncated PNG chunk", "texture");
+    const std::uint32_t len =
+        (byte(at) << 24) | (byte(at + 1) << 16) | (byte(at + 2) << 8) | byte(at + 3);
+    if (len > png.size() || at + 12 + len > png.size())
+      throw th::InputError(file, 0, "truncated PNG chunk", "texture");
+    const std::string type = png.substr(at + 4, 4);
+    const bool critical = type[0] >= 'A' && type[0] <= 'Z';
+    if (critical || type == "tRNS") out.append(png, at, 12 + len);
+    ended = type == "IEND";
+    at += 12 + len;
+  }
+  if (!ended) throw th::InputError(file, 0, "PNG without IEND", "texture");
+  return out;
+}
+
 bool isZero(const th::MatX3d& d) {
   return d.size() == 0 || d.cwiseAbs().maxCoeff() == 0.0;
 }
@@ -312,8 +338,9 @@ th::GltfBuilder buildFaceGltf(const Face& face, const faps::FaceRig& rig,
       if (png.size() < 8 || png.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0)
         throw th::InputError(face.manifest.texture->string(), 0, "the texture is not a PNG file",
                              "texture");
-      const int image =
-          b.addPngImage({reinterpret_cast<const std::uint8_t*>(png.data()), png.size()}, "skin");
+      const std::string clean = pngForGltf(png, face.manifest.texture->string());
+      const int image = b.addPngImage(
+          {reinterpret_cast<const std::uint8_t*>(clean.data()), clean.size()}, "skin");
       j["samplers"].push_back(
           {{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 33071}, {"wrapT", 33071}});
       j["textures"].push_back({{"sampler", 0}, {"source", image}});

@@ -151,6 +151,69 @@ TEST(GltfExport, LargeRotationsThrustAndRangesStayExact) {
   EXPECT_LE(worst, 1e-5 * l.height);
 }
 
+TEST(GltfExport, StandardizeMeFaceEqualsItsRig) {
+  // The seed's generic model (one surface, no manifest parts, its own texture with colour-space
+  // chunks): the same exactness on another topology. Its GLB joins the node checks.
+  TH_REQUIRE_SHARED(mesh, "standardizeme/generic_model.obj");
+  const app::Face face = app::loadFace(th::test::sourceDir() / "content/standardizeme");
+  const faps::FaceRig rig = app::buildRig(face);
+  const double height = th::boundingBox(rig.neutral).extent().y();
+  const app::BakedStream baked = bake(th::test::sourceDir() / "content/faps/demo.fap");
+  app::GltfExportOptions options;
+  options.sets = app::parseTargetSets("faps,visemes,oculus,arkit,vrm", "--targets");
+  const fs::path glb = outDir() / "standardizeme_demo.glb";
+  app::buildFaceGltf(face, rig, options, &baked).write(glb);
+  const GltfEval eval(glb);
+  th::MatX3d ref;
+  double worst = 0, peak = 0;
+  for (size_t f = 0; f < baked.frames.size(); ++f) {
+    rig.deform(baked.frames[f], ref);
+    peak = std::max(peak, (ref - rig.neutral).rowwise().norm().maxCoeff());
+    for (const auto& [v, p] : eval.evaluate(static_cast<double>(f) / baked.fps))
+      worst = std::max(worst, (p - ref.row(v).transpose()).norm());
+  }
+  std::cout << "standardizeme: " << eval.json()["skins"][0]["joints"].size() << " joints, worst "
+            << worst / height << " head heights, peak " << peak / height << "\n";
+  EXPECT_GT(peak, 1e-3 * height);
+  EXPECT_LE(worst, 1e-5 * height);
+}
+
+TEST(GltfExport, PartialEyeAndHeadWeightsUseFourJointSlots) {
+  // A rig whose left-eye region is only partly carried by the head and partly by the eye (as an
+  // eye that is part of a single surface): the skin needs the body, head, eye and eye-no-head
+  // slots, products of the two blend weights, to stay exact.
+  const Loaded& l = loaded();
+  faps::FaceRig rig = l.rig;
+  for (size_t k = 0; k < rig.leftEye.vertices.size(); ++k) {
+    rig.leftEye.weights[k] = 0.25 + 0.75 * static_cast<double>(k % 4) / 3.0;
+    rig.headWeight(rig.leftEye.vertices[k]) = 0.3 + 0.7 * static_cast<double>(k % 3) / 2.0;
+  }
+  app::BakedStream baked;
+  baked.source = "eyes.fap";
+  baked.fps = 10;
+  for (int f = 0; f < 10; ++f) {
+    std::array<double, faps::kFapCount> v{};
+    v[22] = 25000 * std::sin(f * 0.5), v[24] = -15000 * std::cos(f * 0.5);
+    v[47] = 12000 * std::sin(f * 0.3), v[48] = 20000 * std::sin(f * 0.7);
+    v[26] = 150 * std::sin(f * 0.9);
+    baked.frames.push_back(v);
+  }
+  app::GltfExportOptions options;
+  options.texture = false;
+  const fs::path glb = outDir() / "partial_eye_weights.glb";
+  app::buildFaceGltf(l.face, rig, options, &baked).write(glb);
+  const GltfEval eval(glb);
+  EXPECT_EQ(eval.json()["skins"][0]["joints"].size(), 5u);  // + leftEyeNoHead
+  th::MatX3d ref;
+  double worst = 0;
+  for (size_t f = 0; f < baked.frames.size(); ++f) {
+    rig.deform(baked.frames[f], ref);
+    for (const auto& [v, p] : eval.evaluate(static_cast<double>(f) / baked.fps))
+      worst = std::max(worst, (p - ref.row(v).transpose()).norm());
+  }
+  EXPECT_LE(worst, 1e-5 * l.height);
+}
+
 TEST(GltfExport, AnimateFramesMatchTheGlb) {
   // The same check against the OBJ files `talkinghead animate` writes (not the rig in-process).
   const Loaded& l = loaded();
