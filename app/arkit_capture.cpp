@@ -270,7 +270,13 @@ faps::FapStream arkitToFap(const ArkitCapture& c, double fps, const std::string&
   faps::FapStream out;
   out.name = std::filesystem::path(name).stem().string();
   out.fps = fps;
-  const int frames = static_cast<int>(std::floor(span * fps + 1e-9)) + 1;
+  const double frameCount = std::floor(span * fps + 1e-9) + 1;
+  if (frameCount > 3600.0 * 120.0)  // memory: an hour at 120 fps
+    throw th::InputError(name, 0,
+                         "the stream would have " + std::to_string(frameCount) +
+                             " frames (at most an hour at 120 fps)",
+                         "--fps");
+  const int frames = static_cast<int>(frameCount);
   size_t k = 0;
   for (int f = 0; f < frames; ++f) {
     const double t = c.times.front() + f / fps;

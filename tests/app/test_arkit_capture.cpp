@@ -227,6 +227,14 @@ TEST(ArkitCapture, BadInputNamesLineAndColumn) {
   // JSON lines: unknown blendshape.
   expectError("{\"time\": 0, \"blendshapes\": {\"sparkle\": 1}}\n", "1", "sparkle");
   EXPECT_NO_THROW(app::parseArkitCapture(h + "\n" + good, "good.csv"));
+  // Longer than an hour, or too many frames once resampled.
+  app::ArkitCapture longCapture;
+  longCapture.times = {0.0, 3700.0};
+  longCapture.weights.resize(2);
+  EXPECT_THROW(app::arkitToFap(longCapture, 25, "long.csv"), th::InputError);
+  longCapture.times = {0.0, 3500.0};
+  EXPECT_THROW(app::arkitToFap(longCapture, 1000, "long.csv"), th::InputError);
+  EXPECT_EQ(app::arkitToFap(longCapture, 1, "long.csv").frames.size(), 3501u);
 
   // The command: no partial output.
   const fs::path dir = th::test::freshTempDir("arkit_bad");

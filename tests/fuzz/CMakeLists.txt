@@ -11,3 +11,8 @@ foreach(name fuzz_landmarks_reader fuzz_binding_cache_reader)
   target_link_libraries(${name} PRIVATE th_calibrate th_common th_warnings)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# The ARKit capture reader (app/arkit_capture.cpp, compiled in: it needs only faps and common).
+add_executable(fuzz_arkit_capture_reader fuzz_arkit_capture_reader.cpp ${PROJECT_SOURCE_DIR}/app/arkit_capture.cpp)
+target_include_directories(fuzz_arkit_capture_reader PRIVATE ${PROJECT_SOURCE_DIR}/app)
+target_link_libraries(fuzz_arkit_capture_reader PRIVATE th_faps th_common th_warnings)
+target_link_options(fuzz_arkit_capture_reader PRIVATE -fsanitize=fuzzer)
