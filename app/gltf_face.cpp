@@ -80,10 +80,9 @@ struct Doc {
   }
 };
 
-Doc readDoc(const fs::path& path) {
+Doc readDoc(const std::string& bytes, const std::string& name) {
   Doc d;
-  d.file = path.string();
-  const std::string bytes = th::readWholeFile(path);
+  d.file = name;
   try {
     if (bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0) {
       if (bytes.size() < 20) throw InputError(d.file, 0, "truncated GLB header");
@@ -112,18 +111,23 @@ Doc readDoc(const fs::path& path) {
 
 }  // namespace
 
-Face loadGltfFaceUnchecked(const fs::path& path);
+static Face parseGltfFaceUnchecked(const std::string& bytes, const std::string& name);
 
 Face loadGltfFace(const fs::path& path) {
+  return parseGltfFace(th::readWholeFile(path), path.string());
+}
+
+Face parseGltfFace(const std::string& bytes, const std::string& name) {
   try {
-    return loadGltfFaceUnchecked(path);
+    return parseGltfFaceUnchecked(bytes, name);
   } catch (const nlohmann::json::exception& e) {  // a field of the wrong JSON type
-    throw InputError(path.string(), 0, std::string("malformed glTF field: ") + e.what());
+    throw InputError(name, 0, std::string("malformed glTF field: ") + e.what());
   }
 }
 
-Face loadGltfFaceUnchecked(const fs::path& path) {
-  const Doc d = readDoc(path);
+static Face parseGltfFaceUnchecked(const std::string& bytes, const std::string& name) {
+  const fs::path path = name;
+  const Doc d = readDoc(bytes, name);
   const nlohmann::json& j = d.json;
   const nlohmann::json assetExtras = d.at(j, "asset", "").value("extras", nlohmann::json::object());
   const nlohmann::json extras = d.at(assetExtras, "format", "asset.extras");

@@ -5,6 +5,7 @@
 // scenes[0].extras.mpeg4 (fdpXml, landmarks; app/gltf_export.h). The texture is not read back.
 // Only float32 POSITION is accepted (a --quantize export is refused with a clear error).
 #include <filesystem>
+#include <string>
 
 #include "face_folder.h"
 
@@ -14,5 +15,7 @@ namespace app {
 bool isGltfFacePath(const std::filesystem::path& path);
 // Throws th::InputError naming the file and the glTF field.
 Face loadGltfFace(const std::filesystem::path& path);
+// The same from GLB bytes in memory; `name` is used in errors and as the manifest path.
+Face parseGltfFace(const std::string& bytes, const std::string& name);
 
 }  // namespace app

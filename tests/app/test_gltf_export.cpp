@@ -19,6 +19,7 @@
 #include "glb_writer.h"
 #include "gltf_eval.h"
 #include "gltf_export.h"
+#include "gltf_face.h"
 #include "test_support.h"
 
 namespace {
@@ -455,11 +456,10 @@ TEST(GltfExport, MutatedGlbFacesFailCleanly) {
   const std::string good = app::buildFaceGltf(l.face, l.rig, options, nullptr).glb();
   std::uint32_t jsonLen = 0;
   std::memcpy(&jsonLen, good.data() + 12, 4);
-  const fs::path dir = th::test::freshTempDir("gltf_mutated");
   std::mt19937 rng(5);
   const std::string alphabet = "0123456789.,-:{}[]\"aeltrux ";
   int read = 0, rejected = 0;
-  for (int i = 0; i < 60; ++i) {
+  for (int i = 0; i < 200; ++i) {
     std::string t = good;
     for (int e = 0; e < 3; ++e) {
       // Mutate the JSON chunk in place (length kept) or the header/BIN bytes.
@@ -467,9 +467,8 @@ TEST(GltfExport, MutatedGlbFacesFailCleanly) {
       t[at] = alphabet[rng() % alphabet.size()];
     }
     if (i % 10 == 9) t.resize(rng() % t.size());  // truncated
-    th::writeFileAtomically(dir / "m.glb", t);
     try {
-      (void)app::loadFace(dir / "m.glb");
+      (void)app::parseGltfFace(t, "mutated.glb");
       ++read;
     } catch (const th::InputError&) {
       ++rejected;
