@@ -7,6 +7,9 @@ add_library(th_app STATIC
   fit_face.cpp
   frame_range.cpp
   interrupt.cpp
+  gltf_export.cpp
+  arkit_capture.cpp
+  gltf_face.cpp
   measure_json.cpp
   play_options.cpp
   synthetic_head.cpp
