@@ -504,6 +504,13 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points,
       }
       dense.swap(next);
     }
+    if (!(dense[static_cast<size_t>(c)] >= 1e-6)) {
+      // A mask took the control vertex out of its own zone (closed eyes: 3.1 on 3.3, so
+      // "nearer the upper lid" is a tie). It moves by value × FAPU by definition: full weight.
+      dense[static_cast<size_t>(c)] = 1.0;
+      note(std::string("FP ") + rule.point +
+           ": the control vertex was masked out of its zone; kept");
+    }
     for (int v = 0; v < n; ++v) {
       const double w = std::round(dense[static_cast<size_t>(v)] * 1e6) *
                        1e-6;  // six decimals: small file, exact reread

@@ -13,3 +13,13 @@ target_compile_definitions(test_content PRIVATE
   TH_MAKE_DEFAULT_FACE_EXE="$<TARGET_FILE:th_make_default_face>")
 add_dependencies(test_content th_default_face talkinghead)
 gtest_discover_tests(test_content DISCOVERY_TIMEOUT 60)
+
+if(TARGET th_engine)
+  # scripts/contact-sheet.sh: the default face fitted to the six shared heads, rendered beside
+  # them (the README's picture); it says so and draws nothing without ../shared.
+  add_test(NAME contact_sheet
+    COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/contact-sheet.sh ${CMAKE_BINARY_DIR}/contact_sheet.png
+            ${CMAKE_BINARY_DIR}/contact-sheet)
+  set_tests_properties(contact_sheet PROPERTIES RESOURCE_LOCK gpu
+    ENVIRONMENT "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
+endif()

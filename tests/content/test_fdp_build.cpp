@@ -161,3 +161,24 @@ TEST(FdpBuild, WorksOnASharedHeadWithOnlyTheCageLandmarks) {
 }
 
 }  // namespace
+
+// Every shared head gets an FDP that reads back and rigs — lee_perry_smith's closed eyes put
+// 3.1 on 3.3, which once masked the lid's control vertex out of its own zone.
+TEST(FdpBuild, EverySharedHeadsFdpReadsBack) {
+  TH_REQUIRE_SHARED(heads, "heads/lee_perry_smith.obj");
+  const fs::path dir = th::test::freshTempDir("fdp_build_shared");
+  int built = 0;
+  for (const auto& e : fs::directory_iterator(heads.parent_path())) {
+    if (e.path().extension() != ".obj") continue;
+    const fs::path lm = e.path().parent_path() / (e.path().stem().string() + ".landmarks.json");
+    if (!fs::exists(lm)) continue;
+    const fs::path out = dir / (e.path().stem().string() + ".fdp");
+    const std::string cmd = std::string(TH_TALKINGHEAD_EXE) + " fdp build --mesh '" +
+                            e.path().string() + "' --landmarks '" + lm.string() + "' --out '" +
+                            out.string() + "' > /dev/null";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << e.path();
+    EXPECT_NO_THROW(faps::readFdp(out)) << e.path();
+    ++built;
+  }
+  EXPECT_GE(built, 6);
+}
