@@ -19,6 +19,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/json_file.h"
 #include "common/obj_io.h"
 
 namespace th {
@@ -198,6 +199,11 @@ class MeshBuilder {
       const Eigen::Vector3d q = (world * p).head<3>();
       if (!q.allFinite())
         c_.fail("vertex " + std::to_string(i) + " is not finite", field + ".attributes.POSITION");
+      if (q.cwiseAbs().maxCoeff() > kMaxCoordinate)
+        c_.fail("vertex " + std::to_string(i) +
+                    " lies beyond ±1e12 after its node transforms (a node scale or position out "
+                    "of range)",
+                field + ".attributes.POSITION");
       positions_.push_back(q.transpose());
     }
     const auto texcoord = prim.attributes.find("TEXCOORD_0");
@@ -319,14 +325,34 @@ void addNodes(const Context& c, const std::vector<int>& roots, const std::string
   }
 }
 
-// Side-car buffers: regular files only (not devices or FIFOs), at most 1 GiB, and none at all
-// when the caller gave no base folder (parseGltf on bytes from elsewhere).
+// Side-car buffers: regular files only (not devices or FIFOs), at most 1 GiB, inside the glTF's
+// own folder (after resolving "..", symlinks included: a URI "../../etc/passwd" is refused
+// before anything of it is read, size included), and none at all when the caller gave no base
+// folder (parseGltf on bytes from elsewhere).
 struct FileAccess {
-  bool allowed = false;
+  std::filesystem::path base;  // canonical; empty: no file may be read
+  std::string refused;         // the last side-car path refused as lying outside `base`
+  bool inside(const std::string& path) const {
+    if (base.empty()) return false;
+    std::error_code ec;
+    const std::filesystem::path p = std::filesystem::weakly_canonical(path, ec);
+    if (ec) return false;
+    auto b = base.begin();
+    auto q = p.begin();
+    for (; b != base.end(); ++b, ++q)
+      if (q == p.end() || *q != *b) return false;
+    return q != p.end();
+  }
 };
 bool sideCarExists(const std::string& path, void* user) {
+  auto* access = static_cast<FileAccess*>(user);
   std::error_code ec;
-  return static_cast<FileAccess*>(user)->allowed && std::filesystem::is_regular_file(path, ec);
+  if (!access->inside(path)) {
+    // (tinygltf also tries the current folder: a missing buffer stays "File not found".)
+    if (!access->base.empty() && std::filesystem::exists(path, ec)) access->refused = path;
+    return false;
+  }
+  return std::filesystem::is_regular_file(path, ec);
 }
 std::string sideCarPath(const std::string& path, void*) {
   return path;
@@ -334,8 +360,12 @@ std::string sideCarPath(const std::string& path, void*) {
 bool readSideCar(std::vector<unsigned char>* out, std::string* err, const std::string& path,
                  void* user) {
   std::error_code ec;
-  if (!static_cast<FileAccess*>(user)->allowed || !std::filesystem::is_regular_file(path, ec)) {
-    if (err) *err += "buffer file '" + path + "' is not readable here";
+  if (!static_cast<FileAccess*>(user)->inside(path)) {
+    if (err) *err += "buffer file '" + path + "' lies outside the glTF's folder (not read)";
+    return false;
+  }
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    if (err) *err += "buffer file '" + path + "' is not a regular file here";
     return false;
   }
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
@@ -368,19 +398,43 @@ Mesh parseGltf(std::string_view bytes, const std::string& name,
                const std::filesystem::path& baseDir, GltfReadStats* statsOut) {
   if (bytes.size() > std::numeric_limits<unsigned int>::max())
     throw InputError(name, 0, "file is too large for a glTF reader (over 4 GiB)");
+  const bool binary = bytes.size() >= 4 && bytes.substr(0, 4) == "glTF";
+  // The JSON (all of a .gltf, a .glb's first chunk) is checked for nesting before tinygltf's
+  // recursive parser sees it: 20 000 nested '[' in "extras" overflowed its stack.
+  std::string_view json = bytes;
+  if (binary && bytes.size() >= 20) {
+    std::uint32_t chunkLength = 0;
+    std::memcpy(&chunkLength, bytes.data() + 12, 4);
+    json = bytes.substr(20, std::min<size_t>(chunkLength, bytes.size() - 20));
+  } else if (binary) {
+    json = {};
+  }
+  if (const int depth = jsonNestingDepth(json); depth > kMaxJsonDepth)
+    throw InputError(name, 0,
+                     "not a valid glTF 2.0 file: JSON nested " + std::to_string(depth) +
+                         " levels deep (at most " + std::to_string(kMaxJsonDepth) + ")");
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(skipImage, nullptr);
-  FileAccess access{!baseDir.empty()};
+  FileAccess access;
+  if (!baseDir.empty()) {
+    std::error_code ec;
+    access.base = std::filesystem::weakly_canonical(std::filesystem::absolute(baseDir, ec), ec);
+    if (ec) access.base.clear();
+  }
   loader.SetFsCallbacks({sideCarExists, sideCarPath, readSideCar, refuseWrite, &access});
   tinygltf::Model model;
   std::string err, warn;
-  const bool binary = bytes.size() >= 4 && bytes.substr(0, 4) == "glTF";
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
   const auto length = static_cast<unsigned int>(bytes.size());
   const bool ok =
       binary
           ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, length, baseDir.string())
           : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), length, baseDir.string());
+  if (!ok && !access.refused.empty())
+    throw InputError(name, 0,
+                     "buffer file '" + access.refused +
+                         "' lies outside the glTF's folder (only files beside it are read)",
+                     "buffers");
   if (!ok) {
     while (!err.empty() && std::isspace(static_cast<unsigned char>(err.back()))) err.pop_back();
     throw InputError(name, 0,
@@ -418,7 +472,9 @@ Mesh parseGltf(std::string_view bytes, const std::string& name,
 }
 
 Mesh readGltf(const std::filesystem::path& path, GltfReadStats* stats) {
-  return parseGltf(readWholeFile(path), path.string(), path.parent_path(), stats);
+  // "head.gltf" has an empty parent: its side-car buffers lie in the current folder.
+  const std::filesystem::path base = path.parent_path().empty() ? "." : path.parent_path();
+  return parseGltf(readWholeFile(path), path.string(), base, stats);
 }
 
 Mesh readMesh(const std::filesystem::path& path) {

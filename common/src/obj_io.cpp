@@ -2,6 +2,7 @@
 
 #include <array>
 #include <charconv>
+#include <cmath>
 #include <vector>
 
 #include "common/atomic_file.h"
@@ -56,6 +57,10 @@ Mesh parseObj(std::string_view text, const std::string& name, ObjReadStats* stat
         if (!value)
           throw InputError(name, line.number,
                            "bad vertex coordinate '" + std::string(tokens[1 + k]) + "'");
+        if (std::fabs(*value) > kMaxCoordinate)
+          throw InputError(name, line.number,
+                           "vertex coordinate '" + std::string(tokens[1 + k]) +
+                               "' is out of range (|x| ≤ 1e12)");
         p[k] = *value;
       }
       positions.push_back(p);
@@ -111,6 +116,10 @@ Mesh parseObj(std::string_view text, const std::string& name, ObjReadStats* stat
     // vn, o, g, s, l, p and unknown statements carry nothing the pipeline needs.
   }
   if (positions.empty()) throw InputError(name, 0, "no vertices (not an OBJ mesh?)");
+  if (faces.empty() && local.degenerateFacesDropped > 0)
+    throw InputError(name, 0,
+                     "no usable faces: all " + std::to_string(local.degenerateFacesDropped) +
+                         " triangles are degenerate (a corner repeated)");
   if (faces.empty()) throw InputError(name, 0, "no faces (not a triangle mesh?)");
 
   mesh.V.resize(static_cast<Eigen::Index>(positions.size()), 3);

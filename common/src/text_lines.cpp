@@ -49,7 +49,17 @@ std::optional<double> parseFiniteDouble(std::string_view token) {
   if (token.front() == '+') token.remove_prefix(1);
   double value = 0.0;
   auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
-  if (ec != std::errc() || ptr != token.data() + token.size()) return std::nullopt;
+  if (ptr != token.data() + token.size()) return std::nullopt;
+  if (ec == std::errc::result_out_of_range) {
+    // from_chars reports underflow (1e-400) like overflow (1e400) and leaves value alone;
+    // strtod tells them apart: an underflow is a tiny (or zero) finite number, as in C.
+    const std::string copy(token);
+    errno = 0;
+    const double v = std::strtod(copy.c_str(), nullptr);
+    if (!std::isfinite(v) || std::fabs(v) >= 1.0) return std::nullopt;
+    return v;
+  }
+  if (ec != std::errc()) return std::nullopt;
   if (!std::isfinite(value)) return std::nullopt;
   return value;
 }

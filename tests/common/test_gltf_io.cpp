@@ -262,4 +262,86 @@ TEST(Gltf, ReadMeshPicksTheReaderByExtensionAndReadsSideCarBuffers) {
   EXPECT_THROW(th::readMesh(dir / "quad.stl"), th::InputError);
 }
 
+// Issue 22, defect 1: 20 000 nested '[' in "extras" overflowed tinygltf's recursive JSON parser
+// (SIGSEGV); the nesting is bounded before tinygltf sees the JSON, .gltf and .glb alike.
+TEST(GltfHostile, DeepJsonNestingIsAnInputErrorNotACrash) {
+  const Doc d = quad();
+  std::string deep = d.gltf();
+  deep.pop_back();  // the closing brace
+  deep += ",\"extras\":" + std::string(20000, '[') + std::string(20000, ']') + "}";
+  const th::InputError e = parseError(deep);
+  EXPECT_NE(std::string(e.what()).find("nested 20001 levels deep"), std::string::npos) << e.what();
+  json j = d.j;
+  j["buffers"] = {{{"byteLength", d.bin.size()}}};
+  j["extras"] = json::array();
+  json* inner = &j["extras"];
+  for (int k = 0; k < 5000; ++k) {
+    inner->push_back(json::array());
+    inner = &inner->back();
+  }
+  try {
+    th::parseGltf(th::test::glbContainer(j, d.bin), "deep.glb");
+    ADD_FAILURE() << "a 5000-deep GLB was read";
+  } catch (const th::InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("levels deep"), std::string::npos) << err.what();
+  }
+  // A moderately nested "extras" (what exporters write) still reads.
+  std::string fine = d.gltf();
+  fine.pop_back();
+  fine += ",\"extras\":" + std::string(20, '[') + std::string(20, ']') + "}";
+  EXPECT_EQ(th::parseGltf(fine, "fine.gltf").F.rows(), 2);
+}
+
+// Defect 6: a buffer URI may only resolve inside the glTF's own folder; the refusal reads
+// nothing of the file (no size in the message).
+TEST(GltfHostile, BufferUrisOutsideTheGltfFolderAreNotRead) {
+  const auto dir = th::test::freshTempDir("gltf_traversal");
+  const Doc d = quad();
+  std::filesystem::create_directories(dir / "inner");
+  std::ofstream(dir / "secret.bin", std::ios::binary) << d.bin;  // a real buffer, one level up
+  json j = d.j;
+  j["buffers"] = {{{"byteLength", d.bin.size()}, {"uri", "../secret.bin"}}};
+  std::ofstream(dir / "inner" / "up.gltf") << j.dump();
+  try {
+    th::readGltf(dir / "inner" / "up.gltf");
+    ADD_FAILURE() << "a buffer outside the glTF's folder was read";
+  } catch (const th::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("outside the glTF's folder"), std::string::npos)
+        << e.what();
+  }
+  j["buffers"] = {{{"byteLength", 1}, {"uri", "../../../../../../../etc/passwd"}}};
+  std::ofstream(dir / "inner" / "passwd.gltf") << j.dump();
+  try {
+    th::readGltf(dir / "inner" / "passwd.gltf");
+    ADD_FAILURE() << "/etc/passwd was read as a buffer";
+  } catch (const th::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("outside the glTF's folder"), std::string::npos) << what;
+    EXPECT_EQ(what.find("size"), std::string::npos) << "leaks the file's size: " << what;
+  }
+  // A symlink inside the folder that points out of it is outside too.
+  std::filesystem::create_symlink(dir / "secret.bin", dir / "inner" / "link.bin");
+  j["buffers"] = {{{"byteLength", d.bin.size()}, {"uri", "link.bin"}}};
+  std::ofstream(dir / "inner" / "link.gltf") << j.dump();
+  EXPECT_THROW(th::readGltf(dir / "inner" / "link.gltf"), th::InputError);
+  // The same buffer beside the glTF reads.
+  std::ofstream(dir / "inner" / "own.bin", std::ios::binary) << d.bin;
+  j["buffers"] = {{{"byteLength", d.bin.size()}, {"uri", "own.bin"}}};
+  std::ofstream(dir / "inner" / "own.gltf") << j.dump();
+  EXPECT_EQ(th::readGltf(dir / "inner" / "own.gltf").F.rows(), 2);
+}
+
+// Defect 19: a node scale of 1e300 keeps every number finite but puts the vertices at 1e300,
+// where distances overflow (measure printed inf); refused like OBJ's out-of-range coordinates.
+TEST(GltfHostile, NodeScaleBeyondTheCoordinateRangeIsAnInputError) {
+  Doc d = quad();
+  d.j["nodes"] = {{{"mesh", 0}, {"scale", {1e300, 1e300, 1e300}}}};
+  d.j["scenes"] = {{{"nodes", {0}}}};
+  const th::InputError e = parseError(d.gltf());
+  EXPECT_NE(std::string(e.what()).find("beyond ±1e12"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("attributes.POSITION"), std::string::npos) << e.what();
+  d.j["nodes"] = {{{"mesh", 0}, {"scale", {1000, 1000, 1000}}}};
+  EXPECT_DOUBLE_EQ(th::parseGltf(d.gltf(), "ok.gltf").V.maxCoeff(), 1000.0);
+}
+
 }  // namespace

@@ -15,6 +15,12 @@
 
 namespace th {
 
+// The largest coordinate magnitude a mesh reader accepts (OBJ `v`, glTF positions after their
+// node transforms, landmark positions): far beyond any head in any unit (a head in nanometres
+// is ~3e8), small enough that squared distances, areas and volumes stay finite (1e24, 1e36),
+// so a hostile 1e300 is refused where it is read instead of turning into inf or NaN later.
+constexpr double kMaxCoordinate = 1e12;
+
 struct ObjReadStats {
   int polygonsTriangulated = 0;
   int degenerateFacesDropped = 0;
