@@ -7,6 +7,7 @@ add_library(th_common STATIC
   src/mesh.cpp
   src/json_file.cpp
   src/gltf_io.cpp
+  src/staged_folder.cpp
 )
 target_include_directories(th_common PUBLIC include)
 # tinygltf (libtinygltf-dev) header-only in gltf_io.cpp: TINYGLTF_IMPLEMENTATION there, its JSON
