@@ -16,6 +16,7 @@ namespace {
 using th::InputError;
 
 constexpr double kMaxMagnitude = 1e7;  // far beyond any real stream (max seen: 56298 AU)
+constexpr double kMinFps = 0.1, kMaxFps = 1000;
 
 bool isSkippable(std::string_view text) {
   std::string_view t = th::trim(text);
@@ -82,15 +83,29 @@ FapStream parseFap(std::string_view text, const std::string& file, const FapRead
       throw InputError(file, header->number,
                        "header must be 'VERSION NAME FPS NFRAMES', got " +
                            std::to_string(tok.size()) + " tokens");
-    if (!th::parseFiniteDouble(tok[0]))
+    const auto version = th::parseFiniteDouble(tok[0]);
+    if (!version)
       throw InputError(file, header->number,
                        "version '" + std::string(tok[0]) + "' is not a number", "VERSION");
+    // The FAP file versions in use are 2.0 and 2.1 (Xface, Greta, VREng); anything else is a
+    // format this reader does not know, not a variant to guess at.
+    if (std::fabs(*version - 2.0) > 1e-9 && std::fabs(*version - 2.1) > 1e-9)
+      throw InputError(file, header->number,
+                       "unsupported FAP file version '" + std::string(tok[0]) +
+                           "' (this reader knows 2.0 and 2.1)",
+                       "VERSION");
     stream.version = std::string(tok[0]);
     auto fps = th::parseFiniteDouble(tok[tok.size() - 2]);
-    if (!fps || *fps <= 0 || *fps > 1000)
+    if (!fps)
+      throw InputError(file, header->number,
+                       "frame rate '" + std::string(tok[tok.size() - 2]) + "' is not a number",
+                       "FPS");
+    // 0.1 fps (10 s a frame) to 1000 fps: a frame rate outside that is a broken header, and
+    // 1e-300 would make the stream last 1e302 s.
+    if (!(*fps >= kMinFps && *fps <= kMaxFps))
       throw InputError(
           file, header->number,
-          "frame rate '" + std::string(tok[tok.size() - 2]) + "' is not a positive number", "FPS");
+          "frame rate '" + std::string(tok[tok.size() - 2]) + "' is outside 0.1..1000 fps", "FPS");
     stream.fps = *fps;
     auto count = th::parseInteger(tok[tok.size() - 1]);
     if (!count || *count < 0 || *count > 100000000)

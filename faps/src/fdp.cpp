@@ -171,6 +171,13 @@ Fdp parseFdp(const std::string& text, const std::string& file, int vertexCount) 
           "index '" + std::string(n.attribute("index").value()) + "' is not a vertex index",
           where + "@index");
     item.controlVertex = static_cast<int>(*idx);
+    // Against the mesh first: an index past its end is that, not a zone without its vertex.
+    if (vertexCount > 0 && item.controlVertex >= vertexCount)
+      throw InputError(file, c.lineOf(n),
+                       "control vertex " + std::to_string(item.controlVertex) +
+                           " out of range for a mesh of " + std::to_string(vertexCount) +
+                           " vertices",
+                       where + "@index");
     item.affects = n.attribute("affects").value();
     pugi::xml_node indices = n.child("indices");
     if (indices) {
@@ -234,6 +241,13 @@ Fdp parseFdp(const std::string& text, const std::string& file, int vertexCount) 
       in.fap = static_cast<int>(fap0) + 1;
       in.type = parseType(c, inf, where + "/influence@type");
       in.weight = attrNumber(c, inf, "weight", where + "/influence");
+      // A raised-cosine coefficient: Xface's FDPs use -0.1..0.9; |w| > 1 moves a vertex more
+      // than its feature point (1e300 tore the face with --gain xface).
+      if (!(in.weight >= -1 && in.weight <= 1))
+        throw InputError(
+            file, c.lineOf(inf),
+            "influence weight " + std::string(inf.attribute("weight").value()) + " outside -1..1",
+            where + "/influence@weight");
       item.influences.push_back(in);
     }
     if (!item.influences.empty() && item.indices.empty())

@@ -294,4 +294,31 @@ TEST(SharedStreams, KnownQuirks) {
   EXPECT_EQ(welcome.frames[0].viseme.select1, 0);
 }
 
+// Issue 22, defect 18: fps 1e-300 was accepted (a 1e302 s stream), versions 3.0 and 99.5 were
+// accepted, and fps 1e9 was refused as "not a positive number".
+TEST(FapReader, HeaderFrameRateAndVersionAreRangeChecked) {
+  const auto headerError = [](const std::string& header) {
+    return errorOf(header + "\n" + mask({3}) + "\n0 10\n");
+  };
+  for (const char* fps : {"1e-300", "0.01", "1e9", "1001"}) {
+    const std::string e = headerError(std::string("2.1 x ") + fps + " 1");
+    EXPECT_NE(
+        e.find("bad.fap:1: FPS: frame rate '" + std::string(fps) + "' is outside 0.1..1000 fps"),
+        std::string::npos)
+        << e;
+  }
+  EXPECT_NE(headerError("2.1 x 0 1").find("outside 0.1..1000 fps"), std::string::npos);
+  EXPECT_NE(headerError("2.1 x abc 1").find("is not a number"), std::string::npos);
+  for (const char* version : {"3.0", "99.5", "1.0", "2.2"}) {
+    const std::string e = headerError(std::string(version) + " x 25 1");
+    EXPECT_NE(
+        e.find("bad.fap:1: VERSION: unsupported FAP file version '" + std::string(version) + "'"),
+        std::string::npos)
+        << e;
+  }
+  for (const char* ok : {"2.0 x 0.1 1", "2 x 1000 1", "2.1 x 25 1", "2.10 x 25 1"})
+    EXPECT_NO_THROW(faps::parseFap(std::string(ok) + "\n" + mask({3}) + "\n0 10\n", "ok.fap"))
+        << ok;
+}
+
 }  // namespace

@@ -188,4 +188,40 @@ TEST(Fdp, RangesOfMotionRoundTripAndBadOnesAreNamed) {
             std::string::npos);
 }
 
+// Issue 22, defect 12: the influence weight attribute was unchecked (1e300 or -5 accepted;
+// with --gain xface vertices went to 1e299). Xface's FDPs use -0.1..0.9: |w| ≤ 1 is accepted.
+TEST(Fdp, InfluenceWeightsOutsideMinusOneToOneAreNamed) {
+  for (const char* w : {"1e300", "-5", "1.5"}) {
+    std::string text = kXfaceStyle;
+    text.replace(text.find("weight=\"0.3\""), 12, std::string("weight=\"") + w + "\"");
+    const std::string e = errorOf(text);
+    EXPECT_NE(e.find("bad.fdp:17: fdp[name=2.1]/influence@weight: influence weight " +
+                     std::string(w) + " outside -1..1"),
+              std::string::npos)
+        << e;
+  }
+  std::string edge = kXfaceStyle;
+  edge.replace(edge.find("weight=\"0.3\""), 12, "weight=\"-1\"");
+  EXPECT_DOUBLE_EQ(faps::parseFdp(edge, "e.fdp", 4).items[0].influences[0].weight, -1.0);
+}
+
+// Defect 20: a control vertex past the mesh's end said "needs a weight > 0"; it says what it is.
+TEST(Fdp, AControlVertexPastTheMeshIsOutOfRangeNotAWeightProblem) {
+  const std::string text = R"(<?xml version="1.0"?>
+<xfdp>
+  <head><file version="0.2" /></head>
+  <fdp affects="face.obj" index="999999" name="2.1">
+    <indices>0 1</indices>
+    <weights>1 0.5</weights>
+    <influence fap="2" type="RaisedCosInfluenceSph" weight="0.3" />
+  </fdp>
+</xfdp>
+)";
+  const std::string e = errorOf(text, 4);
+  EXPECT_NE(e.find("bad.fdp:4: fdp[name=2.1]@index: control vertex 999999 out of range for a mesh "
+                   "of 4 vertices"),
+            std::string::npos)
+      << e;
+}
+
 }  // namespace
