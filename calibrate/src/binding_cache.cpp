@@ -33,6 +33,7 @@ class Reader {
   }
   bool bytes(void* out, size_t n) {
     if (n > m_n - m_off) return false;
+    if (n == 0) return true;  // an empty matrix's data() may be null: no memcpy (UBSan)
     std::memcpy(out, m_p + m_off, n);
     m_off += n;
     return true;
@@ -130,6 +131,7 @@ std::optional<GenericBinding> readBindingCache(const std::filesystem::path& path
   };
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return fail("no cache file");
+  if (!std::filesystem::is_regular_file(path, ec)) return fail("cache entry is not a file");
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) return fail("cannot open the cache file");
   const std::streamoff fileSize = in.tellg();

@@ -46,7 +46,16 @@ GenericBinding bindGeneric(const th::Mesh& generic, const Landmarks& landmarks,
   t0 = Clock::now();
   b.H = harmonicCoordinates(b.cage.V, b.cage.F, generic.V, options.harmonic, &r.harmonic, progress);
   r.harmonicSeconds = th::secondsSince(t0);
-  if (!cacheFile.empty()) writeBindingCache(cacheFile, key, b);
+  if (!cacheFile.empty()) {
+    // The cache is an optimisation: a read-only folder, a file in its place or a full disk
+    // costs the next fit its time, not this fit its result.
+    try {
+      writeBindingCache(cacheFile, key, b);
+    } catch (const std::exception& e) {
+      r.cacheWarning = std::string("binding cache not saved: ") + e.what();
+      r.cacheNote += "; not saved";
+    }
+  }
   return b;
 }
 

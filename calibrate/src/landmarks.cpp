@@ -9,6 +9,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/json_file.h"
+#include "common/obj_io.h"
 
 namespace calibrate {
 namespace {
@@ -20,6 +21,52 @@ constexpr std::array<std::string_view, kLandmarkCount> kNames = {
     "9.6",  "5.4",  "3.12", "3.99", "3.3",  "3.98", "3.11", "3.5", "3.97", "3.1",  "3.96", "4.3",
     "4.1",  "4.2",  "3.8",  "3.95", "3.4",  "3.94", "3.92", "3.6", "3.2",  "3.93", "4.6",  "4.4",
     "11.2", "11.1", "11.3", "4.5",  "10.1", "10.5", "10.2", "10.6"};
+
+// Paired points, (left, right) in MPEG-4's sense (the face's own left; faps/fap_table.cpp).
+constexpr std::array<std::pair<std::string_view, std::string_view>, 20> kLeftRight = {{
+    {"2.11", "2.12"}, {"2.6", "2.7"}, {"8.3", "8.4"},   {"8.5", "8.6"},   {"8.7", "8.8"},
+    {"5.1", "5.2"},   {"5.3", "5.4"}, {"9.1", "9.2"},   {"9.7", "9.6"},   {"3.1", "3.2"},
+    {"3.3", "3.4"},   {"3.5", "3.6"}, {"3.7", "3.12"},  {"3.11", "3.8"},  {"4.1", "4.2"},
+    {"4.3", "4.4"},   {"4.5", "4.6"}, {"10.1", "10.2"}, {"10.5", "10.6"}, {"11.3", "11.2"},
+}};
+// Points that lie in this order from the face's left to its right (outer, inner corner of the
+// left eye, inner, outer of the right; the eyebrows' outer and inner ends alike), which the
+// pairs alone do not pin down: swapping 3.7 with 3.8 keeps every pair's sign.
+constexpr std::array<std::string_view, 4> kEyeCorners = {"3.7", "3.11", "3.8", "3.12"};
+constexpr std::array<std::string_view, 4> kBrowEnds = {"4.5", "4.1", "4.2", "4.6"};
+
+// The landmarks' own lateral axis (the mean of left − right over the pairs; a few swapped
+// points do not turn it), then every pair and every left-to-right chain checked against it.
+void checkLeftRight(const std::map<std::string, Landmark>& byName, const std::string& file) {
+  Eigen::Vector3d lateral = Eigen::Vector3d::Zero();
+  for (const auto& [l, r] : kLeftRight) {
+    const Eigen::Vector3d d =
+        byName.at(std::string(l)).position - byName.at(std::string(r)).position;
+    if (d.norm() > 0) lateral += d.normalized();
+  }
+  if (!(lateral.norm() > 1e-9)) return;  // all on one point: refused by the cage's checks
+  lateral.normalize();
+  const auto along = [&](std::string_view n) {
+    return lateral.dot(byName.at(std::string(n)).position);
+  };
+  for (const auto& [l, r] : kLeftRight)
+    if (!(along(l) > along(r)))
+      throw InputError(file, 0,
+                       "'" + std::string(l) + "' (a left point) lies right of its partner '" +
+                           std::string(r) +
+                           "' in the frame the landmarks define: left and right swapped?",
+                       "landmarks");
+  for (const auto* chain : {&kEyeCorners, &kBrowEnds})
+    for (size_t k = 0; k + 1 < chain->size(); ++k)
+      if (!(along((*chain)[k]) > along((*chain)[k + 1])))
+        throw InputError(file, 0,
+                         "'" + std::string((*chain)[k]) + "' must lie left of '" +
+                             std::string((*chain)[k + 1]) +
+                             "' (order from the face's left: " + std::string((*chain)[0]) + " " +
+                             std::string((*chain)[1]) + " " + std::string((*chain)[2]) + " " +
+                             std::string((*chain)[3]) + "): points swapped?",
+                         "landmarks");
+}
 }  // namespace
 
 std::span<const std::string_view> requiredLandmarkNames() {
@@ -98,8 +145,9 @@ Landmarks parseLandmarks(const std::string& text, const std::string& file, const
         throw InputError(file, 0, "position must be [x, y, z]", path + ".position");
       Eigen::Vector3d q;
       for (int k = 0; k < 3; ++k)
-        q[k] = th::requireNumber(p[static_cast<size_t>(k)], file,
-                                 path + ".position[" + std::to_string(k) + "]");
+        q[k] = th::requireNumberInRange(p[static_cast<size_t>(k)], -th::kMaxCoordinate,
+                                        th::kMaxCoordinate, file,
+                                        path + ".position[" + std::to_string(k) + "]");
       if (hasVertex) {
         if ((q - l.position).norm() > check.maxVertexMismatch * diag)
           throw InputError(file, 0,
@@ -125,6 +173,7 @@ Landmarks parseLandmarks(const std::string& text, const std::string& file, const
     if (!byName.count(std::string(n))) missing += (missing.empty() ? "" : ", ") + std::string(n);
   if (!missing.empty())
     throw InputError(file, 0, "missing required landmarks: " + missing, "landmarks");
+  if (check.leftRightOrder) checkLeftRight(byName, file);
   Landmarks out;
   for (std::string_view n : kNames) out.points.push_back(byName.at(std::string(n)));
   return out;

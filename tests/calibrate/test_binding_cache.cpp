@@ -183,4 +183,26 @@ TEST(BindingCache, KeyDependsOnEveryInput) {
   EXPECT_NE(k, bindingKey(m, l, t, c, {}));
 }
 
+// Issue 22, defect 22b: the payload reader passed an empty matrix's null data() to memcpy
+// (UBSan at binding_cache.cpp:36 under the fuzzer); an empty cage and H round-trip exactly.
+TEST(BindingCache, EmptyMatricesRoundTripWithoutTouchingNullData) {
+  const auto dir = th::test::freshTempDir("binding_cache_empty");
+  GenericBinding b;
+  b.cage.V.resize(0, 3);
+  b.cage.F.resize(0, 3);
+  b.H.resize(0, 0);
+  b.cage.scale = 2.5;
+  writeBindingCache(dir / "e.bin", 7, b);
+  std::string why;
+  const auto r = readBindingCache(dir / "e.bin", 7, &why);
+  ASSERT_TRUE(r) << why;
+  EXPECT_EQ(r->cage.V.rows(), 0);
+  EXPECT_EQ(r->H.size(), 0);
+  EXPECT_DOUBLE_EQ(r->cage.scale, 2.5);
+  // A directory where the cache file should be is "not a file", never read.
+  std::filesystem::create_directories(dir / "d.bin");
+  EXPECT_FALSE(readBindingCache(dir / "d.bin", 7, &why));
+  EXPECT_EQ(why, "cache entry is not a file");
+}
+
 }  // namespace

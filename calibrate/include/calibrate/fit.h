@@ -109,12 +109,15 @@ struct FitOptions {
 
 struct BindReport {
   bool fromCache = false;
-  std::string cacheNote;  // why the cache was (not) used
+  std::string cacheNote;     // why the cache was (not) used
+  std::string cacheWarning;  // non-empty: the cache could not be written (the fit goes on)
   HarmonicStats harmonic;
   double cageSeconds = 0, harmonicSeconds = 0;
 };
 
-// cacheFile empty: no cache. Progress goes to `progress` during the harmonic solve.
+// cacheFile empty: no cache. Progress goes to `progress` during the harmonic solve. A failure to
+// write the cache is reported in cacheWarning, not thrown. (The cache stores H in float32: a
+// loaded H is the fresh one rounded; app::bindGenericFace rounds a fresh one the same way.)
 GenericBinding bindGeneric(const th::Mesh& generic, const Landmarks& landmarks,
                            const CageTopology& topology, const FitOptions& options,
                            const std::filesystem::path& cacheFile, BindReport* report = nullptr,

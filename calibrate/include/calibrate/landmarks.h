@@ -40,10 +40,14 @@ struct LandmarkCheck {
   double maxSurfaceDistance = 0.01;
   // vertex/position disagreement tolerance, same unit.
   double maxVertexMismatch = 0.01;
+  // Every left/right pair (3.5 left of 3.6, ...) and the eye corners' and eyebrow ends'
+  // left-to-right order checked in the lateral axis the points themselves define.
+  bool leftRightOrder = true;
 };
 
 // Reads and validates against `mesh`: unknown, missing or duplicated names, vertex indices out of
-// range, two points on one vertex, non-finite or off-surface positions. Errors are
+// range, two points on one vertex, non-finite or off-surface positions, left and right points
+// swapped (LandmarkCheck::leftRightOrder). Errors are
 // th::InputError naming the file and the field (landmarks[i].name, ...).
 Landmarks readLandmarks(const std::filesystem::path& path, const th::Mesh& mesh,
                         const LandmarkCheck& check = {});
