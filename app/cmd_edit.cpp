@@ -361,7 +361,7 @@ void registerEditCommand(CLI::App& cli) {
                   "binding cache folder (default: ~/.cache/talkinghead)");
   cmd->add_flag("--no-cache", a.noCache, "always recompute the generic's harmonic coordinates");
   cmd->add_option("--resolution", a.resolution, "harmonic grid cells along the cage's longest side")
-      ->check(CLI::Range(8, 256));
+      ->check(CLI::Range(8, 128));
   cmd->add_option("--msaa", a.samples,
                   "samples per pixel: 1, 4 or 0 = auto (default: 1 on a CPU rasterizer such as "
                   "lavapipe, where 4 halves the frame rate; 4 on a GPU)")

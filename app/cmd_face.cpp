@@ -52,7 +52,7 @@ void registerFaceCommands(CLI::App& cli) {
     for (const std::string& n : rig.notes) notes.push_back(n);
     j["notes"] = notes;
     if (json) {
-      std::cout << j.dump(2) << "\n";
+      std::cout << th::dumpJson(j) << "\n";
       return;
     }
     std::cout << f.manifest.name << ": " << f.mesh.vertexCount() << " vertices, "

@@ -4,6 +4,7 @@
 
 #include "faps/demo_stream.h"
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "common/json_file.h"
 #include "faps/fap_stream.h"
@@ -60,7 +61,7 @@ void registerFapCommands(CLI::App& cli) {
     const faps::FapStream s = faps::readFap(file, options);
     const nlohmann::json j = describe(s, file);
     if (json) {
-      std::cout << j.dump(2) << "\n";
+      std::cout << th::dumpJson(j) << "\n";
       return;
     }
     std::cout << file << ": version " << s.version << ", \"" << s.name << "\", " << s.fps
@@ -74,8 +75,8 @@ void registerFapCommands(CLI::App& cli) {
   static std::string demoOut;
   static double demoSeconds = 6.0, demoFps = 25.0;
   demo->add_option("--out", demoOut, "output .fap file")->required();
-  demo->add_option("--seconds", demoSeconds, "duration")->check(CLI::Range(0.1, 600.0));
-  demo->add_option("--fps", demoFps, "frame rate")->check(CLI::Range(1.0, 240.0));
+  demo->add_option("--seconds", demoSeconds, "duration")->check(FiniteRange(0.1, 600.0));
+  demo->add_option("--fps", demoFps, "frame rate")->check(FiniteRange(1.0, 240.0));
   demo->callback([] {
     faps::writeFap(demoOut, faps::demoStream(demoSeconds, demoFps));
     std::cout << "wrote " << demoOut << "\n";

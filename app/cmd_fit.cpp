@@ -3,6 +3,7 @@
 // writes a face folder (fit_face.h).
 #include <iostream>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "common/error.h"
 #include "face_folder.h"
@@ -37,7 +38,7 @@ void registerFitCommand(CLI::App& cli) {
       ->check(CLI::IsMember({"boundary", "grid"}));
   cmd->add_option("--resolution", resolution,
                   "grid: harmonic grid cells along the cage's longest side")
-      ->check(CLI::Range(8, 256));
+      ->check(CLI::Range(8, 128));
   cmd->add_option("--rescale", rescale, "final bounding-box rescale: axis (paper), uniform or none")
       ->check(CLI::IsMember({"axis", "uniform", "none"}));
   cmd->add_flag(
@@ -48,7 +49,7 @@ void registerFitCommand(CLI::App& cli) {
                   "projection, parts moved rigidly, folds repaired) or paper (exactly the paper)")
       ->check(CLI::IsMember({"refined", "paper"}));
   cmd->add_option("--smoothness", smoothness, "refined: cage smoothness weight α (scale-free)")
-      ->check(CLI::Range(0.0, 1e3));
+      ->check(FiniteRange(0.0, 1e3));
   cmd->add_flag("--no-projection", noProjection, "refined: skip the final surface projection");
   cmd->add_flag("--compare", compare, "refined: also measure the paper's result in report.json");
   cmd->add_flag("--no-measure", noMeasure, "skip the fit-quality measurement");

@@ -6,9 +6,11 @@
 
 #include "calibrate/fit.h"
 #include "calibrate/measure.h"
+#include "cli_checks.h"
 #include "commands.h"
 #include "common/error.h"
 #include "common/gltf_io.h"
+#include "common/json_file.h"
 #include "common/obj_io.h"
 #include "measure_json.h"
 
@@ -26,11 +28,13 @@ void registerMeasureCommand(CLI::App& cli) {
   cmd->add_option("B", b, "second mesh (OBJ, glTF or GLB)")->required();
   cmd->add_flag("--json", json, "machine-readable output");
   cmd->add_option("--samples", samples,
-                  "edge and face samples each (default: the sampled mesh's vertex count)");
+                  "edge and face samples each (default: the sampled mesh's vertex count)")
+      ->check(FiniteRange(0, 1e9));
   cmd->add_flag("--no-edges", noEdges, "do not sample edges");
   cmd->add_flag("--no-faces", noFaces, "do not sample faces");
   cmd->add_option("--landmarks", landmarks, "A's landmarks: percentages of top of head to 2.1");
-  cmd->add_option("--height", height, "reference height for the percentages (model units of A)");
+  cmd->add_option("--height", height, "reference height for the percentages (model units of A)")
+      ->check(FiniteRange(0, 1e12));
   cmd->callback([] {
     const th::Mesh A = th::readMesh(a), B = th::readMesh(b);
     if (samples < 0) throw th::InputError("--samples", 0, "must be ≥ 0");
@@ -53,7 +57,7 @@ void registerMeasureCommand(CLI::App& cli) {
     j["a"] = a;
     j["b"] = b;
     if (json) {
-      std::cout << j.dump(2) << "\n";
+      std::cout << th::dumpJson(j) << "\n";
       return;
     }
     auto line = [&](const char* name, const calibrate::OneSidedDistance& s) {

@@ -19,6 +19,7 @@
 #include <optional>
 #include <sstream>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "common/error.h"
 #include "engine/camera.h"
@@ -311,7 +312,9 @@ void registerPlayCommand(CLI::App& cli) {
   cmd->add_option("--size", a.size, "initial window size WxH")->capture_default_str();
   cmd->add_option("--camera", a.camera, "front | three-quarter | profile | orbit")
       ->capture_default_str();
-  cmd->add_option("--speed", a.speed, "playback speed")->capture_default_str();
+  cmd->add_option("--speed", a.speed, "playback speed")
+      ->check(FiniteRange(0.0625, 16))
+      ->capture_default_str();
   cmd->add_flag("--loop", a.loop, "loop the stream");
   cmd->add_flag("--overlay", a.overlay, "mark the feature points; list active FAPs in the title");
   cmd->add_flag("--validation", a.validation, "enable the Vulkan validation layer");

@@ -2,8 +2,10 @@
 // face's mesh with its landmarks (same vertex indices) — a ready-made input head for `fit`.
 #include <iostream>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "common/obj_io.h"
+#include "common/staged_folder.h"
 #include "face_folder.h"
 #include "synthetic_head.h"
 
@@ -18,8 +20,11 @@ void registerWarpCommand(CLI::App& cli) {
   cmd->add_option("--model", model, "face folder (or its face.json)")->required();
   cmd->add_option("--out", out, "output folder (head.obj, head.landmarks.json)")->required();
   cmd->add_option("--strength", strength, "warp strength (0 = identity)")
-      ->check(CLI::Range(0.0, 3.0));
+      ->check(FiniteRange(0.0, 3.0));
   cmd->callback([] {
+    // Written as a whole (common/staged_folder.h): an existing head folder is replaced only by a
+    // complete new one, and an unwritable --out fails before any work.
+    th::StagedFolder staged(out, "head.obj", "--out");
     const Face face = loadFace(model);
     th::Mesh head = face.mesh;
     head.V = warpHead(face.mesh.V, strength);
@@ -31,10 +36,12 @@ void registerWarpCommand(CLI::App& cli) {
     calibrate::Landmarks landmarks = face.landmarks;
     for (calibrate::Landmark& l : landmarks.points)
       if (l.vertex >= 0) l.position = head.V.row(l.vertex).transpose();
-    const std::filesystem::path dir(out);
+    const std::filesystem::path& dir = staged.path();
     th::writeObj(dir / "head.obj", head, nullptr, "talkinghead warp of " + face.manifest.name);
     calibrate::writeLandmarks(dir / "head.landmarks.json", landmarks, "head.obj");
-    std::cout << "wrote " << (dir / "head.obj").string() << " and head.landmarks.json\n";
+    staged.commit();
+    std::cout << "wrote " << (std::filesystem::path(out) / "head.obj").string()
+              << " and head.landmarks.json\n";
   });
 }
 

@@ -1,5 +1,6 @@
 #include "edit_actions.h"
 
+#include <climits>
 #include <limits>
 
 #include "common/error.h"
@@ -87,9 +88,11 @@ ActionResult applyAction(EditSession& session, const EditScene& scene, EditView&
       const std::string target = name.empty() ? session.nextUnplaced() : name;
       ActionResult r;
       if (a.contains("vertex")) {
-        r = session.place(target,
-                          Mark{static_cast<int>(th::requireInteger(a["vertex"], "", "vertex")),
-                               Eigen::Vector3d::Zero()});
+        // Range-checked as a whole number first: 2^40 must not wrap to vertex 0 in the cast.
+        r = session.place(
+            target,
+            Mark{static_cast<int>(th::requireIntegerInRange(a["vertex"], 0, INT_MAX, "", "vertex")),
+                 Eigen::Vector3d::Zero()});
       } else if (a.contains("position")) {
         r = session.place(target, Mark{-1, vec3(a["position"], "position")});
       } else if (a.contains("pixel")) {
@@ -112,8 +115,8 @@ ActionResult applyAction(EditSession& session, const EditScene& scene, EditView&
     if (kind == "clear")
       return session.clear(th::requireString(th::requireField(a, "name", "", ""), "", "name"));
     if (kind == "drag") {
-      const int vertex =
-          static_cast<int>(th::requireInteger(th::requireField(a, "vertex", "", ""), "", "vertex"));
+      const int vertex = static_cast<int>(th::requireIntegerInRange(
+          th::requireField(a, "vertex", "", ""), 0, INT_MAX, "", "vertex"));
       const bool symmetric = flag(a, "symmetric", false);
       if (a.contains("delta"))
         return session.dragCage(vertex, vec3(a["delta"], "delta"), symmetric);
@@ -157,11 +160,18 @@ ActionResult applyAction(EditSession& session, const EditScene& scene, EditView&
         if (c != "distance" && c != "plain") return {false, "colours must be distance or plain"};
         view.scene.distanceColours = c == "distance";
       }
-      if (a.contains("yaw")) view.yaw = static_cast<float>(th::requireNumber(a["yaw"], "", "yaw"));
-      if (a.contains("pitch"))
-        view.pitch = static_cast<float>(th::requireNumber(a["pitch"], "", "pitch"));
-      if (a.contains("zoom"))
-        view.zoom = static_cast<float>(th::requireNumber(a["zoom"], "", "zoom"));
+      // Degrees within a float's exact range; zoom in the window's own range (wheel: 0.2..20),
+      // so 0 or a negative zoom (blank frames) is refused, not drawn.
+      const double yaw =
+          a.contains("yaw") ? th::requireNumberInRange(a["yaw"], -1e6, 1e6, "", "yaw") : view.yaw;
+      const double pitch = a.contains("pitch")
+                               ? th::requireNumberInRange(a["pitch"], -89, 89, "", "pitch")
+                               : view.pitch;
+      const double zoom =
+          a.contains("zoom") ? th::requireNumberInRange(a["zoom"], 0.2, 20, "", "zoom") : view.zoom;
+      view.yaw = static_cast<float>(yaw);
+      view.pitch = static_cast<float>(pitch);
+      view.zoom = static_cast<float>(zoom);
       if (viewChanged) *viewChanged = true;
       return {true, "view changed"};
     }

@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 
+#include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/json_file.h"
 #include "common/obj_io.h"
@@ -17,8 +18,13 @@ FaceManifest readFaceManifest(const fs::path& folderOrManifest) {
   if (!fs::exists(manifestPath, ec))
     throw InputError(manifestPath.string(), 0,
                      "face manifest not found (a face is a folder with face.json)");
+  return parseFaceManifest(th::readWholeFile(manifestPath, kMaxManifestBytes), manifestPath);
+}
+
+FaceManifest parseFaceManifest(const std::string& text, const fs::path& manifestPath) {
+  std::error_code ec;
   const std::string file = manifestPath.string();
-  const nlohmann::json doc = th::readJsonFile(manifestPath);
+  const nlohmann::json doc = th::parseJson(text, file);
   if (!doc.is_object()) throw InputError(file, 0, "expected a JSON object");
   if (doc.contains("format") && doc["format"] != "talkinghead-face")
     throw InputError(file, 0, "not a talkinghead face manifest", "format");

@@ -10,6 +10,7 @@
 //     "texture": "skin.png"              (optional)
 //   }
 // `--model` accepts the folder or the manifest path itself.
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -40,6 +41,12 @@ struct Face {
 };
 
 FaceManifest readFaceManifest(const std::filesystem::path& folderOrManifest);
+// The manifest from its text (`manifestPath` names it in errors and resolves its parts);
+// th::InputError naming the file and field. A manifest is a few hundred bytes: at most
+// kMaxManifestBytes are read.
+FaceManifest parseFaceManifest(const std::string& text,
+                               const std::filesystem::path& manifestPath);
+constexpr std::uintmax_t kMaxManifestBytes = std::uintmax_t{1} << 20;
 
 // The project's own generic face (content/, generated at build time): $TALKINGHEAD_DEFAULT_FACE
 // when set, else the build tree's content/default-face. Commands use it when no face is given.

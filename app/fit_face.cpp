@@ -6,11 +6,15 @@
 #include <cstdlib>
 #include <iostream>
 
+#include <unistd.h>
+
 #include "calibrate/measure.h"
+#include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/gltf_io.h"
 #include "common/json_file.h"
 #include "common/obj_io.h"
+#include "common/staged_folder.h"
 #include "common/stopwatch.h"
 #include "face_folder.h"
 #include "faps/face_rig.h"
@@ -47,6 +51,18 @@ void writeCage(const fs::path& path, const calibrate::Cage& c, const std::string
   m.V = c.V;
   m.F = c.F;
   th::writeObj(path, m, nullptr, header);
+}
+
+// Peak memory of a grid solve, from the measured 4.75 GB at resolution 128 on the seed's
+// generic (issue 22), scaled as a 3-D grid's Cholesky factor grows (∝ unknowns^4/3 ∝ r⁴).
+double estimatedGridBytes(int resolution) {
+  const double r = resolution / 128.0;
+  return 4.75e9 * r * r * r * r;
+}
+
+double physicalMemoryBytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), size = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && size > 0 ? static_cast<double>(pages) * static_cast<double>(size) : 0.0;
 }
 
 std::string hex(std::uint64_t v) {
@@ -86,6 +102,20 @@ BoundGeneric bindGenericFace(const Face& generic, const std::optional<fs::path>&
     const std::uint64_t key = calibrate::bindingKey(generic.mesh, generic.landmarks, topology,
                                                     options.cage, options.harmonic);
     cacheFile = cacheDir / ("binding-" + hex(key) + ".bin");
+    // A cold fit killed while saving its cache leaves ".binding-….bin.tmp<pid>_…" (~50 MB).
+    th::sweepStaleEntries(cacheDir, ".binding-", ".tmp");
+  }
+  std::error_code ec;
+  if (options.harmonic.method == calibrate::HarmonicMethod::Grid &&
+      (cacheFile.empty() || !fs::exists(cacheFile, ec))) {
+    const double need = estimatedGridBytes(options.harmonic.resolution),
+                 have = physicalMemoryBytes();
+    if (have > 0 && need > 0.9 * have)
+      throw th::EnvironmentError(
+          "--resolution " + std::to_string(options.harmonic.resolution) + " needs about " +
+          std::to_string(static_cast<long long>(need / 1e9 + 0.5)) +
+          " GB for the harmonic solve; this machine has " +
+          std::to_string(static_cast<long long>(have / 1e9 + 0.5)) + " GB (use a lower one)");
   }
   calibrate::ProgressFn progress;
   if (showProgress)
@@ -102,7 +132,11 @@ BoundGeneric bindGenericFace(const Face& generic, const std::optional<fs::path>&
     throw th::InputError(generic.manifest.mesh.string(), 0,
                          std::string("cannot bind the generic: ") + e.what());
   }
-
+  // The cache keeps H in float32; rounding a fresh H the same way makes the fit the same to the
+  // last bit whether its binding was just built, loaded from the cache or never cached.
+  if (!out.report.fromCache) out.binding.H = out.binding.H.cast<float>().cast<double>();
+  if (!out.report.cacheWarning.empty())
+    std::cerr << "warning: " << out.report.cacheWarning << " (the fit goes on)\n";
   return out;
 }
 
@@ -164,7 +198,7 @@ FittedFaceFolder writeFittedFaceFolder(const fs::path& out, const Face& generic,
   m.landmarks = out / "landmarks.json";
   if (generic.manifest.texture) {
     const fs::path tex = out / ("texture" + generic.manifest.texture->extension().string());
-    fs::copy_file(*generic.manifest.texture, tex, fs::copy_options::overwrite_existing);
+    th::copyFileAtomically(*generic.manifest.texture, tex);
     m.texture = tex;
   }
   writeFaceManifest(out, m);
@@ -173,7 +207,83 @@ FittedFaceFolder writeFittedFaceFolder(const fs::path& out, const Face& generic,
   return {loadFace(out), fapu, fapuNotes};
 }
 
+StrayGeometry ignoreStrayGeometry(th::Mesh& mesh, const calibrate::Landmarks& landmarks,
+                                  const std::string& landmarksFile) {
+  StrayGeometry out;
+  const Eigen::Index nv = mesh.V.rows(), nf = mesh.F.rows();
+  if (nv == 0 || nf == 0) return out;
+  // Components of the triangles (vertices joined through shared faces), union-find.
+  std::vector<int> parent(static_cast<size_t>(nv));
+  for (Eigen::Index i = 0; i < nv; ++i) parent[static_cast<size_t>(i)] = static_cast<int>(i);
+  const auto root = [&](int v) {
+    while (parent[static_cast<size_t>(v)] != v)
+      v = parent[static_cast<size_t>(v)] =
+          parent[static_cast<size_t>(parent[static_cast<size_t>(v)])];
+    return v;
+  };
+  for (Eigen::Index f = 0; f < nf; ++f)
+    for (int k = 1; k < 3; ++k) {
+      const int a = root(mesh.F(f, 0)), b = root(mesh.F(f, k));
+      if (a != b) parent[static_cast<size_t>(std::max(a, b))] = std::min(a, b);
+    }
+  // The landmarks' box, widened by half its diagonal: a component with no vertex in it is far
+  // from the landmarked surface (a stray triangle, a prop, a second object).
+  const th::Aabb box = th::boundingBox(landmarks.positions());
+  const double margin = 0.5 * box.extent().norm();
+  const Eigen::Vector3d lo = (box.min.array() - margin).matrix(),
+                        hi = (box.max.array() + margin).matrix();
+  std::vector<char> compNear(static_cast<size_t>(nv), 0);
+  std::vector<int> compFaces(static_cast<size_t>(nv), 0);
+  for (Eigen::Index i = 0; i < nv; ++i) {
+    const Eigen::Vector3d p = mesh.V.row(i).transpose();
+    if ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all())
+      compNear[static_cast<size_t>(root(static_cast<int>(i)))] = 1;
+  }
+  for (Eigen::Index f = 0; f < nf; ++f) ++compFaces[static_cast<size_t>(root(mesh.F(f, 0)))];
+  std::vector<char> dropComp(static_cast<size_t>(nv), 0);
+  for (Eigen::Index c = 0; c < nv; ++c)
+    if (compFaces[static_cast<size_t>(c)] > 0 && !compNear[static_cast<size_t>(c)] &&
+        2 * compFaces[static_cast<size_t>(c)] < nf) {
+      dropComp[static_cast<size_t>(c)] = 1;
+      ++out.farComponents;
+      out.farTriangles += compFaces[static_cast<size_t>(c)];
+    }
+  if (out.farComponents > 0) {
+    th::MatX3i F(nf - out.farTriangles, 3), FUV;
+    const bool uv = mesh.hasUV();
+    if (uv) FUV.resize(F.rows(), 3);
+    Eigen::Index k = 0;
+    for (Eigen::Index f = 0; f < nf; ++f) {
+      if (dropComp[static_cast<size_t>(root(mesh.F(f, 0)))]) continue;
+      F.row(k) = mesh.F.row(f);
+      if (uv) FUV.row(k) = mesh.FUV.row(f);
+      ++k;
+    }
+    mesh.F = F;
+    if (uv) mesh.FUV = FUV;
+  }
+  // Vertices no (kept) triangle uses: moved onto a vertex of the surface, so bounding boxes and
+  // vertex samples see only the surface while every index (landmarks, FDP) stays valid.
+  std::vector<char> used(static_cast<size_t>(nv), 0);
+  for (Eigen::Index i = 0; i < mesh.F.size(); ++i) used[static_cast<size_t>(mesh.F.data()[i])] = 1;
+  for (const calibrate::Landmark& l : landmarks.points)
+    if (l.vertex >= 0 && !used[static_cast<size_t>(l.vertex)])
+      throw th::InputError(landmarksFile, 0,
+                           "'" + l.name + "' is on vertex " + std::to_string(l.vertex) +
+                               ", which no triangle of the head uses (stray geometry)");
+  const Eigen::RowVector3d anchor = mesh.V.row(mesh.F(0, 0));
+  for (Eigen::Index i = 0; i < nv; ++i)
+    if (!used[static_cast<size_t>(i)]) {
+      mesh.V.row(i) = anchor;
+      ++out.unreferencedVertices;
+    }
+  return out;
+}
+
 nlohmann::json fitFace(const FitRequest& req) {
+  // The output folder first: a read-only file system, /proc or a file in the way fail now, not
+  // after the fit; everything is written into a staging folder swapped in at the end.
+  th::StagedFolder staged(req.out, "face.json", "--out");
   nlohmann::json report;
   nlohmann::json& timings = report["timings_s"];
   const auto total = Clock::now();
@@ -183,8 +293,13 @@ nlohmann::json fitFace(const FitRequest& req) {
   timings["load_generic"] = th::secondsSince(t);
 
   t = Clock::now();
-  const th::Mesh input = th::readMesh(req.input);  // OBJ, glTF or GLB
+  th::Mesh input = th::readMesh(req.input);  // OBJ, glTF or GLB
   const calibrate::Landmarks inputLandmarks = calibrate::readLandmarks(req.landmarks, input);
+  const StrayGeometry stray = ignoreStrayGeometry(input, inputLandmarks, req.landmarks.string());
+  if (stray.unreferencedVertices > 0 || stray.farComponents > 0)
+    std::cerr << "warning: " << req.input.string() << ": ignoring " << stray.unreferencedVertices
+              << " vertices no triangle uses and " << stray.farComponents
+              << " components far from the landmarks (" << stray.farTriangles << " triangles)\n";
   timings["load_input"] = th::secondsSince(t);
 
   t = Clock::now();
@@ -207,7 +322,7 @@ nlohmann::json fitFace(const FitRequest& req) {
 
   t = Clock::now();
   const FittedFaceFolder written =
-      writeFittedFaceFolder(req.out, generic, fit.V, binding.cage, fit.inputCage, req.input);
+      writeFittedFaceFolder(staged.path(), generic, fit.V, binding.cage, fit.inputCage, req.input);
   timings["write"] = th::secondsSince(t);
   const faps::Fapu& fapu = written.fapu;
   const nlohmann::json& fapuNotes = written.fapuNotes;
@@ -219,8 +334,16 @@ nlohmann::json fitFace(const FitRequest& req) {
   report["input"] = req.input.string();
   report["landmarks"] = req.landmarks.string();
   report["topology"] = topology.origin;
+  report["input_ignored"] = {
+      {"unreferenced_vertices", stray.unreferencedVertices},
+      {"far_components", stray.farComponents},
+      {"far_triangles", stray.farTriangles},
+      {"note",
+       "vertices no triangle uses, and components with no vertex within half the landmarks' "
+       "diagonal of their box, are left out of the fit and of the measurement"}};
   report["cache"] = {
       {"file", cacheFile.string()}, {"used", bind.fromCache}, {"note", bind.cacheNote}};
+  if (!bind.cacheWarning.empty()) report["cache"]["warning"] = bind.cacheWarning;
   if (!bind.fromCache && bind.harmonic.method == calibrate::HarmonicMethod::Boundary)
     report["harmonic"] = {{"method", "boundary"},
                           {"flux_faces", bind.harmonic.fluxUnknowns},
@@ -341,7 +464,8 @@ nlohmann::json fitFace(const FitRequest& req) {
       report["quality_paper"]["landmark_max_percent_of_height"] = worstLandmark(fit.paperV);
     timings["measure"] = th::secondsSince(t);
   }
-  th::writeJsonFile(req.out / "report.json", report);
+  th::writeJsonFile(staged.path() / "report.json", report);
+  staged.commit();
   return report;
 }
 

@@ -30,7 +30,9 @@ struct FitRequest {
 };
 
 // The generic's cage topology (read from `cageTopology` or derived) and its binding (cage +
-// harmonic coordinates, from the cache in cacheDir when valid). th::InputError on bad input.
+// harmonic coordinates, from the cache in cacheDir when valid; a fresh H is rounded to float32
+// as the cache stores it, so every fit is the same bits whatever the cache holds; a cache that
+// cannot be written is a warning on stderr). th::InputError on bad input.
 struct BoundGeneric {
   calibrate::CageTopology topology;
   calibrate::GenericBinding binding;
@@ -59,7 +61,22 @@ FittedFaceFolder writeFittedFaceFolder(const std::filesystem::path& out, const F
                                        const calibrate::Cage& inputCage,
                                        const std::filesystem::path& input);
 
+// Geometry of an input head that fitFace leaves out (issue 22): vertices no triangle uses, and
+// connected components none of whose vertices lies within half the landmarks' bounding-box
+// diagonal of that box (and that hold under half the triangles): their triangles are removed
+// and the unused vertices moved onto a surface vertex, so every vertex index stays valid.
+// th::InputError when a landmark sits on such a vertex.
+struct StrayGeometry {
+  int unreferencedVertices = 0;  // after the far components' triangles are removed
+  int farComponents = 0, farTriangles = 0;
+};
+StrayGeometry ignoreStrayGeometry(th::Mesh& mesh, const calibrate::Landmarks& landmarks,
+                                  const std::string& landmarksFile);
+
 // Returns the report (also written to out/report.json). Throws th::InputError on bad input.
+// The folder is written transactionally (th::StagedFolder): `out` must be absent, empty or a
+// face folder (face.json), its writability is checked before any work, and it is replaced only
+// by a complete new folder. A binding cache that cannot be written is a warning.
 nlohmann::json fitFace(const FitRequest& request);
 
 // Default cache folder: $XDG_CACHE_HOME/talkinghead or ~/.cache/talkinghead (empty if neither).

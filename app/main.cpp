@@ -1,8 +1,17 @@
 // talkinghead: MPEG-4 facial animation player with built-in face-model calibration.
 // Data flow: head → landmarks → cage → weights → fitted face + FDP → FAP stream → deformation →
 // frames. Each subcommand lives in its own cmd_*.cpp and registers itself (commands.h).
+//
+// One error contract (README "Errors and outputs"): every exception that leaves a command is
+// caught here, once, and mapped to an exit status with one "error: …" line:
+//   0 success; 1 a scripted edit action failed, or an internal error (a bug: reported as such);
+//   2 bad input: th::InputError, a command-line usage error, a JSON error from an input;
+//   3 the environment: th::EnvironmentError, out of memory, a file-system error on output.
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
+#include <new>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "common/error.h"
@@ -13,6 +22,15 @@ std::vector<CommandEntry>& commandRegistry() {
   return registry;
 }
 }  // namespace app
+
+namespace {
+constexpr int kExitInput = 2, kExitEnvironment = 3, kExitInternal = 1;
+
+int fail(int status, const std::string& message) {
+  std::cerr << "error: " << message << "\n";
+  return status;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App cli{"talkinghead — MPEG-4 facial animation player with built-in face calibration"};
@@ -25,17 +43,29 @@ int main(int argc, char** argv) {
   for (const app::CommandEntry& entry : registry) entry.add(cli);
   try {
     cli.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a command's own status (edit: 1 when a scripted action failed)
   } catch (const CLI::ParseError& e) {
-    return cli.exit(e);
+    // --help and --version are "errors" with status 0; a usage error is bad input.
+    const int status = cli.exit(e);
+    return status == 0 ? 0 : kExitInput;
   } catch (const th::InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    return fail(kExitInput, e.what());
   } catch (const th::EnvironmentError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 3;
+    return fail(kExitEnvironment, e.what());
+  } catch (const std::bad_alloc&) {
+    return fail(kExitEnvironment, "out of memory (the input is too large for this machine)");
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::string where = e.path1().string();
+    if (!e.path2().empty()) where += " → " + e.path2().string();
+    return fail(kExitEnvironment,
+                (where.empty() ? std::string() : where + ": ") + e.code().message());
+  } catch (const nlohmann::json::exception& e) {
+    return fail(kExitInput, std::string("invalid JSON data: ") + e.what());
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
+    return fail(kExitInternal, std::string("internal error: ") + e.what());
+  } catch (...) {
+    return fail(kExitInternal, "internal error: unknown exception");
   }
   return 0;
 }

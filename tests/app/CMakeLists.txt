@@ -4,6 +4,22 @@ target_compile_definitions(test_cli PRIVATE TH_TALKINGHEAD_EXE="$<TARGET_FILE:ta
 add_dependencies(test_cli talkinghead)
 gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
 
+# Issue 22: the error contract, hostile inputs, transactional face folders, the cache.
+add_executable(test_reliability test_reliability.cpp)
+target_link_libraries(test_reliability PRIVATE th_app th_test_support th_warnings)
+target_compile_definitions(test_reliability PRIVATE TH_TALKINGHEAD_EXE="$<TARGET_FILE:talkinghead>")
+add_dependencies(test_reliability talkinghead)
+if(TARGET th_default_face)
+  add_dependencies(test_reliability th_default_face)
+endif()
+# Fault injection: an LD_PRELOAD shim failing the n-th write or rename (fault_shim.c).
+enable_language(C)
+add_library(th_fault_shim MODULE fault_shim.c)
+target_link_libraries(th_fault_shim PRIVATE ${CMAKE_DL_LIBS})
+add_dependencies(test_reliability th_fault_shim)
+target_compile_definitions(test_reliability PRIVATE TH_FAULT_SHIM="$<TARGET_FILE:th_fault_shim>")
+gtest_discover_tests(test_reliability DISCOVERY_TIMEOUT 60)
+
 add_executable(test_fit_refined test_fit_refined.cpp)
 target_link_libraries(test_fit_refined PRIVATE th_app th_test_support th_warnings)
 gtest_discover_tests(test_fit_refined DISCOVERY_TIMEOUT 60)

@@ -11,3 +11,7 @@ foreach(name fuzz_landmarks_reader fuzz_binding_cache_reader)
   target_link_libraries(${name} PRIVATE th_calibrate th_common th_warnings)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# The face manifest (face.json) of app/face_folder.h.
+add_executable(fuzz_face_manifest_reader fuzz_face_manifest_reader.cpp)
+target_link_libraries(fuzz_face_manifest_reader PRIVATE th_app th_warnings)
+target_link_options(fuzz_face_manifest_reader PRIVATE -fsanitize=fuzzer)
