@@ -44,8 +44,7 @@ FaceManifest readFaceManifest(const std::filesystem::path& folderOrManifest);
 // The manifest from its text (`manifestPath` names it in errors and resolves its parts);
 // th::InputError naming the file and field. A manifest is a few hundred bytes: at most
 // kMaxManifestBytes are read.
-FaceManifest parseFaceManifest(const std::string& text,
-                               const std::filesystem::path& manifestPath);
+FaceManifest parseFaceManifest(const std::string& text, const std::filesystem::path& manifestPath);
 constexpr std::uintmax_t kMaxManifestBytes = std::uintmax_t{1} << 20;
 
 // The project's own generic face (content/, generated at build time): $TALKINGHEAD_DEFAULT_FACE
