@@ -240,8 +240,11 @@ ActionResult EditSession::commit(State next, const std::string& message) {
     for (size_t i = 0; i < names.size(); ++i)
       lm.points.push_back({std::string(names[i]), next.marks[i]->vertex, next.marks[i]->position});
     try {
+      // The head as `fit` sees it: stray vertices and far components left out (fit_face.h).
+      th::Mesh head = s.head;
+      ignoreStrayGeometry(head, lm, s.config.input.string());
       auto fit = std::make_shared<calibrate::FitResult>(
-          calibrate::fitGeneric(s.bound.binding, s.generic.mesh, s.generic.landmarks, s.head, lm,
+          calibrate::fitGeneric(s.bound.binding, s.generic.mesh, s.generic.landmarks, head, lm,
                                 s.bound.topology, s.config.options, s.config.input.string()));
       // Landmarks that fold the cage: folds the cage build could not repair, or a cage turned
       // inside out (a scan's base cage often has a few triangles facing its centroid; the

@@ -370,4 +370,26 @@ TEST(EditScript, OutOfRangeNumbersAreFailedActionsNotTruncatedOrDrawn) {
       << r.output;
 }
 
+// Issue 22, defect 10 in edit: a head with a stray unreferenced vertex and a small far-away
+// triangle is fitted as `fit` fits it (both leave the stray geometry out), byte for byte.
+TEST(EditScript, ReplayOfAHeadWithStrayGeometryEqualsFitByteForByte) {
+  const DefaultHead d;
+  const fs::path tmp = th::test::freshTempDir("edit_replay_stray");
+  const th::Mesh head = th::readObj(d.head);
+  const double h = th::boundingBox(head.V).extent().y();
+  th::Mesh stray = head;
+  stray.V.conservativeResize(head.V.rows() + 4, 3);
+  stray.V.row(head.V.rows()) << 0, 2.5 * h, 0;  // no triangle uses it
+  stray.V.row(head.V.rows() + 1) << 20 * h, 0, 0;
+  stray.V.row(head.V.rows() + 2) << 20 * h + 0.01 * h, 0, 0;
+  stray.V.row(head.V.rows() + 3) << 20 * h, 0.01 * h, 0;
+  stray.F.conservativeResize(head.F.rows() + 1, 3);
+  const int n = static_cast<int>(head.V.rows());
+  stray.F.row(head.F.rows()) << n + 1, n + 2, n + 3;
+  stray.UV.resize(0, 2);
+  stray.FUV.resize(0, 3);
+  th::writeObj(tmp / "stray.obj", stray);
+  expectReplayEqualsFit(tmp / "stray.obj", d.landmarks, tmp, "");
+}
+
 }  // namespace
