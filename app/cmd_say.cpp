@@ -37,7 +37,7 @@ constexpr size_t kMaxTextBytes = 4u << 20;  // 4 MiB of text: about three days o
 struct SayArgs {
   std::string text, textFile, phonemes, wav, out, voice = "en", expression, model, mp4,
                                                   size = "512x512", camera = "front";
-  int rate = 175, pitch = 50;
+  int rate = 175, pitch = 50, playFrames = 0;
   double fps = 25.0;
   unsigned long long seed = 1;
   bool noBlinks = false, noHead = false, play = false, listVoices = false;
@@ -150,7 +150,7 @@ void runSay(const SayArgs& a) {
   so.maxValue = rig.maxValue;
 
   installInterruptHandlers();
-  th::StagedFolder folder(a.out);
+  th::StagedFolder folder(a.out, "speech.fap", "--out");
   const fs::path wavOut = folder.path() / "speech.wav";
   speech::Utterance u;
   if (!a.phonemes.empty()) {
@@ -252,6 +252,7 @@ void registerSayCommand(CLI::App& cli) {
       ->capture_default_str();
   cmd->add_flag("--play", a.play, "play the speech in a window with its audio");
   cmd->add_flag("--list-voices", a.listVoices, "list espeak-ng's voices and exit");
+  cmd->add_option("--play-frames", a.playFrames, "with --play: quit after N frames (tests)");
   cmd->callback([] { runSay(a); });
 }
 

@@ -1,6 +1,7 @@
 #include "render_job.h"
 
 #include <chrono>
+#include <fstream>
 #include <cstdio>
 #include <memory>
 
@@ -26,12 +27,13 @@ RenderResult renderStream(const RenderRequest& q) {
 
   // Outputs first: a folder that cannot be written fails before the GPU is touched.
   std::unique_ptr<th::StagedFolder> staged;
-  if (q.pngDir) staged = std::make_unique<th::StagedFolder>(*q.pngDir);
+  // The folder may hold an earlier render (its frames.json says so) or nothing at all.
+  if (q.pngDir) staged = std::make_unique<th::StagedFolder>(*q.pngDir, "frames.json", "--out");
   if (q.mp4) {
     std::error_code ec;
     const fs::path dir = q.mp4->parent_path().empty() ? fs::path(".") : q.mp4->parent_path();
     fs::create_directories(dir, ec);
-    th::sweepStaleStaging(dir);
+    sweepStaleMp4Temporaries(dir);
   }
 
   engine::RendererOptions ro;
@@ -91,7 +93,17 @@ RenderResult renderStream(const RenderRequest& q) {
   throwIfInterrupted();
   if (writer) writer->finish();
   if (encoder) encoder->finish();
-  if (staged) staged->commit();
+  if (staged) {
+    // The completion marker: what the folder holds (read by nothing but people and the next
+    // render, which replaces a folder only when it finds this file).
+    std::ofstream marker(staged->path() / "frames.json", std::ios::binary);
+    marker << "{\"format\": \"talkinghead-frames\", \"first\": " << q.first << ", \"last\": " << q.last
+           << ", \"fps\": " << q.fps << ", \"width\": " << q.width << ", \"height\": " << q.height
+           << ", \"pattern\": \"frame_%05d.png\"}\n";
+    marker.close();
+    if (!marker) throw th::EnvironmentError("cannot write frames.json in " + q.pngDir->string());
+    staged->commit();
+  }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.frames = total;
   result.validationMessages = renderer.validationMessageCount();

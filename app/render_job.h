@@ -32,7 +32,9 @@ struct RenderRequest {
   int width = 512, height = 512, samples = 4;
   bool validation = false;
   engine::CameraPreset camera = engine::CameraPreset::Front;
-  std::optional<std::filesystem::path> pngDir;  // frame_NNNNN.png (NNNNN = stream frame index)
+  // frame_NNNNN.png (NNNNN = stream frame index) and frames.json (the range, fps, size); the
+  // folder must be absent, empty or an earlier render's (holding frames.json).
+  std::optional<std::filesystem::path> pngDir;
   std::optional<std::filesystem::path> mp4;     // needs ffmpeg
   std::filesystem::path ffmpeg;                 // found beforehand (findExecutable)
   std::optional<std::filesystem::path> wav;     // muxed into the MP4

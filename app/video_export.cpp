@@ -243,4 +243,23 @@ void Mp4Encoder::finish() {
   }
 }
 
+int sweepStaleMp4Temporaries(const fs::path& dir) {
+  int removed = 0;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir.empty() ? fs::path(".") : dir, ec), end; !ec && it != end;
+       it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(".tmp-", 0) != 0 || !it->is_regular_file(ec)) continue;
+    const size_t dash = name.find('-', 5);
+    if (dash == std::string::npos || dash == 5 || dash - 5 > 9) continue;
+    const std::string pidText = name.substr(5, dash - 5);
+    if (pidText.find_first_not_of("0123456789") != std::string::npos) continue;
+    const auto pid = static_cast<pid_t>(std::stol(pidText));
+    if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;  // still running
+    std::error_code rec;
+    removed += fs::remove(it->path(), rec) && !rec;
+  }
+  return removed;
+}
+
 }  // namespace app

@@ -11,7 +11,7 @@
 // Atomicity: ffmpeg writes `.tmp-PID-NAME` beside the output; finish() renames it into place.
 // Destroying an unfinished encoder (an exception, an interrupt) kills ffmpeg and removes the
 // temporary. ffmpeg is started with PR_SET_PDEATHSIG, so it dies with talkinghead even on
-// SIGKILL; th::sweepStaleStaging() (common/staged_folder.h) removes what such a kill left.
+// SIGKILL; sweepStaleMp4Temporaries() removes what such a kill left.
 #include <sys/types.h>
 
 #include <condition_variable>
@@ -79,5 +79,9 @@ class Mp4Encoder {
   std::string m_ffmpegSaid;  // the tail of ffmpeg's stderr
   std::thread m_writer, m_stderrReader;
 };
+
+// Removes `.tmp-PID-*` files in `dir` whose PID no longer runs (left by a killed talkinghead).
+// Returns how many; errors are ignored (housekeeping).
+int sweepStaleMp4Temporaries(const std::filesystem::path& dir);
 
 }  // namespace app
