@@ -1,8 +1,8 @@
 #include "render_job.h"
 
 #include <chrono>
-#include <fstream>
 #include <cstdio>
+#include <fstream>
 #include <memory>
 
 #include "common/error.h"
@@ -97,9 +97,9 @@ RenderResult renderStream(const RenderRequest& q) {
     // The completion marker: what the folder holds (read by nothing but people and the next
     // render, which replaces a folder only when it finds this file).
     std::ofstream marker(staged->path() / "frames.json", std::ios::binary);
-    marker << "{\"format\": \"talkinghead-frames\", \"first\": " << q.first << ", \"last\": " << q.last
-           << ", \"fps\": " << q.fps << ", \"width\": " << q.width << ", \"height\": " << q.height
-           << ", \"pattern\": \"frame_%05d.png\"}\n";
+    marker << "{\"format\": \"talkinghead-frames\", \"first\": " << q.first
+           << ", \"last\": " << q.last << ", \"fps\": " << q.fps << ", \"width\": " << q.width
+           << ", \"height\": " << q.height << ", \"pattern\": \"frame_%05d.png\"}\n";
     marker.close();
     if (!marker) throw th::EnvironmentError("cannot write frames.json in " + q.pngDir->string());
     staged->commit();

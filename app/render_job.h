@@ -35,9 +35,9 @@ struct RenderRequest {
   // frame_NNNNN.png (NNNNN = stream frame index) and frames.json (the range, fps, size); the
   // folder must be absent, empty or an earlier render's (holding frames.json).
   std::optional<std::filesystem::path> pngDir;
-  std::optional<std::filesystem::path> mp4;     // needs ffmpeg
-  std::filesystem::path ffmpeg;                 // found beforehand (findExecutable)
-  std::optional<std::filesystem::path> wav;     // muxed into the MP4
+  std::optional<std::filesystem::path> mp4;  // needs ffmpeg
+  std::filesystem::path ffmpeg;              // found beforehand (findExecutable)
+  std::optional<std::filesystem::path> wav;  // muxed into the MP4
   int pngThreads = 2;
   std::function<void(int done, int total)> progress;           // may be empty
   std::function<void(const std::string& deviceLine)> started;  // after the device is up

@@ -66,7 +66,8 @@ inline std::string shellQuoted(const std::filesystem::path& p) {
 inline bool processMentions(const std::filesystem::path& path) {
   const std::string s = path.string();
   if (s.empty()) return false;
-  return runCommand("pgrep -f " + shellQuoted("[" + s.substr(0, 1) + "]" + s.substr(1))).status == 0;
+  return runCommand("pgrep -f " + shellQuoted("[" + s.substr(0, 1) + "]" + s.substr(1))).status ==
+         0;
 }
 
 #ifdef TH_TALKINGHEAD_EXE
