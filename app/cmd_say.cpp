@@ -218,7 +218,8 @@ void runSay(const SayArgs& a) {
   }
   if (a.play) {
     const int status =
-        runChild(quoted(self()) + " play" + common + " --camera " + quoted(a.camera));
+        runChild(quoted(self()) + " play" + common + " --camera " + quoted(a.camera) +
+                 (a.playFrames > 0 ? " --exit-after-frames " + std::to_string(a.playFrames) : ""));
     if (status != 0)
       throw th::EnvironmentError("play failed (exit " + std::to_string(status) + ")");
   }

@@ -25,13 +25,15 @@ RenderResult renderStream(const RenderRequest& q) {
   const int count = static_cast<int>(q.frames->size());
   const int total = q.last - q.first + 1;
 
-  // Outputs first: a folder that cannot be written fails before the GPU is touched.
+  // Outputs first: a folder that cannot be written fails before the GPU is touched. Beside
+  // each output, what a killed render left there (an MP4 temporary) is swept.
   std::unique_ptr<th::StagedFolder> staged;
   // The folder may hold an earlier render (its frames.json says so) or nothing at all.
   if (q.pngDir) staged = std::make_unique<th::StagedFolder>(*q.pngDir, "frames.json", "--out");
-  if (q.mp4) {
+  for (const auto& out : {q.pngDir, q.mp4}) {
+    if (!out) continue;
+    const fs::path dir = out->parent_path().empty() ? fs::path(".") : out->parent_path();
     std::error_code ec;
-    const fs::path dir = q.mp4->parent_path().empty() ? fs::path(".") : q.mp4->parent_path();
     fs::create_directories(dir, ec);
     sweepStaleMp4Temporaries(dir);
   }

@@ -260,13 +260,13 @@ TEST(Say, TimedPhonemesFromAnotherTtsAndMp4) {
 }
 
 // --play opens `play`'s window with the speech and its audio (under Xvfb here, quitting after
-// 20 frames as only a test does).
+// 5 frames as only a test does).
 TEST(Say, PlaysInAWindowUnderXvfb) {
   if (runCommand("command -v xvfb-run").status != 0) GTEST_SKIP() << "xvfb-run not installed";
   const fs::path dir = th::test::freshTempDir("say_play");
   const CommandResult r =
       runCommand("timeout 120 xvfb-run -a " + exe() +
-                 " say --text 'Hello, Bob.' --play --play-frames 20 --out " + q(dir / "out"));
+                 " say --text 'Hello, Bob.' --play --play-frames 5 --out " + q(dir / "out"));
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("presented"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(dir / "out" / "speech.fap"));
