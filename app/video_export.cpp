@@ -70,8 +70,8 @@ Mp4Encoder::Mp4Encoder(const fs::path& ffmpeg, const Mp4Settings& settings) : m_
   const std::string size = std::to_string(settings.width) + "x" + std::to_string(settings.height);
   const std::string fps = fixed(settings.fps);
   std::vector<std::string> args = {
-      ffmpeg.string(), "-nostdin", "-y", "-loglevel",  "error", "-f", "rawvideo", "-pix_fmt",
-      "rgba",          "-s",       size, "-framerate", fps,     "-i", "pipe:0"};
+      ffmpeg.string(), "-nostdin", "-xerror", "-y", "-loglevel",  "error", "-f", "rawvideo",
+      "-pix_fmt",      "rgba",     "-s",      size, "-framerate", fps,     "-i", "pipe:0"};
   if (settings.wav)
     args.insert(args.end(),
                 {"-ss", fixed(settings.audioOffsetSeconds), "-i", settings.wav->string()});
@@ -227,8 +227,15 @@ void Mp4Encoder::finish() {
   m_pid = -1;
   m_finished = true;
   std::error_code ec;
-  const bool ok =
-      !m_pipeFailed && WIFEXITED(status) && WEXITSTATUS(status) == 0 && fs::exists(m_tmp, ec);
+  // At -loglevel error ffmpeg says nothing unless something went wrong; it can exit 0 after a
+  // failed write of the file (disk full), so anything it said fails the encode too.
+  bool quiet = false;
+  {
+    std::lock_guard lock(m_mutex);
+    quiet = m_ffmpegSaid.find_first_not_of(" \t\r\n") == std::string::npos;
+  }
+  const bool ok = !m_pipeFailed && quiet && WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
+                  fs::exists(m_tmp, ec) && fs::file_size(m_tmp, ec) > 0;
   if (!ok) {
     fs::remove(m_tmp, ec);
     m_finished = false;  // let fail() report; abort() has nothing left to do but remove

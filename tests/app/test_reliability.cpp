@@ -476,3 +476,79 @@ TEST(FitFaults, DiskFullOrARenameErrorAtTheNthCallKeepsTheOldFolderOrTheNewOne) 
 }
 
 }  // namespace
+
+namespace {
+
+double videoSeconds(const fs::path& mp4) {
+  const CommandResult r = th::test::runCommand(
+      "ffprobe -v error -select_streams v:0 -show_entries stream=duration -of default=nw=1:nk=1 " +
+      q(mp4));
+  return r.status == 0 ? std::atof(r.output.c_str()) : -1.0;
+}
+
+// The same matrix for `render --mp4 --out`: the n-th file write (PNG frames, frames.json, and —
+// LD_PRELOAD reaches the child — ffmpeg's MP4) or the n-th rename fails. After every run the
+// previous frames folder and MP4 are intact (exit 3) or both new ones complete (exit 0), and
+// nothing else is left in the folder.
+TEST(RenderFaults, DiskFullOrARenameErrorKeepsTheOldFramesAndVideoOrWritesTheNewOnes) {
+  if (th::test::runCommand(kExe + " render --help").status != 0)
+    GTEST_SKIP() << "built without the engine: no render command";
+  if (th::test::runCommand("command -v ffmpeg").status != 0) GTEST_SKIP() << "ffmpeg not installed";
+  const fs::path dir = th::test::freshTempDir("reliability_render_faults");
+  const std::string fap = (th::test::sourceDir() / "content/faps/demo.fap").string();
+  auto args = [&](const char* frames) {
+    return "render --fap " + q(fap) + " --size 48x48 --frames " + frames + " --out " +
+           q(dir / "frames") + " --mp4 " + q(dir / "v.mp4");
+  };
+  ASSERT_EQ(run(args("0:5")).status, 0);
+  std::string oldMarker = slurp(dir / "frames" / "frames.json");
+  const std::string oldFrame = slurp(dir / "frames" / "frame_00003.png");
+  std::string oldVideo = slurp(dir / "v.mp4");
+  for (const char* fault : {"TH_FAULT_WRITE_AT", "TH_FAULT_RENAME_AT"}) {
+    int failed = 0, survived = 0;
+    for (int n = 1; n < 5000; n = n < 12 ? n + 1 : n * 3 / 2) {
+      SCOPED_TRACE(std::string(fault) + "=" + std::to_string(n));
+      const CommandResult r =
+          th::test::runCommand("LD_PRELOAD=" + q(TH_FAULT_SHIM) + " " + fault + "=" +
+                               std::to_string(n) + " timeout 300 " + kExe + " " + args("6:9"));
+      const bool injected = r.output.find("fault-shim: injected") != std::string::npos;
+      // Each output is the old one, untouched, or the new one, complete (the two outputs are
+      // two renames: a fault between them may leave one old and one new).
+      const bool oldFrames = slurp(dir / "frames" / "frames.json") == oldMarker &&
+                             slurp(dir / "frames" / "frame_00003.png") == oldFrame;
+      const bool newFrames = slurp(dir / "frames" / "frames.json") != oldMarker &&
+                             fs::exists(dir / "frames" / "frame_00009.png") &&
+                             !fs::exists(dir / "frames" / "frame_00003.png");
+      const bool oldMp4 = slurp(dir / "v.mp4") == oldVideo;
+      const bool newMp4 = !oldMp4 && std::abs(videoSeconds(dir / "v.mp4") - 4 / 25.0) < 0.02;
+      if (r.status == 0) {
+        EXPECT_TRUE(newFrames);
+        EXPECT_TRUE(newMp4);
+        ++survived;
+      } else {
+        EXPECT_TRUE(injected) << r.output;
+        EXPECT_EQ(r.status, 3) << r.output;
+        EXPECT_TRUE(oldFrames || newFrames) << "a mixed or broken frames folder";
+        EXPECT_TRUE(oldMp4 || newMp4) << "a broken MP4";
+        ++failed;
+      }
+      EXPECT_TRUE(others(dir, {"frames", "v.mp4"}).empty())
+          << others(dir, {"frames", "v.mp4"}).front();
+      if (!injected) break;         // past the run's last call: the matrix is complete
+      if (!oldFrames || !oldMp4) {  // back to the old outputs
+        ASSERT_EQ(run(args("0:5")).status, 0);
+        oldMarker = slurp(dir / "frames" / "frames.json");
+        oldVideo = slurp(dir / "v.mp4");
+      }
+    }
+    // Writes: many (frames, frames.json, ffmpeg's MP4); renames: two (the MP4, the folder swap).
+    EXPECT_GE(failed, std::string(fault) == "TH_FAULT_WRITE_AT" ? 4 : 2)
+        << fault << ": the faults never hit the outputs";
+    EXPECT_GE(survived, 1) << fault;
+    std::cout << "render fault matrix: " << fault << " " << failed
+              << " runs failed cleanly (exit 3, old frames and MP4 intact), " << survived
+              << " completed\n";
+  }
+}
+
+}  // namespace

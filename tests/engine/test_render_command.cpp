@@ -228,7 +228,8 @@ TEST(RenderCommand, InterruptsLeaveNothingBehind) {
   for (const char* sig : {"INT", "TERM"}) {
     // Started in the background, signalled once frames flow (the progress line), then reaped.
     r = runCommand("(" + render + " 2>'" + (dir / "log").string() +
-                   "' & p=$!; for i in $(seq 200); do grep -q frames '" + (dir / "log").string() +
+                   "' & p=$!; for i in $(seq 200); do grep -q \"frames (\" '" +
+                   (dir / "log").string() +
                    "' 2>/dev/null && break; sleep 0.1; done; sleep 0.5; kill -" + sig +
                    " $p; wait $p; echo status=$?)");
     const int expected = std::string(sig) == "INT" ? 130 : 143;
@@ -242,7 +243,8 @@ TEST(RenderCommand, InterruptsLeaveNothingBehind) {
       ADD_FAILURE() << "SIG" << sig << " left " << e.path();
   }
   r = runCommand("(" + render + " 2>'" + (dir / "log").string() +
-                 "' & p=$!; for i in $(seq 200); do grep -q frames '" + (dir / "log").string() +
+                 "' & p=$!; for i in $(seq 200); do grep -q \"frames (\" '" +
+                 (dir / "log").string() +
                  "' 2>/dev/null && break; sleep 0.1; done; sleep 0.5; kill -KILL $p; wait $p; "
                  "sleep 1; echo status=$?)");
   EXPECT_FALSE(th::test::processMentions(dir / "out")) << "ffmpeg outlived a SIGKILLed render";

@@ -7,21 +7,10 @@
 // times must equal the CPU rig's positions within the tolerance. Exits 1 on any failure.
 import fs from 'node:fs';
 import path from 'node:path';
+import {gltfFiles} from './gltf_files.mjs';
 import * as THREE from 'three';
 import {GLTFLoader} from 'three/examples/jsm/loaders/GLTFLoader.js';
 
-function files(args) {
-  const out = [];
-  for (const a of args) {
-    if (fs.statSync(a).isDirectory()) {
-      for (const f of fs.readdirSync(a).sort())
-        if (/\.(glb|gltf)$/i.test(f)) out.push(path.join(a, f));
-    } else {
-      out.push(a);
-    }
-  }
-  return out;
-}
 
 // Node 20 lacks ProgressEvent, which three's FileLoader raises while fetching a data: URI buffer.
 if (typeof globalThis.ProgressEvent === 'undefined')
@@ -73,7 +62,7 @@ function posedPositions(root, out) {
 
 let failures = 0;
 const fail = (file, msg) => { console.log(`FAIL ${path.basename(file)}: ${msg}`); failures++; };
-const list = files(process.argv.slice(2));
+const list = gltfFiles(process.argv.slice(2));
 if (list.length === 0) { console.error('three_check.mjs: no files'); process.exit(2); }
 for (const file of list) {
   let gltf;

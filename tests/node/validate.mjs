@@ -3,22 +3,11 @@
 // (infos and hints are printed, not failures), 2 when no file was given or found.
 import fs from 'node:fs';
 import path from 'node:path';
+import {gltfFiles} from './gltf_files.mjs';
 import validator from 'gltf-validator';
 
-function files(args) {
-  const out = [];
-  for (const a of args) {
-    if (fs.statSync(a).isDirectory()) {
-      for (const f of fs.readdirSync(a).sort())
-        if (/\.(glb|gltf)$/i.test(f)) out.push(path.join(a, f));
-    } else {
-      out.push(a);
-    }
-  }
-  return out;
-}
 
-const list = files(process.argv.slice(2));
+const list = gltfFiles(process.argv.slice(2));
 if (list.length === 0) {
   console.error('validate.mjs: no .glb or .gltf files given');
   process.exit(2);

@@ -16,6 +16,7 @@
 #include "faps/high_level.h"
 #include "speech/lip_sync_metrics.h"
 #include "speech/phonemes.h"
+#include "speech/wav_writer.h"
 #include "test_support.h"
 #include "wav_info.h"
 
@@ -283,23 +284,10 @@ TEST(Say, BadInputIsRefusedWithoutOutput) {
   std::ofstream(dir / "long.pho") << "_ 50\na 8000\n";
   std::ofstream(dir / "bad.txt", std::ios::binary) << "caf\xe9";
   {
-    std::ofstream wav(dir / "short.wav", std::ios::binary);  // 0.5 s of silence
-    const uint32_t rate = 16000, bytes = rate;
-    auto u32 = [&](uint32_t v) { wav.write(reinterpret_cast<const char*>(&v), 4); };
-    auto u16 = [&](uint16_t v) { wav.write(reinterpret_cast<const char*>(&v), 2); };
-    wav.write("RIFF", 4);
-    u32(36 + bytes);
-    wav.write("WAVEfmt ", 8);
-    u32(16);
-    u16(1);
-    u16(1);
-    u32(rate);
-    u32(rate * 2);
-    u16(2);
-    u16(16);
-    wav.write("data", 4);
-    u32(bytes);
-    for (uint32_t i = 0; i < bytes / 2; ++i) u16(0);
+    speech::WavWriter wav(dir / "short.wav", 16000);  // 0.5 s of silence
+    const std::vector<int16_t> silence(8000, 0);
+    wav.write(silence.data(), silence.size());
+    wav.finish();
   }
   const Case cases[] = {
       {"--text ''", "give exactly one"},
