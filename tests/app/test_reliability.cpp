@@ -546,8 +546,8 @@ TEST(RenderFaults, DiskFullOrARenameErrorKeepsTheOldFramesAndVideoOrWritesTheNew
         << fault << ": the faults never hit the outputs";
     EXPECT_GE(survived, 1) << fault;
     std::cout << "render fault matrix: " << fault << " " << failed
-              << " runs failed cleanly (exit 3, old frames and MP4 intact), " << survived
-              << " completed\n";
+              << " runs failed cleanly (exit 3; frames and MP4 each old or new, whole), "
+              << survived << " completed\n";
   }
 }
 
