@@ -67,10 +67,7 @@ void hashFile(Fnv& f, const fs::path& p) {
 std::vector<Job> readBatchManifest(const fs::path& manifest) {
   const std::string file = manifest.string();
   std::error_code ec;
-  if (!fs::is_regular_file(manifest, ec)) throw th::InputError(file, 0, "not a regular file");
-  if (fs::file_size(manifest, ec) > kMaxManifest)
-    throw th::InputError(file, 0, "larger than 64 MiB");
-  const std::string text = th::readWholeFile(manifest);
+  const std::string text = th::readWholeFile(manifest, kMaxManifest);
   const fs::path base = manifest.parent_path().empty() ? fs::path(".") : manifest.parent_path();
   std::vector<Job> jobs;
   std::map<fs::path, int> writers;  // output → line

@@ -126,13 +126,10 @@ void registerRenderCommand(CLI::App& cli) {
     const Face face = loadFace(facePath);
     const faps::FaceRig rig = buildRig(face, play.rig);
     const engine::DeformableMesh mesh = toDeformableMesh(face, rig);
-    std::vector<std::array<double, faps::kFapCount>> values;
-    values.reserve(resolved.size());
-    for (const auto& frame : resolved) values.push_back(faps::lowLevelValues(frame));
 
     request.rig = &rig;
     request.mesh = &mesh;
-    request.frames = &values;
+    request.frames = &resolved;
     request.fps = stream.fps;
     request.first = first;
     request.last = last;

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
@@ -118,11 +119,6 @@ void runSay(const SayArgs& a) {
   if (a.phonemes.empty() && !a.wav.empty())
     throw th::InputError("--wav", 0, "--wav goes with --phonemes (the text path makes its own)");
   if (a.out.empty()) throw th::InputError("--out", 0, "an output folder is required");
-  if (a.rate < 80 || a.rate > 450)
-    throw th::InputError("--rate", 0, "must be within 80..450 words per minute");
-  if (a.pitch < 0 || a.pitch > 100) throw th::InputError("--pitch", 0, "must be within 0..100");
-  if (!std::isfinite(a.fps) || a.fps < 1 || a.fps > 240)
-    throw th::InputError("--fps", 0, "must be a number within 1..240");
   if (a.play && a.mp4.empty() && ::getenv("DISPLAY") == nullptr &&
       ::getenv("WAYLAND_DISPLAY") == nullptr)
     throw th::EnvironmentError("--play needs a display (DISPLAY is not set); try --mp4");
@@ -134,14 +130,7 @@ void runSay(const SayArgs& a) {
   if (!a.expression.empty())
     std::tie(so.liveliness.expression, so.liveliness.intensity) = parseExpression(a.expression);
   std::string text = a.text;
-  if (!a.textFile.empty()) {
-    std::error_code ec;
-    if (!fs::is_regular_file(a.textFile, ec))
-      throw th::InputError(a.textFile, 0, "not a regular file");
-    if (fs::file_size(a.textFile, ec) > kMaxTextBytes)
-      throw th::InputError(a.textFile, 0, "larger than 4 MiB of text");
-    text = th::readWholeFile(a.textFile);
-  }
+  if (!a.textFile.empty()) text = th::readWholeFile(a.textFile, kMaxTextBytes);
   if (text.size() > kMaxTextBytes) throw th::InputError("--text", 0, "longer than 4 MiB");
   // The face's ranges of motion bound every FAP (the default face when --model is not given).
   const fs::path facePath = faceOrDefault(a.model, "--model");
@@ -236,9 +225,15 @@ void registerSayCommand(CLI::App& cli) {
   cmd->add_option("--wav", a.wav, "the audio the --phonemes time");
   cmd->add_option("--out", a.out, "output folder (replaced whole when done)");
   cmd->add_option("--voice", a.voice, "espeak-ng voice (say --list-voices)")->capture_default_str();
-  cmd->add_option("--rate", a.rate, "words per minute (80..450)")->capture_default_str();
-  cmd->add_option("--pitch", a.pitch, "base pitch (0..100)")->capture_default_str();
-  cmd->add_option("--fps", a.fps, "frame rate of speech.fap")->capture_default_str();
+  cmd->add_option("--rate", a.rate, "words per minute")
+      ->check(CLI::Range(80, 450))
+      ->capture_default_str();
+  cmd->add_option("--pitch", a.pitch, "base pitch")
+      ->check(CLI::Range(0, 100))
+      ->capture_default_str();
+  cmd->add_option("--fps", a.fps, "frame rate of speech.fap")
+      ->check(FiniteRange(1, 240))
+      ->capture_default_str();
   cmd->add_option(
       "--expression", a.expression,
       "blend an expression, NAME:INTENSITY (joy:0.6; joy sadness anger fear disgust surprise)");

@@ -2,13 +2,15 @@
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 
+#include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/json_file.h"
 #include "common/staged_folder.h"
 #include "engine/renderer.h"
 #include "engine_face.h"
+#include "faps/high_level.h"
 #include "frame_writer.h"
 #include "interrupt.h"
 #include "video_export.h"
@@ -35,7 +37,7 @@ RenderResult renderStream(const RenderRequest& q) {
     const fs::path dir = out->parent_path().empty() ? fs::path(".") : out->parent_path();
     std::error_code ec;
     fs::create_directories(dir, ec);
-    sweepStaleMp4Temporaries(dir);
+    th::sweepStaleEntries(dir, ".tmp-");  // Mp4Encoder's temporaries: .tmp-PID-NAME
   }
 
   engine::RendererOptions ro;
@@ -69,28 +71,33 @@ RenderResult renderStream(const RenderRequest& q) {
   const auto start = std::chrono::steady_clock::now();
   // Double-buffered: frame i+1 is submitted before frame i is read back, so the device renders
   // it while the host copies frame i to the encoder and the PNG writers.
+  // A lost or hung device: the outputs of earlier runs stay as they were.
+  auto onDevice = [&](auto&& call) -> decltype(call()) {
+    try {
+      return call();
+    } catch (const th::EnvironmentError& e) {
+      throw th::EnvironmentError(std::string(e.what()) + "; nothing written" +
+                                 (q.mp4 ? " (no MP4 written)" : ""));
+    }
+  };
   auto submit = [&](int i) {
     const engine::Camera cam = engine::presetCamera(q.camera, box, aspect, i, count);
-    renderer.submit(frameInput(*q.rig, (*q.frames)[static_cast<size_t>(i)]), cam);
+    const auto values = faps::lowLevelValues((*q.frames)[static_cast<size_t>(i)]);
+    onDevice([&] { renderer.submit(frameInput(*q.rig, values), cam); });
   };
-  try {
-    submit(q.first);
-    for (int i = q.first; i <= q.last; ++i) {
-      throwIfInterrupted();
-      if (i < q.last) submit(i + 1);
-      const engine::RgbaImage& image = renderer.collect();
-      if (encoder) encoder->push(image.pixels.data());  // a copy; the pipe is fed meanwhile
-      if (writer) {
-        char name[32];
-        std::snprintf(name, sizeof name, "frame_%05d.png", i);
-        writer->push(staged->path() / name, image);  // encoded on the writer threads
-      }
-      if (q.progress) q.progress(i - q.first + 1, total);
+  submit(q.first);
+  for (int i = q.first; i <= q.last; ++i) {
+    throwIfInterrupted();
+    if (i < q.last) submit(i + 1);
+    const engine::RgbaImage& image =
+        onDevice([&]() -> const engine::RgbaImage& { return renderer.collect(); });
+    if (encoder) encoder->push(image.pixels.data());  // a copy; the pipe is fed meanwhile
+    if (writer) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%05d.png", i);
+      writer->push(staged->path() / name, image);  // encoded on the writer threads
     }
-  } catch (const th::EnvironmentError& e) {
-    // A lost or hung device: the outputs of earlier runs stay as they were.
-    throw th::EnvironmentError(std::string(e.what()) + "; nothing written" +
-                               (q.mp4 ? " (no MP4 written)" : ""));
+    if (q.progress) q.progress(i - q.first + 1, total);
   }
   throwIfInterrupted();
   if (writer) writer->finish();
@@ -98,12 +105,13 @@ RenderResult renderStream(const RenderRequest& q) {
   if (staged) {
     // The completion marker: what the folder holds (read by nothing but people and the next
     // render, which replaces a folder only when it finds this file).
-    std::ofstream marker(staged->path() / "frames.json", std::ios::binary);
-    marker << "{\"format\": \"talkinghead-frames\", \"first\": " << q.first
-           << ", \"last\": " << q.last << ", \"fps\": " << q.fps << ", \"width\": " << q.width
-           << ", \"height\": " << q.height << ", \"pattern\": \"frame_%05d.png\"}\n";
-    marker.close();
-    if (!marker) throw th::EnvironmentError("cannot write frames.json in " + q.pngDir->string());
+    th::writeJsonFile(staged->path() / "frames.json", {{"format", "talkinghead-frames"},
+                                                       {"first", q.first},
+                                                       {"last", q.last},
+                                                       {"fps", q.fps},
+                                                       {"width", q.width},
+                                                       {"height", q.height},
+                                                       {"pattern", "frame_%05d.png"}});
     staged->commit();
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

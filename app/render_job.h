@@ -18,6 +18,7 @@
 #include "engine/camera.h"
 #include "engine/deformable_mesh.h"
 #include "faps/face_rig.h"
+#include "faps/fap_stream.h"
 #include "faps/fap_table.h"
 
 namespace app {
@@ -25,8 +26,9 @@ namespace app {
 struct RenderRequest {
   const faps::FaceRig* rig = nullptr;            // the CPU rig (FAP values → coefficients, bones)
   const engine::DeformableMesh* mesh = nullptr;  // toDeformableMesh(face, *rig)
-  // Low-level FAP values per stream frame (faps::lowLevelValues of the resolved frames).
-  const std::vector<std::array<double, faps::kFapCount>>* frames = nullptr;
+  // The stream's resolved frames (faps::resolveFrames); each rendered one's low-level values
+  // are taken as it is submitted.
+  const std::vector<faps::ResolvedFrame>* frames = nullptr;
   double fps = 25.0;
   int first = 0, last = -1;  // inclusive range of stream frames to render
   int width = 512, height = 512, samples = 4;

@@ -165,8 +165,10 @@ void Mp4Encoder::push(const uint8_t* rgba) {
   std::unique_lock lock(m_mutex);
   m_changed.wait(lock, [&] { return !m_free.empty() || m_pipeFailed; });
   if (m_pipeFailed) {
+    const std::string why = m_pipeError;
     lock.unlock();
-    fail("ffmpeg stopped reading frames (" + m_pipeError + ")");
+    abort();
+    throw failure("ffmpeg stopped reading frames (" + why + ")");
   }
   std::vector<uint8_t> frame = std::move(m_free.back());
   m_free.pop_back();
@@ -177,8 +179,7 @@ void Mp4Encoder::push(const uint8_t* rgba) {
   m_changed.notify_all();
 }
 
-void Mp4Encoder::fail(const std::string& what) {
-  abort();
+th::EnvironmentError Mp4Encoder::failure(const std::string& what) {
   std::string said;
   {
     std::lock_guard lock(m_mutex);
@@ -186,8 +187,8 @@ void Mp4Encoder::fail(const std::string& what) {
                ? "…" + m_ffmpegSaid.substr(m_ffmpegSaid.size() - kStderrTail)
                : m_ffmpegSaid;
   }
-  throw th::EnvironmentError(what + "; no MP4 written" +
-                             (said.empty() ? std::string() : ". ffmpeg said:\n" + said));
+  return th::EnvironmentError(what + "; no MP4 written" +
+                              (said.empty() ? std::string() : ". ffmpeg said:\n" + said));
 }
 
 void Mp4Encoder::abort() noexcept {
@@ -238,9 +239,8 @@ void Mp4Encoder::finish() {
                   fs::exists(m_tmp, ec) && fs::file_size(m_tmp, ec) > 0;
   if (!ok) {
     fs::remove(m_tmp, ec);
-    m_finished = false;  // let fail() report; abort() has nothing left to do but remove
-    fail("ffmpeg failed (status " + std::to_string(status) +
-         (m_pipeFailed ? ", pipe: " + m_pipeError : std::string()) + ")");
+    throw failure("ffmpeg failed (status " + std::to_string(status) +
+                  (m_pipeFailed ? ", pipe: " + m_pipeError : std::string()) + ")");
   }
   fs::rename(m_tmp, m_settings.output, ec);
   if (ec) {
@@ -248,25 +248,6 @@ void Mp4Encoder::finish() {
     throw th::EnvironmentError("cannot move the MP4 into place: " + m_settings.output.string() +
                                " (" + ec.message() + ")");
   }
-}
-
-int sweepStaleMp4Temporaries(const fs::path& dir) {
-  int removed = 0;
-  std::error_code ec;
-  for (fs::directory_iterator it(dir.empty() ? fs::path(".") : dir, ec), end; !ec && it != end;
-       it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (name.rfind(".tmp-", 0) != 0 || !it->is_regular_file(ec)) continue;
-    const size_t dash = name.find('-', 5);
-    if (dash == std::string::npos || dash == 5 || dash - 5 > 9) continue;
-    const std::string pidText = name.substr(5, dash - 5);
-    if (pidText.find_first_not_of("0123456789") != std::string::npos) continue;
-    const auto pid = static_cast<pid_t>(std::stol(pidText));
-    if (pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;  // still running
-    std::error_code rec;
-    removed += fs::remove(it->path(), rec) && !rec;
-  }
-  return removed;
 }
 
 }  // namespace app

@@ -11,7 +11,7 @@
 // Atomicity: ffmpeg writes `.tmp-PID-NAME` beside the output; finish() renames it into place.
 // Destroying an unfinished encoder (an exception, an interrupt) kills ffmpeg and removes the
 // temporary. ffmpeg is started with PR_SET_PDEATHSIG, so it dies with talkinghead even on
-// SIGKILL; sweepStaleMp4Temporaries() removes what such a kill left.
+// SIGKILL; th::sweepStaleEntries(dir, ".tmp-") removes what such a kill left.
 #include <sys/types.h>
 
 #include <condition_variable>
@@ -24,6 +24,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "common/error.h"
 
 namespace app {
 
@@ -61,7 +63,8 @@ class Mp4Encoder {
   void writerLoop();
   void stderrLoop();
   void abort() noexcept;
-  [[noreturn]] void fail(const std::string& what);
+  // The error to throw: `what` and the end of what ffmpeg said.
+  th::EnvironmentError failure(const std::string& what);
 
   Mp4Settings m_settings;
   std::filesystem::path m_tmp;
@@ -79,9 +82,5 @@ class Mp4Encoder {
   std::string m_ffmpegSaid;  // the tail of ffmpeg's stderr
   std::thread m_writer, m_stderrReader;
 };
-
-// Removes `.tmp-PID-*` files in `dir` whose PID no longer runs (left by a killed talkinghead).
-// Returns how many; errors are ignored (housekeeping).
-int sweepStaleMp4Temporaries(const std::filesystem::path& dir);
 
 }  // namespace app

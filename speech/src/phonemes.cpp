@@ -17,12 +17,7 @@ constexpr size_t kMaxPhonemeFile = 64u << 20;  // 64 MiB of text: hours of speec
 constexpr double kMaxSeconds = 24 * 3600.0;
 
 std::string readCapped(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw th::InputError(path.string(), 0, "not a regular file");
-  if (std::filesystem::file_size(path, ec) > kMaxPhonemeFile)
-    throw th::InputError(path.string(), 0, "larger than 64 MiB");
-  return th::readWholeFile(path);
+  return th::readWholeFile(path, kMaxPhonemeFile);
 }
 }  // namespace
 

@@ -77,9 +77,9 @@ int main(int argc, char** argv) {
     const engine::DeformableMesh mesh = app::toDeformableMesh(face, rig);
     const faps::FapStream stream = faps::readFap(fapPath);
     const auto resolved = faps::resolveFrames(stream);
-    std::vector<std::array<double, faps::kFapCount>> values;
+    std::vector<faps::ResolvedFrame> frames;  // the stream, looped to frameCount
     for (int i = 0; i < frameCount; ++i)
-      values.push_back(faps::lowLevelValues(resolved[static_cast<size_t>(i) % resolved.size()]));
+      frames.push_back(resolved[static_cast<size_t>(i) % resolved.size()]);
     const fs::path dir =
         fs::temp_directory_path() / ("bench_render_video_" + std::to_string(getpid()));
     fs::create_directories(dir);
@@ -101,12 +101,12 @@ int main(int argc, char** argv) {
         renderer.setMesh(mesh);
         const engine::Box box = app::faceBox(rig);
         renderer.render(
-            app::frameInput(rig, values[0]),
+            app::frameInput(rig, faps::lowLevelValues(frames[0])),
             engine::presetCamera(engine::CameraPreset::Front, box, 1.0f, 0, frameCount));
         const auto t0 = Clock::now();
         for (int i = 0; i < frameCount; ++i) {
           const engine::RgbaImage& image = renderer.render(
-              app::frameInput(rig, values[static_cast<size_t>(i)]),
+              app::frameInput(rig, faps::lowLevelValues(frames[static_cast<size_t>(i)])),
               engine::presetCamera(engine::CameraPreset::Front, box, 1.0f, i, frameCount));
           kept[static_cast<size_t>(i)] = image.pixels;
         }
@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
       app::RenderRequest q;
       q.rig = &rig;
       q.mesh = &mesh;
-      q.frames = &values;
+      q.frames = &frames;
       q.fps = stream.fps;
       q.first = 0;
       q.last = frameCount - 1;
