@@ -2,6 +2,7 @@
 # Library part: face folders and shared CLI helpers (also used by tests).
 add_library(th_app STATIC
   batch.cpp
+  edit_script.cpp
   edit_session.cpp
   face_folder.cpp
   fit_face.cpp

@@ -73,7 +73,7 @@ void upload(engine::Renderer& r, const EditScene& scene, const EditSession& sess
   r.setCagePositions(scene.cagePositions(session, view.scene, preview));
 }
 
-int runScript(EditSession& session, const EditArgs& a, const std::vector<nlohmann::json>& actions) {
+int runScript(EditSession& session, const EditArgs& a, const std::vector<EditAction>& actions) {
   const auto [width, height] = parseEditSize(a.size);
   EditScene scene(session);
   EditView view;
@@ -103,8 +103,8 @@ int runScript(EditSession& session, const EditArgs& a, const std::vector<nlohman
   int failures = 0;
   for (size_t i = 0; i < actions.size(); ++i) {
     const ActionResult r = applyAction(session, scene, view, actions[i]);
-    const std::string where = a.script + ": actions[" + std::to_string(i) + "] (" +
-                              actions[i]["action"].get<std::string>() + ")";
+    const std::string where =
+        a.script + ": actions[" + std::to_string(i) + "] (" + editActionName(actions[i].kind) + ")";
     if (!r.ok) {
       std::cerr << "edit: " << where << ": " << r.message << "\n";
       ++failures;
@@ -382,8 +382,19 @@ void registerEditCommand(CLI::App& cli) {
     if (a.headless && a.script.empty()) throw th::InputError("--headless", 0, "needs --script");
     if (!a.render.empty() && a.script.empty())
       throw th::InputError("--render", 0, "needs --script");
+    if (!a.render.empty()) {
+      // A save swaps --out in whole (edit_session.h), which would drop frames rendered inside it.
+      const fs::path out = fs::absolute(a.out).lexically_normal();
+      const fs::path render = fs::absolute(a.render).lexically_normal();
+      const auto rel = render.lexically_relative(out);
+      if (!rel.empty() && *rel.begin() != "..")
+        throw th::InputError("--render", 0,
+                             "'" + a.render +
+                                 "' is inside --out, which a save replaces whole; "
+                                 "render somewhere else");
+    }
     parseEditSize(a.size);
-    std::vector<nlohmann::json> actions;
+    std::vector<EditAction> actions;  // decoded whole before any work: a bad step fails first
     if (!a.script.empty()) actions = readEditScript(a.script);
     EditConfig c;
     c.input = a.input;

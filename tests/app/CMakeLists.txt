@@ -20,6 +20,11 @@ add_dependencies(test_reliability th_fault_shim)
 target_compile_definitions(test_reliability PRIVATE TH_FAULT_SHIM="$<TARGET_FILE:th_fault_shim>")
 gtest_discover_tests(test_reliability DISCOVERY_TIMEOUT 60)
 
+# The edit-script decoder (GPU-free: the scripted edit's untrusted input).
+add_executable(test_edit_script test_edit_script.cpp)
+target_link_libraries(test_edit_script PRIVATE th_app th_test_support th_warnings)
+gtest_discover_tests(test_edit_script DISCOVERY_TIMEOUT 60)
+
 add_executable(test_fit_refined test_fit_refined.cpp)
 target_link_libraries(test_fit_refined PRIVATE th_app th_test_support th_warnings)
 gtest_discover_tests(test_fit_refined DISCOVERY_TIMEOUT 60)

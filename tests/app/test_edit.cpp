@@ -335,30 +335,36 @@ TEST(EditSession, ResumesPartialMarksUndoRedoAndRejectsBadDrags) {
 }
 
 // Issue 22, defect 14: vertex 1099511627776 (2^40) silently became vertex 0 (integer
-// truncation), and view zoom 0 or -1 drew blank frames; each is now a failed action that says
-// why. Defect 4: 1e400 in a script is an input error naming the file and line (exit 2).
-TEST(EditScript, OutOfRangeNumbersAreFailedActionsNotTruncatedOrDrawn) {
+// truncation), and view zoom 0 or -1 drew blank frames. A script is now decoded whole before
+// the session starts: each is an input error (exit 2) naming the file and the action's field,
+// and nothing is placed. Defect 4: 1e400 in a script is an input error naming the line.
+TEST(EditScript, OutOfRangeNumbersAreRefusedBeforeAnyWork) {
   const DefaultHead d;
   const fs::path tmp = th::test::freshTempDir("edit_ranges");
-  writeScript(tmp / "vertex.json",
-              {{{"action", "place"}, {"name", "2.1"}, {"vertex", 1099511627776LL}}});
+  writeScript(
+      tmp / "vertex.json",
+      {{{"action", "undo"}}, {{"action", "place"}, {"name", "2.1"}, {"vertex", 1099511627776LL}}});
   auto r = runCommand(editCommand(d.head, tmp / "out", tmp / "vertex.json"));
-  EXPECT_EQ(r.status, 1) << r.output;
-  EXPECT_NE(r.output.find("vertex: integer 1099511627776 is outside 0..2147483647"),
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("vertex.json: actions[1].vertex: integer 1099511627776 is outside "
+                          "0..2147483647"),
             std::string::npos)
       << r.output;
-  nlohmann::json autosave;
-  if (fs::exists(tmp / "out" / "landmarks.autosave.json")) {
-    std::ifstream(tmp / "out" / "landmarks.autosave.json") >> autosave;
-    EXPECT_TRUE(autosave["landmarks"].empty()) << "2^40 was placed: " << autosave.dump();
-  }
+  EXPECT_FALSE(fs::exists(tmp / "out" / "landmarks.autosave.json")) << "the session started";
   for (double zoom : {0.0, -1.0, 1e30}) {
     writeScript(tmp / "zoom.json", {{{"action", "view"}, {"zoom", zoom}}});
     r = runCommand(editCommand(d.head, tmp / "out", tmp / "zoom.json"));
-    EXPECT_EQ(r.status, 1) << zoom << ": " << r.output;
-    EXPECT_NE(r.output.find("zoom"), std::string::npos) << r.output;
+    EXPECT_EQ(r.status, 2) << zoom << ": " << r.output;
+    EXPECT_NE(r.output.find("actions[0].zoom"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("is outside 0.2..20"), std::string::npos) << r.output;
   }
+  // Two place targets at once were resolved silently by precedence; now they are refused.
+  writeScript(tmp / "two.json",
+              {{{"action", "place"}, {"name", "2.1"}, {"vertex", 3}, {"position", {0, 0, 0}}}});
+  r = runCommand(editCommand(d.head, tmp / "out", tmp / "two.json"));
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("place needs exactly one of vertex, position, pixel"), std::string::npos)
+      << r.output;
   writeScript(tmp / "zoom_ok.json", {{{"action", "view"}, {"zoom", 2.0}, {"yaw", 30}}});
   r = runCommand(editCommand(d.head, tmp / "out", tmp / "zoom_ok.json"));
   EXPECT_EQ(r.status, 0) << r.output;

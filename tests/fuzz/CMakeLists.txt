@@ -16,6 +16,11 @@ add_executable(fuzz_arkit_capture_reader fuzz_arkit_capture_reader.cpp ${PROJECT
 target_include_directories(fuzz_arkit_capture_reader PRIVATE ${PROJECT_SOURCE_DIR}/app)
 target_link_libraries(fuzz_arkit_capture_reader PRIVATE th_faps th_common th_warnings)
 target_link_options(fuzz_arkit_capture_reader PRIVATE -fsanitize=fuzzer)
+# The edit script (app/edit_script.cpp, compiled in: it needs only common).
+add_executable(fuzz_edit_script_reader fuzz_edit_script_reader.cpp ${PROJECT_SOURCE_DIR}/app/edit_script.cpp)
+target_include_directories(fuzz_edit_script_reader PRIVATE ${PROJECT_SOURCE_DIR}/app)
+target_link_libraries(fuzz_edit_script_reader PRIVATE th_common th_warnings)
+target_link_options(fuzz_edit_script_reader PRIVATE -fsanitize=fuzzer)
 # The face manifest (face.json) of app/face_folder.h.
 add_executable(fuzz_face_manifest_reader fuzz_face_manifest_reader.cpp)
 target_link_libraries(fuzz_face_manifest_reader PRIVATE th_app th_warnings)
