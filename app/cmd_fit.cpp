@@ -8,6 +8,7 @@
 #include "common/error.h"
 #include "face_folder.h"
 #include "fit_face.h"
+#include "interrupt.h"
 
 namespace app {
 namespace {
@@ -77,6 +78,9 @@ void registerFitCommand(CLI::App& cli) {
     r.options.refine.smoothness = smoothness;
     r.measure = !noMeasure;
     r.progress = !quiet;
+    // SIGINT/SIGTERM stop the fit at the next stage boundary; the staging folder is removed.
+    installInterruptHandlers();
+    r.checkpoint = throwIfInterrupted;
     const nlohmann::json rep = fitFace(r);
     std::cout << "wrote " << out << " (fit " << rep["timings_s"]["fit_total"].get<double>()
               << " s, cache " << rep["cache"]["note"].get<std::string>() << ")\n";

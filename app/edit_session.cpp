@@ -10,6 +10,7 @@
 #include "common/gltf_io.h"
 #include "common/json_file.h"
 #include "common/obj_io.h"
+#include "common/staged_folder.h"
 
 namespace app {
 namespace fs = std::filesystem;
@@ -424,6 +425,18 @@ void EditSession::autosave() const {
                         s.config.input.filename().string());
 }
 
+namespace {
+bool sameFolder(const fs::path& a, const fs::path& b) {
+  auto norm = [](const fs::path& p) {
+    std::error_code ec;
+    fs::path n = fs::weakly_canonical(fs::absolute(p), ec);
+    if (ec) n = fs::absolute(p).lexically_normal();
+    return n.has_filename() ? n : n.parent_path();  // "out/" names "out"
+  };
+  return norm(a) == norm(b);
+}
+}  // namespace
+
 ActionResult EditSession::save(const fs::path& dirIn) {
   Impl& s = *m_impl;
   const fs::path dir = dirIn.empty() ? s.config.out : dirIn;
@@ -432,17 +445,26 @@ ActionResult EditSession::save(const fs::path& dirIn) {
             "cannot save the fit: " + std::to_string(calibrate::kLandmarkCount - placedCount()) +
                 " points are not placed yet (the autosave keeps the marks)"};
   try {
-    fs::create_directories(dir);
-    writePartialLandmarks(dir / "input_landmarks.json", s.state.marks,
+    // Transactional like fit's --out: the folder is staged beside the target and swapped in
+    // whole, so a failed or killed save keeps the previous save intact. The autosave lives in
+    // --out too and is carried into the new folder.
+    th::StagedFolder staged(dir, std::vector<std::string>{"face.json", "landmarks.autosave.json"},
+                            "save");
+    writePartialLandmarks(staged.path() / "input_landmarks.json", s.state.marks,
                           s.config.input.filename().string());
     th::Mesh c;
     c.V = cage();
     c.F = s.state.fit->inputCage.F;
-    th::writeObj(dir / "edited_cage.obj", c, nullptr,
+    th::writeObj(staged.path() / "edited_cage.obj", c, nullptr,
                  "talkinghead edit: the input's cage with the user's corrections");
     calibrate::Cage edited = s.state.fit->inputCage;
     edited.V = c.V;
-    writeFittedFaceFolder(dir, s.generic, fitted(), s.bound.binding.cage, edited, s.config.input);
+    writeFittedFaceFolder(staged.path(), s.generic, fitted(), s.bound.binding.cage, edited,
+                          s.config.input);
+    if (s.config.autosave && sameFolder(dir, s.config.out))
+      writePartialLandmarks(staged.path() / "landmarks.autosave.json", s.state.marks,
+                            s.config.input.filename().string());
+    staged.commit();
   } catch (const std::exception& e) {
     return {false, std::string("save failed: ") + e.what()};
   }

@@ -82,8 +82,11 @@ class EditSession {
   ActionResult dragCage(int vertex, const Eigen::Vector3d& delta, bool symmetric);
   ActionResult undo();
   ActionResult redo();
-  // Writes landmarks.json (the head's marks), edited_cage.obj and the fitted face folder
-  // (writeFittedFaceFolder, as `fit`) into `dir` (empty: the configured out).
+  // Writes input_landmarks.json (the head's marks), edited_cage.obj and the fitted face folder
+  // (writeFittedFaceFolder, as `fit`) into `dir` (empty: the configured out), transactionally:
+  // the folder is staged beside `dir` and swapped in whole (th::StagedFolder), so a failed or
+  // killed save leaves the previous one intact; `dir` must be new, empty or a folder edit
+  // wrote (face.json or the autosave in it). Saving into `out` carries the autosave over.
   ActionResult save(const std::filesystem::path& dir = {});
 
   // ---- state ----

@@ -287,10 +287,14 @@ nlohmann::json fitFace(const FitRequest& req) {
   nlohmann::json report;
   nlohmann::json& timings = report["timings_s"];
   const auto total = Clock::now();
+  const auto checkpoint = [&req] {
+    if (req.checkpoint) req.checkpoint();
+  };
 
   auto t = Clock::now();
   const Face generic = loadFace(req.generic);
   timings["load_generic"] = th::secondsSince(t);
+  checkpoint();
 
   t = Clock::now();
   th::Mesh input = th::readMesh(req.input);  // OBJ, glTF or GLB
@@ -301,6 +305,7 @@ nlohmann::json fitFace(const FitRequest& req) {
               << " vertices no triangle uses and " << stray.farComponents
               << " components far from the landmarks (" << stray.farTriangles << " triangles)\n";
   timings["load_input"] = th::secondsSince(t);
+  checkpoint();
 
   t = Clock::now();
   const BoundGeneric bound =
@@ -311,6 +316,7 @@ nlohmann::json fitFace(const FitRequest& req) {
   const fs::path& cacheFile = bound.cacheFile;
   timings["topology"] = bound.topologySeconds;
   timings["bind"] = th::secondsSince(t) - bound.topologySeconds;
+  checkpoint();
 
   t = Clock::now();
   calibrate::FitResult fit =
@@ -319,11 +325,13 @@ nlohmann::json fitFace(const FitRequest& req) {
   timings["input_cage"] = fit.cageSeconds;
   timings["deform_and_rescale"] = fit.deformSeconds;
   if (req.options.method == calibrate::FitMethod::Refined) timings["refine"] = fit.refineSeconds;
+  checkpoint();
 
   t = Clock::now();
   const FittedFaceFolder written =
       writeFittedFaceFolder(staged.path(), generic, fit.V, binding.cage, fit.inputCage, req.input);
   timings["write"] = th::secondsSince(t);
+  checkpoint();
   const faps::Fapu& fapu = written.fapu;
   const nlohmann::json& fapuNotes = written.fapuNotes;
   const Face& check = written.face;
@@ -421,6 +429,7 @@ nlohmann::json fitFace(const FitRequest& req) {
   report["fapu"] = {{"IRISD0", fapu.IRISD0}, {"ES0", fapu.ES0}, {"ENS0", fapu.ENS0},
                     {"MNS0", fapu.MNS0},     {"MW0", fapu.MW0}, {"notes", fapuNotes}};
   timings["fit_total"] = th::secondsSince(total);
+  checkpoint();
   if (req.measure) {
     t = Clock::now();
     const double h = calibrate::headHeight(input.V, inputLandmarks);
@@ -463,6 +472,7 @@ nlohmann::json fitFace(const FitRequest& req) {
     if (report.contains("quality_paper"))
       report["quality_paper"]["landmark_max_percent_of_height"] = worstLandmark(fit.paperV);
     timings["measure"] = th::secondsSince(t);
+    checkpoint();
   }
   th::writeJsonFile(staged.path() / "report.json", report);
   staged.commit();

@@ -7,6 +7,7 @@
 //   generic_cage.obj, input_cage.obj, texture (copied when the generic has one) and
 //   report.json (per-stage timings, cage statistics, fit quality from calibrate/measure.h).
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -27,6 +28,9 @@ struct FitRequest {
   bool measure = true;    // fit quality in the report
   bool compare = false;   // refined: also measure the paper's result (report "quality_paper")
   bool progress = false;  // progress bar on stderr during the harmonic solve
+  // Called between the stages (load, bind, fit, write, measure); it may throw to stop the fit
+  // (the CLI's SIGINT/SIGTERM check), and the staging folder is then removed on unwinding.
+  std::function<void()> checkpoint;
 };
 
 // The generic's cage topology (read from `cageTopology` or derived) and its binding (cage +

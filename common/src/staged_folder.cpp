@@ -55,6 +55,10 @@ void StagedFolder::maybeKillForTest(int step) {
 
 StagedFolder::StagedFolder(const fs::path& target, const std::string& marker,
                            const std::string& option)
+    : StagedFolder(target, std::vector<std::string>{marker}, option) {}
+
+StagedFolder::StagedFolder(const fs::path& target, const std::vector<std::string>& markers,
+                           const std::string& option)
     : m_target(target) {
   while (!m_target.empty() && m_target.filename().empty() && m_target != m_target.root_path())
     m_target = m_target.parent_path();  // "out/face/" names "out/face"
@@ -73,10 +77,15 @@ StagedFolder::StagedFolder(const fs::path& target, const std::string& marker,
     if (!fs::is_directory(st))
       throw EnvironmentError(option + " " + m_target.string() +
                              " exists and is not a folder (refusing to replace it)");
-    const bool empty = fs::is_empty(m_target, ec);
-    if (!empty && !fs::exists(m_target / marker, ec))
+    bool ours = fs::is_empty(m_target, ec);
+    std::string names;
+    for (const std::string& marker : markers) {
+      ours = ours || fs::exists(m_target / marker, ec);
+      names += (names.empty() ? "" : " or ") + marker;
+    }
+    if (!ours)
       throw InputError(option, 0,
-                       "'" + m_target.string() + "' is a folder with other content (no " + marker +
+                       "'" + m_target.string() + "' is a folder with other content (no " + names +
                            "): refusing to replace it; name a new or empty folder");
   }
   m_staging = besideTarget(m_target, stagingPrefix(m_target));

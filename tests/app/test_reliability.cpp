@@ -551,4 +551,251 @@ TEST(RenderFaults, DiskFullOrARenameErrorKeepsTheOldFramesAndVideoOrWritesTheNew
   }
 }
 
+// A command run through the fault shim; prints the shell's PID first so that leftovers of a
+// killed run can be told from those of other runs (their names carry the PID).
+struct ShimRun {
+  CommandResult result;
+  std::string pid;
+  bool injected = false;
+};
+ShimRun runWithShim(const std::string& env, const std::string& args) {
+  ShimRun r;
+  // The inner shell prints its PID and execs talkinghead (same PID); args are its parameters.
+  r.result = th::test::runCommand(
+      "timeout 300 sh -c 'echo pid=$$; exec \"$@\"' sh env LD_PRELOAD=" + q(TH_FAULT_SHIM) + " " +
+      env + " " + kExe + " " + args);
+  const size_t at = r.result.output.find("pid=");
+  if (at != std::string::npos)
+    r.pid = r.result.output.substr(at + 4, r.result.output.find('\n', at) - at - 4);
+  r.injected = r.result.output.find("fault-shim: injected") != std::string::npos;
+  return r;
+}
+
+bool killedByKill(const CommandResult& r) {
+  return r.status == -1 || r.status == 128 + 9;  // timeout passes the child's SIGKILL on as 137
+}
+
+// Kill at exactly the n-th rename (fault_shim.c: TH_FAULT_KILL_AT_RENAME), for every rename
+// `fit --out EXISTING` makes: the folder is then the old one, untouched, or the new one,
+// complete; whatever the kill left carries the killed run's PID, and the next run sweeps it.
+TEST(FitFaults, KillAtEveryRenameKeepsTheOldFolderOrTheNewOneAndIsSweptNextRun) {
+  const fs::path dir = th::test::freshTempDir("reliability_kill_rename");
+  fs::copy_file(person() / "head.obj", dir / "old_head.obj");
+  fs::copy_file(person() / "head.obj", dir / "new_head.obj");
+  const fs::path lm = person() / "head.landmarks.json";
+  const auto keep = {std::string("face"), std::string("old_head.obj"), std::string("new_head.obj")};
+  ASSERT_EQ(run(fitArgs(dir / "old_head.obj", lm, dir / "face")).status, 0);
+  const std::string oldMesh = slurp(dir / "face" / "mesh.obj");
+  const std::string oldTexture = slurp(dir / "face" / "texture.png");
+  int killedOld = 0, killedNew = 0, n = 1;
+  for (;; ++n) {
+    SCOPED_TRACE("TH_FAULT_KILL_AT_RENAME=" + std::to_string(n));
+    const ShimRun r = runWithShim("TH_FAULT_KILL_AT_RENAME=" + std::to_string(n),
+                                  fitArgs(dir / "new_head.obj", lm, dir / "face"));
+    if (!r.injected) {  // n is past the run's last rename: the matrix is complete
+      EXPECT_EQ(r.result.status, 0) << r.result.output;
+      break;
+    }
+    EXPECT_TRUE(killedByKill(r.result)) << r.result.output;
+    ASSERT_FALSE(r.pid.empty()) << r.result.output;
+    if (!fs::exists(dir / "face")) {  // between the fallback's renames: put back by the next run
+      th::StagedFolder next(dir / "face", "face.json", "--out");
+    }
+    const nlohmann::json report = readJson(dir / "face" / "report.json");
+    if (report["input"] == (dir / "old_head.obj").string()) {
+      EXPECT_TRUE(slurp(dir / "face" / "mesh.obj") == oldMesh);
+      ++killedOld;
+    } else {
+      EXPECT_EQ(report["input"], (dir / "new_head.obj").string());
+      ++killedNew;
+    }
+    EXPECT_TRUE(slurp(dir / "face" / "texture.png") == oldTexture);
+    EXPECT_NO_THROW(app::loadFace(dir / "face"));
+    for (const std::string& left : others(dir, keep))
+      EXPECT_NE(left.find(r.pid), std::string::npos)
+          << left << " is not the killed run's (" << r.pid << ")";
+    // The next run (the next kill, or the last, complete run) sweeps what this one left; the
+    // old head's folder is written again only when a kill left the new one.
+    if (report["input"] != (dir / "old_head.obj").string()) {
+      ASSERT_EQ(run(fitArgs(dir / "old_head.obj", lm, dir / "face")).status, 0);
+    }
+  }
+  EXPECT_TRUE(others(dir, keep).empty()) << others(dir, keep).front();
+  EXPECT_TRUE(others(dir / "face", {kFaceFiles[0], kFaceFiles[1], kFaceFiles[2], kFaceFiles[3],
+                                    kFaceFiles[4], kFaceFiles[5], kFaceFiles[6], kFaceFiles[7]})
+                  .empty());
+  EXPECT_GE(killedOld, 3) << "the kills never hit the folder's own writes";
+  std::cout << "kill matrix (fit): " << n - 1 << " renames; " << killedOld
+            << " kills kept the old folder, " << killedNew << " left the new one whole\n";
+}
+
+// SIGINT / SIGTERM during `fit` (raised by the shim at the n-th rename, i.e. while the folder
+// is being written): the fit stops at the next stage boundary with exit 128 + signal, removes
+// its staging folder itself, and the previous folder is untouched — nothing to sweep.
+TEST(FitFaults, InterruptStopsTheFitAndLeavesNothingBehind) {
+  const fs::path dir = th::test::freshTempDir("reliability_fit_sigint");
+  const fs::path lm = person() / "head.landmarks.json";
+  ASSERT_EQ(run(fitArgs(person() / "head.obj", lm, dir / "face")).status, 0);
+  const std::string mesh = slurp(dir / "face" / "mesh.obj");
+  for (const int sig : {2, 15}) {
+    SCOPED_TRACE(sig);
+    const ShimRun r =
+        runWithShim("TH_FAULT_KILL_AT_RENAME=2 TH_FAULT_KILL_SIGNAL=" + std::to_string(sig),
+                    "fit --input " + q(dir / "face" / "mesh.obj") + " --landmarks " +
+                        q(dir / "face" / "landmarks.json") + " --out " + q(dir / "face") +
+                        " --no-measure --quiet --cache-dir " + q(cacheDir()));
+    EXPECT_TRUE(r.injected) << r.result.output;
+    EXPECT_EQ(r.result.status, 128 + sig) << r.result.output;
+    EXPECT_NE(r.result.output.find("interrupted by signal"), std::string::npos) << r.result.output;
+    EXPECT_TRUE(slurp(dir / "face" / "mesh.obj") == mesh);
+    EXPECT_TRUE(others(dir, {"face"}).empty()) << others(dir, {"face"}).front();
+  }
+}
+
+// The same for `render --mp4 --out`: frames.json, the MP4's rename and the folder swap. After
+// each kill both outputs are old or new and whole; ffmpeg dies with talkinghead (PDEATHSIG);
+// the leftovers carry the killed PID and the next render sweeps them.
+TEST(RenderFaults, KillAtEveryRenameKeepsOldOrNewOutputsAndIsSweptNextRun) {
+  if (th::test::runCommand(kExe + " render --help").status != 0)
+    GTEST_SKIP() << "built without the engine: no render command";
+  if (th::test::runCommand("command -v ffmpeg").status != 0) GTEST_SKIP() << "ffmpeg not installed";
+  const fs::path dir = th::test::freshTempDir("reliability_render_kill");
+  const std::string fap = (th::test::sourceDir() / "content/faps/demo.fap").string();
+  auto args = [&](const char* frames) {
+    return "render --fap " + q(fap) + " --size 48x48 --frames " + frames + " --out " +
+           q(dir / "frames") + " --mp4 " + q(dir / "v.mp4");
+  };
+  ASSERT_EQ(run(args("0:5")).status, 0);
+  const std::string oldMarker = slurp(dir / "frames" / "frames.json");
+  const std::string oldVideo = slurp(dir / "v.mp4");
+  int n = 1, mixed = 0;
+  for (;; ++n) {
+    SCOPED_TRACE("TH_FAULT_KILL_AT_RENAME=" + std::to_string(n));
+    const ShimRun r = runWithShim("TH_FAULT_KILL_AT_RENAME=" + std::to_string(n), args("6:9"));
+    if (!r.injected) {
+      EXPECT_EQ(r.result.status, 0) << r.result.output;
+      break;
+    }
+    EXPECT_TRUE(killedByKill(r.result)) << r.result.output;
+    const bool oldFrames = slurp(dir / "frames" / "frames.json") == oldMarker &&
+                           fs::exists(dir / "frames" / "frame_00003.png");
+    const bool newFrames = slurp(dir / "frames" / "frames.json") != oldMarker &&
+                           fs::exists(dir / "frames" / "frame_00009.png") &&
+                           !fs::exists(dir / "frames" / "frame_00003.png");
+    const bool oldMp4 = slurp(dir / "v.mp4") == oldVideo;
+    const bool newMp4 = !oldMp4 && std::abs(videoSeconds(dir / "v.mp4") - 4 / 25.0) < 0.02;
+    EXPECT_TRUE(oldFrames || newFrames) << "a mixed or broken frames folder";
+    EXPECT_TRUE(oldMp4 || newMp4) << "a broken MP4";
+    mixed += oldFrames != oldMp4;
+    for (const std::string& left : others(dir, {"frames", "v.mp4"}))
+      EXPECT_NE(left.find(r.pid), std::string::npos)
+          << left << " is not the killed run's (" << r.pid << ")";
+    // PDEATHSIG is delivered as the parent dies; give the kernel a moment to reap the child.
+    EXPECT_EQ(th::test::runCommand("for i in $(seq 50); do pgrep -f 'ffmpe[g].*" +
+                                   (dir / "v.mp4").string() +
+                                   "' >/dev/null || exit 0; "
+                                   "sleep 0.1; done; exit 1")
+                  .status,
+              0)
+        << "an ffmpeg outlived talkinghead";
+    ASSERT_EQ(run(args("0:5")).status, 0);  // sweeps, and restores the old outputs
+    EXPECT_TRUE(others(dir, {"frames", "v.mp4"}).empty())
+        << others(dir, {"frames", "v.mp4"}).front();
+    EXPECT_TRUE(slurp(dir / "frames" / "frames.json") == oldMarker);
+  }
+  EXPECT_GE(n - 1, 2) << "render made fewer renames than its two outputs need";
+  std::cout << "kill matrix (render): " << n - 1 << " renames, each kill left old or new whole "
+            << "outputs (" << mixed << " with one old and one new)\n";
+}
+
+// Read-only folders, as root sees them too (fault_shim.c: TH_FAULT_READONLY fails every
+// creating call under the folder with EROFS; permission bits do not stop root, and CI is
+// root): a read-only cache is a warning; a read-only output is an environment error (exit 3)
+// before any work, and an existing folder there stays as it was.
+TEST(ReadOnlyFolders, ACacheIsAWarningAnOutputIsRefusedAtOnceAndNothingChanges) {
+  const fs::path dir = th::test::freshTempDir("reliability_readonly");
+  const fs::path lm = person() / "head.landmarks.json";
+  const std::string ro = "TH_FAULT_READONLY=" + (dir / "ro").string();
+  fs::create_directories(dir / "ro" / "cache");
+  ShimRun r = runWithShim(
+      ro, fitArgs(person() / "head.obj", lm, dir / "a", "--cache-dir " + q(dir / "ro" / "cache")));
+  EXPECT_EQ(r.result.status, 0) << r.result.output;
+  EXPECT_TRUE(r.injected) << "the cache was never written";
+  EXPECT_NE(r.result.output.find("warning: binding cache not saved"), std::string::npos)
+      << r.result.output;
+  EXPECT_TRUE(fs::is_empty(dir / "ro" / "cache"));
+  // An existing face folder in a read-only place: refused before the fit, kept as it was.
+  ASSERT_EQ(run(fitArgs(person() / "head.obj", lm, dir / "ro" / "face")).status, 0);
+  const std::string mesh = slurp(dir / "ro" / "face" / "mesh.obj");
+  for (const fs::path& out : {dir / "ro" / "face", dir / "ro" / "new_face"}) {
+    r = runWithShim(ro, "fit --input " + q(person() / "head.obj") + " --landmarks " + q(lm) +
+                            " --out " + q(out) + " --no-measure --cache-dir " + q(cacheDir()));
+    EXPECT_EQ(r.result.status, 3) << r.result.output;
+    EXPECT_NE(r.result.output.find(out.string()), std::string::npos) << r.result.output;
+    EXPECT_EQ(r.result.output.find("binding"), std::string::npos)
+        << "the fit ran before the output was checked:\n"
+        << r.result.output;
+  }
+  EXPECT_TRUE(slurp(dir / "ro" / "face" / "mesh.obj") == mesh);
+  EXPECT_TRUE(others(dir / "ro", {"cache", "face"}).empty())
+      << others(dir / "ro", {"cache", "face"}).front();
+  if (th::test::runCommand(kExe + " render --help").status == 0) {
+    const std::string fap = (th::test::sourceDir() / "content/faps/demo.fap").string();
+    r = runWithShim(ro, "render --fap " + q(fap) + " --size 32x32 --frames 0:2 --out " +
+                            q(dir / "ro" / "frames"));
+    EXPECT_EQ(r.result.status, 3) << r.result.output;
+    EXPECT_FALSE(fs::exists(dir / "ro" / "frames"));
+    r = runWithShim(ro, "render --fap " + q(fap) + " --size 32x32 --frames 0:2 --mp4 " +
+                            q(dir / "ro" / "v.mp4"));
+    EXPECT_EQ(r.result.status, 3) << r.result.output;
+    EXPECT_TRUE(others(dir / "ro", {"cache", "face"}).empty())
+        << others(dir / "ro", {"cache", "face"}).front();
+  }
+}
+
+// `edit`'s save is transactional like fit's --out (issue 22): a save killed at its folder swap
+// keeps the previous save byte for byte; a save into a read-only place fails as an action and
+// changes nothing; the next save replaces the folder whole and carries the autosave over.
+TEST(EditSave, AKilledOrRefusedSaveKeepsThePreviousSave) {
+  if (th::test::runCommand(kExe + " edit --help").status != 0)
+    GTEST_SKIP() << "built without the engine: no edit command";
+  const fs::path dir = th::test::freshTempDir("reliability_edit_save");
+  auto script = [&](const fs::path& file, const nlohmann::json& actions) {
+    std::ofstream(file) << nlohmann::json{{"actions", actions}}.dump();
+    return file;
+  };
+  auto edit = [&](const fs::path& s) {
+    return "edit --input " + q(person() / "head.obj") + " --landmarks " +
+           q(person() / "head.landmarks.json") + " --out " + q(dir / "out") + " --script " + q(s) +
+           " --headless --quiet --cache-dir " + q(cacheDir());
+  };
+  const fs::path plain = script(dir / "plain.json", {{{"action", "save"}}});
+  const fs::path dragged = script(
+      dir / "dragged.json",
+      {{{"action", "drag"}, {"vertex", 20}, {"delta", {0.0, 0.05, 0.0}}}, {{"action", "save"}}});
+  ASSERT_EQ(run(edit(plain)).status, 0);
+  const std::string first = slurp(dir / "out" / "mesh.obj");
+  ASSERT_FALSE(first.empty());
+  const ShimRun killed = runWithShim("TH_TEST_KILL_AT_COMMIT_STEP=1", edit(dragged));
+  EXPECT_TRUE(killedByKill(killed.result)) << killed.result.output;
+  EXPECT_TRUE(slurp(dir / "out" / "mesh.obj") == first) << "the killed save changed the folder";
+  const fs::path ro =
+      script(dir / "ro.json", {{{"action", "save"}, {"dir", (dir / "ro" / "saved").string()}}});
+  fs::create_directories(dir / "ro");
+  const ShimRun refused = runWithShim("TH_FAULT_READONLY=" + (dir / "ro").string(), edit(ro));
+  EXPECT_EQ(refused.result.status, 1) << refused.result.output;
+  EXPECT_NE(refused.result.output.find("save failed"), std::string::npos) << refused.result.output;
+  EXPECT_TRUE(fs::is_empty(dir / "ro"));
+  ASSERT_EQ(run(edit(dragged)).status, 0);
+  EXPECT_FALSE(slurp(dir / "out" / "mesh.obj") == first) << "the drag did not reach the save";
+  EXPECT_TRUE(fs::exists(dir / "out" / "landmarks.autosave.json"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "edited_cage.obj"));
+  EXPECT_TRUE(others(dir, {"out", "plain.json", "dragged.json", "ro.json", "ro"}).empty())
+      << others(dir, {"out", "plain.json", "dragged.json", "ro.json", "ro"}).front();
+  // --render inside --out would be dropped by a save's swap: refused up front.
+  const CommandResult inside = run(edit(plain) + " --render " + q(dir / "out" / "steps"));
+  EXPECT_EQ(inside.status, 2) << inside.output;
+  EXPECT_NE(inside.output.find("inside --out"), std::string::npos) << inside.output;
+}
+
 }  // namespace

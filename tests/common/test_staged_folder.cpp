@@ -99,6 +99,33 @@ TEST(StagedFolder, RefusesWhatItMustNotReplaceBeforeAnyWork) {
   }
 }
 
+// Several markers (edit's --out: its autosave before the first save, face.json after): any one
+// makes the folder replaceable; a folder with neither is refused, naming both.
+TEST(StagedFolder, AnyOfSeveralMarkersIdentifiesAFolderItWrote) {
+  const fs::path dir = th::test::freshTempDir("staged_markers");
+  const std::vector<std::string> markers{"face.json", "landmarks.autosave.json"};
+  fs::create_directories(dir / "out");
+  std::ofstream(dir / "out" / "landmarks.autosave.json") << "{}";
+  {
+    th::StagedFolder s(dir / "out", markers, "save");
+    writeFace(s.path(), "first");
+    s.commit();
+  }
+  EXPECT_EQ(slurp(dir / "out" / "face.json"), "{\"tag\": \"first\"}");
+  EXPECT_FALSE(fs::exists(dir / "out" / "landmarks.autosave.json")) << "a swap replaces the whole";
+  fs::create_directories(dir / "notes");
+  std::ofstream(dir / "notes" / "notes.txt") << "precious";
+  try {
+    th::StagedFolder s(dir / "notes", markers, "save");
+    ADD_FAILURE() << "a folder with neither marker would be replaced";
+  } catch (const th::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no face.json or landmarks.autosave.json"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(slurp(dir / "notes" / "notes.txt"), "precious");
+}
+
 // Kill at each commit step in a forked child; afterwards the target is the old folder or the
 // complete new one, and the next StagedFolder leaves nothing else behind.
 TEST(StagedFolder, KillAtEveryCommitStepKeepsOldOrNewAndIsSweptNextRun) {

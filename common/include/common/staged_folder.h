@@ -15,6 +15,7 @@
 // else removed. "Stale" = its process id no longer runs.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace th {
 
@@ -26,6 +27,10 @@ class StagedFolder {
   // replaces a home folder), and the staging folder must be creatable — so a read-only file
   // system, /proc or a file in the way fail at once as EnvironmentError, before any work.
   StagedFolder(const std::filesystem::path& target, const std::string& marker,
+               const std::string& option);
+  // The same with several markers, any one of which identifies a folder this command wrote
+  // (e.g. edit's --out: its autosave before the first save, face.json after).
+  StagedFolder(const std::filesystem::path& target, const std::vector<std::string>& markers,
                const std::string& option);
   ~StagedFolder();  // not committed: the staging folder is removed
   StagedFolder(const StagedFolder&) = delete;
