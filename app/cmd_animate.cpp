@@ -5,11 +5,14 @@
 
 #include "commands.h"
 #include "common/error.h"
+#include "common/json_file.h"
 #include "common/obj_io.h"
+#include "common/staged_folder.h"
 #include "face_folder.h"
 #include "faps/fap_stream.h"
 #include "faps/high_level.h"
 #include "frame_range.h"
+#include "interrupt.h"
 #include "play_options.h"
 
 namespace app {
@@ -33,16 +36,28 @@ void registerAnimateCommand(CLI::App& cli) {
     const faps::FaceRig rig = buildRig(face, play.rig);
     const auto resolved = faps::resolveFrames(stream, play.resolve);
     const auto [first, last] = parseFrameRange(frames, static_cast<int>(resolved.size()));
+    // Transactional like render --out: the frames go into a staging folder swapped in whole
+    // with frames.json (its marker), so a shorter rerun never leaves stale frames behind and
+    // an interrupted one leaves the earlier folder as it was.
+    th::StagedFolder staged(out, "frames.json", "--out");
+    installInterruptHandlers();
     th::Mesh frameMesh = face.mesh;
     th::MatX3d positions;
     for (int i = first; i <= last; ++i) {
+      throwIfInterrupted();
       rig.deform(faps::lowLevelValues(resolved[static_cast<size_t>(i)]), positions);
       frameMesh.V = positions;
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05d.obj", i);
-      th::writeObj(std::filesystem::path(out) / name, frameMesh, nullptr,
+      th::writeObj(staged.path() / name, frameMesh, nullptr,
                    "talkinghead animate: " + fap + " frame " + std::to_string(i));
     }
+    th::writeJsonFile(staged.path() / "frames.json", {{"format", "talkinghead-frames"},
+                                                      {"first", first},
+                                                      {"last", last},
+                                                      {"fps", stream.fps},
+                                                      {"pattern", "frame_%05d.obj"}});
+    staged.commit();
     std::cout << "wrote " << (last - first + 1) << " frames to " << out << "\n";
   });
 }

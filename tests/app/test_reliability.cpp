@@ -652,6 +652,40 @@ TEST(FitFaults, InterruptStopsTheFitAndLeavesNothingBehind) {
   }
 }
 
+// `animate --out` writes its OBJ frames like render's PNGs: staged, swapped in whole with
+// frames.json as the marker, so a shorter rerun leaves no stale frame, a folder with other
+// content is refused, and an interrupt mid-sequence (SIGINT at the 3rd file's rename) exits 130
+// with the earlier frames folder untouched and nothing left beside it.
+TEST(AnimateFrames, StagedSoNoStaleFramesAndAnInterruptKeepsTheOldFolder) {
+  const fs::path dir = th::test::freshTempDir("reliability_animate");
+  const std::string fap = (th::test::sourceDir() / "content/faps/demo.fap").string();
+  auto args = [&](const char* frames) {
+    return "animate --fap " + q(fap) + " --frames " + frames + " --out " + q(dir / "frames");
+  };
+  ASSERT_EQ(run(args("0:5")).status, 0);
+  ASSERT_TRUE(fs::exists(dir / "frames" / "frame_00005.obj"));
+  const std::string marker = slurp(dir / "frames" / "frames.json");
+  EXPECT_EQ(readJson(dir / "frames" / "frames.json")["last"], 5);
+  const ShimRun r = runWithShim("TH_FAULT_KILL_AT_RENAME=3 TH_FAULT_KILL_SIGNAL=2", args("10:14"));
+  EXPECT_TRUE(r.injected) << r.result.output;
+  EXPECT_EQ(r.result.status, 130) << r.result.output;
+  EXPECT_TRUE(slurp(dir / "frames" / "frames.json") == marker);
+  EXPECT_TRUE(fs::exists(dir / "frames" / "frame_00005.obj"));
+  EXPECT_TRUE(others(dir, {"frames"}).empty()) << others(dir, {"frames"}).front();
+  ASSERT_EQ(run(args("2:3")).status, 0);
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir / "frames"))
+    names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"frame_00002.obj", "frame_00003.obj", "frames.json"}));
+  fs::create_directories(dir / "mine");
+  std::ofstream(dir / "mine" / "notes.txt") << "precious";
+  const CommandResult refused =
+      run("animate --fap " + q(fap) + " --frames 0:1 --out " + q(dir / "mine"));
+  EXPECT_EQ(refused.status, 2) << refused.output;
+  EXPECT_TRUE(slurp(dir / "mine" / "notes.txt") == "precious");
+}
+
 // The same for `render --mp4 --out`: frames.json, the MP4's rename and the folder swap. After
 // each kill both outputs are old or new and whole; ffmpeg dies with talkinghead (PDEATHSIG);
 // the leftovers carry the killed PID and the next render sweeps them.
