@@ -23,6 +23,7 @@ add_library(th_calibrate STATIC
   src/mean_value.cpp
   src/measure.cpp
   src/point_triangle.cpp
+  src/texture_bake.cpp
   src/triangle_bvh.cpp
   src/winding_number.cpp
 )

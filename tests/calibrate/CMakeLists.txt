@@ -6,6 +6,7 @@ add_executable(test_calibrate
   test_harmonic.cpp
   test_landmark_slide.cpp
   test_measure.cpp
+  test_texture_bake.cpp
   test_triangle_bvh.cpp
 )
 target_link_libraries(test_calibrate PRIVATE th_calibrate th_app th_test_support th_warnings)
