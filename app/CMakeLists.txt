@@ -14,6 +14,7 @@ add_library(th_app STATIC
   measure_json.cpp
   play_options.cpp
   synthetic_head.cpp
+  texture_transfer.cpp
   wav_info.cpp
 )
 target_include_directories(th_app PUBLIC .)

@@ -20,7 +20,8 @@ void registerFitCommand(CLI::App& cli) {
   static bool noCache = false, paperOffset = false, noMeasure = false, quiet = false,
               compare = false;
   static std::string method = "refined";
-  static bool noProjection = false;
+  static bool noProjection = false, noTextureTransfer = false;
+  static int textureSize = 2048;
   static double smoothness = calibrate::RefineOptions{}.smoothness;
   static int resolution = calibrate::HarmonicOptions{}.resolution;
   static std::string harmonic = calibrate::harmonicMethodName(calibrate::HarmonicOptions{}.method);
@@ -54,6 +55,12 @@ void registerFitCommand(CLI::App& cli) {
   cmd->add_flag("--no-projection", noProjection, "refined: skip the final surface projection");
   cmd->add_flag("--compare", compare, "refined: also measure the paper's result in report.json");
   cmd->add_flag("--no-measure", noMeasure, "skip the fit-quality measurement");
+  cmd->add_option("--texture-size", textureSize,
+                  "side of the texture baked from a coloured input (texels)")
+      ->check(CLI::Range(64, 8192))
+      ->capture_default_str();
+  cmd->add_flag("--no-texture-transfer", noTextureTransfer,
+                "keep the generic's texture even when the input carries colour");
   cmd->add_flag("--quiet", quiet, "no progress bar");
   cmd->callback([] {
     FitRequest r;
@@ -78,12 +85,19 @@ void registerFitCommand(CLI::App& cli) {
     r.options.refine.smoothness = smoothness;
     r.measure = !noMeasure;
     r.progress = !quiet;
+    r.textureTransfer = !noTextureTransfer;
+    r.textureSize = textureSize;
     // SIGINT/SIGTERM stop the fit at the next stage boundary; the staging folder is removed.
     installInterruptHandlers();
     r.checkpoint = throwIfInterrupted;
     const nlohmann::json rep = fitFace(r);
     std::cout << "wrote " << out << " (fit " << rep["timings_s"]["fit_total"].get<double>()
               << " s, cache " << rep["cache"]["note"].get<std::string>() << ")\n";
+    if (rep["texture"].contains("covered_fraction"))
+      std::cout << "  texture: " << rep["texture"]["source"].get<std::string>() << " baked at "
+                << rep["texture"]["size"].get<int>() << "², "
+                << static_cast<int>(rep["texture"]["covered_fraction"].get<double>() * 100 + 0.5)
+                << " % of the skin's texels coloured from the input\n";
     for (const char* which : {"generic_cage", "input_cage"})
       for (const auto& n : rep[which]["notes"])
         std::cout << "  " << which << ": " << n.get<std::string>() << "\n";

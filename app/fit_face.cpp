@@ -13,12 +13,14 @@
 #include "common/error.h"
 #include "common/gltf_io.h"
 #include "common/json_file.h"
+#include "common/mesh_colour.h"
 #include "common/obj_io.h"
 #include "common/staged_folder.h"
 #include "common/stopwatch.h"
 #include "face_folder.h"
 #include "faps/face_rig.h"
 #include "measure_json.h"
+#include "texture_transfer.h"
 
 namespace app {
 namespace fs = std::filesystem;
@@ -143,7 +145,8 @@ BoundGeneric bindGenericFace(const Face& generic, const std::optional<fs::path>&
 FittedFaceFolder writeFittedFaceFolder(const fs::path& out, const Face& generic,
                                        const th::MatX3d& fittedV,
                                        const calibrate::Cage& genericCage,
-                                       const calibrate::Cage& inputCage, const fs::path& input) {
+                                       const calibrate::Cage& inputCage, const fs::path& input,
+                                       const th::Rgba8Image* texture) {
   // The fitted face: the generic's topology and UVs, new positions.
   th::Mesh fitted = generic.mesh;
   fitted.V = fittedV;
@@ -196,7 +199,10 @@ FittedFaceFolder writeFittedFaceFolder(const fs::path& out, const Face& generic,
   m.mesh = out / "mesh.obj";
   m.fdp = out / "face.fdp";
   m.landmarks = out / "landmarks.json";
-  if (generic.manifest.texture) {
+  if (texture) {
+    th::writePngFile(out / "texture.png", *texture);
+    m.texture = out / "texture.png";
+  } else if (generic.manifest.texture) {
     const fs::path tex = out / ("texture" + generic.manifest.texture->extension().string());
     th::copyFileAtomically(*generic.manifest.texture, tex);
     m.texture = tex;
@@ -297,7 +303,20 @@ nlohmann::json fitFace(const FitRequest& req) {
   checkpoint();
 
   t = Clock::now();
-  th::Mesh input = th::readMesh(req.input);  // OBJ, glTF or GLB
+  th::MeshColour colour;  // the head's own colour, when it has one (texture or vertex colours)
+  th::Mesh input = th::readMeshWithColour(req.input, &colour);  // OBJ, glTF or GLB
+  const bool bake = req.textureTransfer && !colour.empty();
+  if (bake) {
+    // Checked before any work: a broken texture fails now, not after the fit.
+    calibrate::checkColourSource(
+        {&input, colour.texture.width > 0 ? &colour.texture : nullptr,
+         colour.vertexColours.rows() > 0 ? &colour.vertexColours : nullptr},
+        req.input.string());
+    if (!generic.mesh.hasUV())
+      throw th::InputError(generic.manifest.mesh.string(), 0,
+                           "the generic has no texture coordinates to bake the input's colour "
+                           "into (use --no-texture-transfer)");
+  }
   const calibrate::Landmarks inputLandmarks = calibrate::readLandmarks(req.landmarks, input);
   const StrayGeometry stray = ignoreStrayGeometry(input, inputLandmarks, req.landmarks.string());
   if (stray.unreferencedVertices > 0 || stray.farComponents > 0)
@@ -328,8 +347,17 @@ nlohmann::json fitFace(const FitRequest& req) {
   checkpoint();
 
   t = Clock::now();
+  std::optional<TransferredTexture> baked;
+  if (bake) {
+    baked = transferTexture(generic, fit.V, input, colour,
+                            calibrate::headHeight(input.V, inputLandmarks), req.textureSize);
+    timings["texture"] = th::secondsSince(t);
+    checkpoint();
+    t = Clock::now();
+  }
   const FittedFaceFolder written =
-      writeFittedFaceFolder(staged.path(), generic, fit.V, binding.cage, fit.inputCage, req.input);
+      writeFittedFaceFolder(staged.path(), generic, fit.V, binding.cage, fit.inputCage, req.input,
+                            baked ? &baked->image : nullptr);
   timings["write"] = th::secondsSince(t);
   checkpoint();
   const faps::Fapu& fapu = written.fapu;
@@ -378,6 +406,12 @@ nlohmann::json fitFace(const FitRequest& req) {
   report["generic_cage"] = cageJson(binding.cage);
   report["input_cage"] = cageJson(fit.inputCage);
   report["method"] = req.options.method == calibrate::FitMethod::Refined ? "refined" : "paper";
+  if (baked)
+    report["texture"] = baked->report;
+  else
+    report["texture"] = {
+        {"source", "the generic's texture"},
+        {"why", !req.textureTransfer ? "--no-texture-transfer" : "the input carries no colour"}};
   if (req.options.method == calibrate::FitMethod::Refined) {
     nlohmann::json its = nlohmann::json::array();
     for (const calibrate::RefineIteration& it : fit.refineIterations)

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "calibrate/fit.h"
+#include "common/image_file.h"
 #include "face_folder.h"
 
 namespace app {
@@ -31,6 +32,10 @@ struct FitRequest {
   // Called between the stages (load, bind, fit, write, measure); it may throw to stop the fit
   // (the CLI's SIGINT/SIGTERM check), and the staging folder is then removed on unwinding.
   std::function<void()> checkpoint;
+  // The input's colour (its texture or vertex colours) baked into the fitted face's texture;
+  // off: the generic's texture, as before.
+  bool textureTransfer = true;
+  int textureSize = 2048;  // the baked texture's side, texels
 };
 
 // The generic's cage topology (read from `cageTopology` or derived) and its binding (cage +
@@ -53,7 +58,9 @@ BoundGeneric bindGenericFace(const Face& generic,
 // `fittedV` (#generic V × 3) on the generic's topology and UVs, face.fdp with the FAPU measured
 // on it, landmarks.json, generic_cage.obj, input_cage.obj, the texture and face.json; `input`
 // names the head (folder name, headers). Used by `fit` and `edit`, so both write the same
-// bytes for the same positions. Returns the folder read back (it must load as a face).
+// bytes for the same positions. `texture` (optional): written as texture.png instead of a copy
+// of the generic's (the input's own colour, texture_transfer.h). Returns the folder read back
+// (it must load as a face).
 struct FittedFaceFolder {
   Face face;
   faps::Fapu fapu;
@@ -63,7 +70,8 @@ FittedFaceFolder writeFittedFaceFolder(const std::filesystem::path& out, const F
                                        const th::MatX3d& fittedV,
                                        const calibrate::Cage& genericCage,
                                        const calibrate::Cage& inputCage,
-                                       const std::filesystem::path& input);
+                                       const std::filesystem::path& input,
+                                       const th::Rgba8Image* texture = nullptr);
 
 // Geometry of an input head that fitFace leaves out (issue 22): vertices no triangle uses, and
 // connected components none of whose vertices lies within half the landmarks' bounding-box

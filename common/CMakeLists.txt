@@ -9,6 +9,8 @@ add_library(th_common STATIC
   src/gltf_io.cpp
   src/staged_folder.cpp
   src/gltf_writer.cpp
+  src/image_file.cpp
+  src/mesh_colour.cpp
 )
 target_include_directories(th_common PUBLIC include)
 # tinygltf (libtinygltf-dev) header-only in gltf_io.cpp: TINYGLTF_IMPLEMENTATION there, its JSON
@@ -16,3 +18,5 @@ target_include_directories(th_common PUBLIC include)
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 target_include_directories(th_common SYSTEM PRIVATE ${TINYGLTF_INCLUDE_DIR})
 target_link_libraries(th_common PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE th_warnings)
+# stb_image / stb_image_write (libstb-dev, a compiled library) for textures (image_file.h).
+target_link_libraries(th_common PRIVATE PkgConfig::STB)

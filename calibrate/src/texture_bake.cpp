@@ -14,15 +14,16 @@ namespace {
 
 using Rgb = Eigen::Vector3d;  // linear in the file's 8-bit values, 0..255
 
-// Bilinear sample at (u, v), v up; texel centres at (i + 0.5) / width; clamped at the borders.
+// Bilinear sample at (u, v), v up, texel centres at (i + 0.5) / width, wrapping as the
+// engine's and glTF's default REPEAT sampler does (a UV of 1.02 reads 0.02).
 Rgb sampleBilinear(const Rgba8Image& img, double u, double v) {
-  const double x = std::clamp(u, 0.0, 1.0) * img.width - 0.5;
-  const double y = (1.0 - std::clamp(v, 0.0, 1.0)) * img.height - 0.5;
+  const double x = (u - std::floor(u)) * img.width - 0.5;
+  const double y = (1.0 - (v - std::floor(v))) * img.height - 0.5;
   const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
   const double fx = x - x0, fy = y - y0;
   auto at = [&](int xi, int yi) {
-    xi = std::clamp(xi, 0, img.width - 1);
-    yi = std::clamp(yi, 0, img.height - 1);
+    xi = ((xi % img.width) + img.width) % img.width;
+    yi = ((yi % img.height) + img.height) % img.height;
     const std::uint8_t* p = &img.pixels[(static_cast<size_t>(yi) * img.width + xi) * 4];
     return Rgb(p[0], p[1], p[2]);
   };
@@ -85,16 +86,16 @@ void checkColourSource(const ColourSource& s, const std::string& file) {
                                std::to_string(m.FUV.rows()) + " of " + std::to_string(m.F.rows()) +
                                " faces",
                            "vt");
-    // A margin for exporters that write 1.0000001; anything further is a wrapped (tiled) UV,
-    // which a head scan's atlas does not use and a bake cannot place.
-    constexpr double kMargin = 1e-4;
+    // Outside [0, 1] wraps (REPEAT, glTF's default and the engine's sampler); what cannot be
+    // wrapped meaningfully — NaN, infinity, or beyond ±1e4 where a double loses the texel — is
+    // refused.
     for (Eigen::Index i = 0; i < m.UV.rows(); ++i)
       for (int c = 0; c < 2; ++c) {
         const double x = m.UV(i, c);
-        if (!(x >= -kMargin && x <= 1 + kMargin))
+        if (!(std::abs(x) <= 1e4))
           throw th::InputError(file, 0,
                                "texture coordinate " + std::to_string(i + 1) + " is " +
-                                   std::to_string(x) + ", outside [0, 1] (tiled or broken UVs)",
+                                   std::to_string(x) + " (not a finite number within ±1e4)",
                                "vt");
       }
     for (Eigen::Index f = 0; f < m.FUV.rows(); ++f)

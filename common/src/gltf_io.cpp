@@ -386,16 +386,67 @@ bool refuseWrite(std::string*, const std::string&, const std::vector<unsigned ch
   return false;
 }
 
-// Image data is not needed; accept every image without decoding it.
-bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-               const unsigned char*, int, void*) {
+// Images are never decoded here; their encoded bytes are kept when asked for (user data: a
+// vector of one string per image), for image_file.h to decode with its own size checks.
+bool keepImageBytes(tinygltf::Image*, const int index, std::string*, std::string*, int, int,
+                    const unsigned char* bytes, int size, void* user) {
+  if (user && index >= 0 && bytes && size > 0) {
+    auto& images = *static_cast<std::vector<std::string>*>(user);
+    if (images.size() <= static_cast<size_t>(index)) images.resize(static_cast<size_t>(index) + 1);
+    images[static_cast<size_t>(index)].assign(reinterpret_cast<const char*>(bytes),
+                                              static_cast<size_t>(size));
+  }
   return true;
+}
+
+// The one base colour image of every triangle primitive, or -1 when none has one.
+int baseColourImageIndex(const tinygltf::Model& model, const std::string& name) {
+  int found = -2;  // -2: no triangle primitive seen yet
+  std::string firstField;
+  for (size_t m = 0; m < model.meshes.size(); ++m)
+    for (size_t p = 0; p < model.meshes[m].primitives.size(); ++p) {
+      const tinygltf::Primitive& prim = model.meshes[m].primitives[p];
+      if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+          prim.mode != TINYGLTF_MODE_TRIANGLE_FAN && prim.mode != -1)
+        continue;
+      int image = -1;
+      const std::string field =
+          "meshes[" + std::to_string(m) + "].primitives[" + std::to_string(p) + "].material";
+      if (prim.material >= 0 && static_cast<size_t>(prim.material) < model.materials.size()) {
+        const auto& tex = model.materials[static_cast<size_t>(prim.material)]
+                              .pbrMetallicRoughness.baseColorTexture;
+        if (tex.index >= 0) {
+          if (static_cast<size_t>(tex.index) >= model.textures.size())
+            throw InputError(name, 0, "baseColorTexture names a missing texture", field);
+          if (tex.texCoord != 0)
+            throw InputError(name, 0,
+                             "the base colour texture uses TEXCOORD_" +
+                                 std::to_string(tex.texCoord) + " (only TEXCOORD_0 is read)",
+                             field);
+          image = model.textures[static_cast<size_t>(tex.index)].source;
+          if (image < 0 || static_cast<size_t>(image) >= model.images.size())
+            throw InputError(name, 0, "the base colour texture has no image", field);
+        }
+      }
+      if (found == -2) {
+        found = image;
+        firstField = field;
+      } else if (found != image) {
+        throw InputError(name, 0,
+                         "a texture for only some faces: this primitive's base colour differs "
+                         "from " +
+                             firstField + "'s (one texture must colour every triangle)",
+                         field);
+      }
+    }
+  return found < 0 ? -1 : found;
 }
 
 }  // namespace
 
 Mesh parseGltf(std::string_view bytes, const std::string& name,
-               const std::filesystem::path& baseDir, GltfReadStats* statsOut) {
+               const std::filesystem::path& baseDir, GltfReadStats* statsOut,
+               std::string* baseColourImage) {
   if (bytes.size() > std::numeric_limits<unsigned int>::max())
     throw InputError(name, 0, "file is too large for a glTF reader (over 4 GiB)");
   const bool binary = bytes.size() >= 4 && bytes.substr(0, 4) == "glTF";
@@ -414,7 +465,8 @@ Mesh parseGltf(std::string_view bytes, const std::string& name,
                      "not a valid glTF 2.0 file: JSON nested " + std::to_string(depth) +
                          " levels deep (at most " + std::to_string(kMaxJsonDepth) + ")");
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(skipImage, nullptr);
+  std::vector<std::string> images;
+  loader.SetImageLoader(keepImageBytes, baseColourImage ? &images : nullptr);
   FileAccess access;
   if (!baseDir.empty()) {
     std::error_code ec;
@@ -468,13 +520,26 @@ Mesh parseGltf(std::string_view bytes, const std::string& name,
   }
   Mesh mesh = builder.finish();
   if (statsOut) *statsOut = stats;
+  if (baseColourImage) {
+    baseColourImage->clear();
+    if (const int image = baseColourImageIndex(model, name); image >= 0) {
+      if (static_cast<size_t>(image) >= images.size() || images[static_cast<size_t>(image)].empty())
+        throw InputError(name, 0, "the base colour image could not be read",
+                         "images[" + std::to_string(image) + "]");
+      if (stats.uvsDropped)
+        throw InputError(name, 0, "a base colour texture but TEXCOORD_0 on only some primitives",
+                         "meshes");
+      *baseColourImage = std::move(images[static_cast<size_t>(image)]);
+    }
+  }
   return mesh;
 }
 
-Mesh readGltf(const std::filesystem::path& path, GltfReadStats* stats) {
+Mesh readGltf(const std::filesystem::path& path, GltfReadStats* stats,
+              std::string* baseColourImage) {
   // "head.gltf" has an empty parent: its side-car buffers lie in the current folder.
   const std::filesystem::path base = path.parent_path().empty() ? "." : path.parent_path();
-  return parseGltf(readWholeFile(path), path.string(), base, stats);
+  return parseGltf(readWholeFile(path), path.string(), base, stats, baseColourImage);
 }
 
 Mesh readMesh(const std::filesystem::path& path) {

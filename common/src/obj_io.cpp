@@ -36,9 +36,11 @@ int resolveIndex(std::string_view token, int count, const std::string& name, int
 
 }  // namespace
 
-Mesh parseObj(std::string_view text, const std::string& name, ObjReadStats* stats) {
+Mesh parseObj(std::string_view text, const std::string& name, ObjReadStats* stats,
+              MatX3d* vertexColours) {
   ObjReadStats local;
-  std::vector<std::array<double, 3>> positions;
+  std::vector<std::array<double, 3>> positions, colours;
+  bool everyVertexColoured = true;
   std::vector<std::array<double, 2>> uvs;
   std::vector<std::array<int, 3>> faces, faceUVs;
   bool anyFaceWithoutUV = false;
@@ -64,6 +66,19 @@ Mesh parseObj(std::string_view text, const std::string& name, ObjReadStats* stat
         p[k] = *value;
       }
       positions.push_back(p);
+      if (vertexColours && everyVertexColoured) {
+        std::array<double, 3> c{};
+        everyVertexColoured = tokens.size() == 7;
+        for (int k = 0; k < 3 && everyVertexColoured; ++k) {
+          const auto value = parseFiniteDouble(tokens[4 + static_cast<size_t>(k)]);
+          if (!value)
+            throw InputError(
+                name, line.number,
+                "bad vertex colour '" + std::string(tokens[4 + static_cast<size_t>(k)]) + "'");
+          c[static_cast<size_t>(k)] = *value;
+        }
+        if (everyVertexColoured) colours.push_back(c);
+      }
     } else if (kw == "vt") {
       if (tokens.size() < 3) throw InputError(name, line.number, "texture coordinate needs u v");
       std::array<double, 2> t{};
@@ -101,9 +116,10 @@ Mesh parseObj(std::string_view text, const std::string& name, ObjReadStats* stat
           continue;
         }
         faces.push_back({a.v, b.v, c.v});
-        if (a.vt >= 0 && b.vt >= 0 && c.vt >= 0)
+        if (a.vt >= 0 && b.vt >= 0 && c.vt >= 0) {
           faceUVs.push_back({a.vt, b.vt, c.vt});
-        else
+          local.facesWithTexCoords++;
+        } else
           anyFaceWithoutUV = true;
       }
     } else if (kw == "mtllib") {
@@ -140,12 +156,68 @@ Mesh parseObj(std::string_view text, const std::string& name, ObjReadStats* stat
   for (auto& f : faces)
     for (int v : f) used[v] = 1;
   for (char u : used) local.unreferencedVertices += u ? 0 : 1;
+  if (vertexColours) {
+    vertexColours->resize(0, 3);
+    if (everyVertexColoured && colours.size() == positions.size()) {
+      vertexColours->resize(static_cast<Eigen::Index>(colours.size()), 3);
+      for (size_t i = 0; i < colours.size(); ++i)
+        for (int k = 0; k < 3; ++k)
+          (*vertexColours)(static_cast<Eigen::Index>(i), k) = colours[i][k];
+    }
+  }
   if (stats) *stats = local;
   return mesh;
 }
 
-Mesh readObj(const std::filesystem::path& path, ObjReadStats* stats) {
-  return parseObj(readWholeFile(path), path.string(), stats);
+Mesh readObj(const std::filesystem::path& path, ObjReadStats* stats, MatX3d* vertexColours) {
+  return parseObj(readWholeFile(path), path.string(), stats, vertexColours);
+}
+
+namespace {
+// `relative` resolved against `folder`, refused unless it stays inside `root` (as glTF buffer
+// URIs: an input names files beside itself, never /etc/passwd through ../).
+std::filesystem::path insideFolder(const std::filesystem::path& folder, const std::string& relative,
+                                   const std::filesystem::path& root, const std::string& file,
+                                   int line) {
+  namespace fs = std::filesystem;
+  const fs::path p = fs::path(relative);
+  if (p.is_absolute())
+    throw InputError(file, line, "'" + relative + "' is an absolute path; name a file beside it");
+  const fs::path full = (folder / p).lexically_normal();
+  const fs::path rel = full.lexically_relative(root.lexically_normal());
+  if (rel.empty() || *rel.begin() == "..")
+    throw InputError(file, line, "'" + relative + "' lies outside the OBJ's folder");
+  return full;
+}
+}  // namespace
+
+std::filesystem::path diffuseMapOf(const std::filesystem::path& objPath, const Mesh& mesh) {
+  namespace fs = std::filesystem;
+  if (mesh.materialLibrary.empty()) return {};
+  const fs::path root = objPath.parent_path().empty() ? fs::path(".") : objPath.parent_path();
+  const fs::path mtl = insideFolder(root, mesh.materialLibrary, root, objPath.string(), 0);
+  const std::string text = readWholeFile(mtl, std::uintmax_t{1} << 24);
+  std::string current;
+  fs::path wanted, first;
+  for (const TextLine& line : splitLines(text)) {
+    std::string_view body = line.text;
+    if (auto hash = body.find('#'); hash != std::string_view::npos) body = body.substr(0, hash);
+    const auto tokens = splitTokens(body);
+    if (tokens.empty()) continue;
+    if (tokens[0] == "newmtl") {
+      current = tokens.size() >= 2 ? std::string(tokens[1]) : std::string();
+    } else if (tokens[0] == "map_Kd") {
+      // Options come first (-s 1 1 1, -o …, -bm 1, -clamp on); the file name is last.
+      if (tokens.size() < 2 || tokens.back().front() == '-')
+        throw InputError(mtl.string(), line.number, "map_Kd without a file name");
+      const fs::path map = insideFolder(mtl.parent_path(), std::string(tokens.back()), root,
+                                        mtl.string(), line.number);
+      if (first.empty()) first = map;
+      if (current == mesh.materialName && wanted.empty()) wanted = map;
+    }
+  }
+  if (!mesh.materialName.empty()) return wanted;
+  return first;
 }
 
 namespace {

@@ -25,6 +25,16 @@ add_executable(test_edit_script test_edit_script.cpp)
 target_link_libraries(test_edit_script PRIVATE th_app th_test_support th_warnings)
 gtest_discover_tests(test_edit_script DISCOVERY_TIMEOUT 60)
 
+# Texture transfer in `fit` (issue 16): a project-made textured head, bad colour inputs.
+add_executable(test_texture_transfer test_texture_transfer.cpp)
+target_link_libraries(test_texture_transfer PRIVATE th_app th_test_support th_warnings)
+target_compile_definitions(test_texture_transfer PRIVATE TH_TALKINGHEAD_EXE="$<TARGET_FILE:talkinghead>")
+add_dependencies(test_texture_transfer talkinghead)
+if(TARGET th_default_face)
+  add_dependencies(test_texture_transfer th_default_face)
+endif()
+gtest_discover_tests(test_texture_transfer DISCOVERY_TIMEOUT 60)
+
 add_executable(test_fit_refined test_fit_refined.cpp)
 target_link_libraries(test_fit_refined PRIVATE th_app th_test_support th_warnings)
 gtest_discover_tests(test_fit_refined DISCOVERY_TIMEOUT 60)

@@ -82,6 +82,16 @@ TEST(TextureBake, ColourFollowsTheSurfaceAcrossDifferentUvLayouts) {
       worst = std::max(worst, (texel(r.image, x, y) - pattern(sx, sy)).cwiseAbs().maxCoeff());
     }
   EXPECT_LT(worst, 6.0) << "a texel far from its surface point's colour";
+  // The source's UVs one tile over read the same texels (REPEAT, as glTF and the engine).
+  th::Mesh shifted = source;
+  shifted.UV.col(0).array() += 1.0;
+  shifted.UV.col(1).array() -= 2.0;
+  const calibrate::BakeResult w = calibrate::bakeTexture(
+      target, std::vector<bool>(target.F.rows(), true), {&shifted, &texture, nullptr}, fallback, o);
+  int differing = 0;
+  for (size_t i = 0; i < w.image.pixels.size(); ++i)
+    differing += std::abs(int(w.image.pixels[i]) - int(r.image.pixels[i])) > 1;
+  EXPECT_EQ(differing, 0) << "wrapped UVs read other texels";
   // Outside the island: dilated island colour near it, the fallback far away.
   EXPECT_GT(texel(r.image, 2, 2).y(), 250);
   EXPECT_LT(texel(r.image, 2, 2).x(), 5);
@@ -160,8 +170,10 @@ TEST(TextureBake, BadColourSourcesNameTheField) {
   nan.UV(3, 1) = std::nan("");
   EXPECT_NE(why({&nan, &img, nullptr}).find("texture coordinate 4"), std::string::npos);
   th::Mesh tiled = m;
-  tiled.UV(0, 0) = 1.5;
-  EXPECT_NE(why({&tiled, &img, nullptr}).find("outside [0, 1]"), std::string::npos);
+  tiled.UV(0, 0) = 1.5;  // wraps, as the REPEAT sampler does
+  EXPECT_EQ(why({&tiled, &img, nullptr}), "");
+  tiled.UV(0, 0) = 1e9;
+  EXPECT_NE(why({&tiled, &img, nullptr}).find("within ±1e4"), std::string::npos);
   th::Mesh some = m;
   some.FUV.conservativeResize(3, 3);
   EXPECT_NE(why({&some, &img, nullptr}).find("on only 3 of 8 faces"), std::string::npos);

@@ -13,6 +13,8 @@
 
 #include "common/error.h"
 #include "common/gltf_io.h"
+#include "common/image_file.h"
+#include "common/mesh_colour.h"
 #include "common/obj_io.h"
 #include "glb_writer.h"
 #include "test_support.h"
@@ -117,6 +119,60 @@ TEST(Gltf, ReadsPositionsUvsAndFacesOfAQuad) {
   EXPECT_EQ(m.FUV, m.F);
   EXPECT_EQ(stats.primitivesRead, 1);
   EXPECT_FALSE(stats.uvsDropped);
+}
+
+// Issue 16: the base colour texture comes back as its encoded bytes (a data: URI image in a
+// .gltf, a buffer-view image in a .glb), decodes through readMeshWithColour, and primitives
+// that disagree about it are an input error naming the material.
+TEST(Gltf, BaseColourTextureBytesAreReadAndDecoded) {
+  namespace fs = std::filesystem;
+  const fs::path dir = th::test::freshTempDir("gltf_base_colour");
+  th::Rgba8Image img{2, 2, {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 9, 9, 9, 255}};
+  th::writePngFile(dir / "skin.png", img);
+  std::ifstream in(dir / "skin.png", std::ios::binary);
+  const std::string png((std::istreambuf_iterator<char>(in)), {});
+  Doc d = quad();
+  d.j["meshes"][0]["primitives"][0]["material"] = 0;
+  d.j["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+  d.j["textures"] = {{{"source", 0}}};
+  d.j["images"] = {{{"uri", "data:image/png;base64," + base64(png)}}};
+  std::string bytes;
+  const th::Mesh m = th::parseGltf(d.gltf(), "quad.gltf", {}, nullptr, &bytes);
+  EXPECT_EQ(m.faceCount(), 2);
+  EXPECT_TRUE(bytes == png);
+  std::ofstream(dir / "quad.gltf") << d.gltf();
+  th::MeshColour colour;
+  th::readMeshWithColour(dir / "quad.gltf", &colour);
+  EXPECT_EQ(colour.texture.width, 2);
+  EXPECT_TRUE(colour.texture.pixels == img.pixels);
+  EXPECT_EQ(colour.origin, "baseColorTexture of quad.gltf");
+  // The same image in a GLB's binary chunk, through a buffer view.
+  Doc g = quad();
+  const size_t offset = g.bin.size();
+  g.bin += png;
+  while (g.bin.size() % 4) g.bin += '\0';
+  g.j["bufferViews"].push_back({{"buffer", 0}, {"byteOffset", offset}, {"byteLength", png.size()}});
+  g.j["meshes"][0]["primitives"][0]["material"] = 0;
+  g.j["materials"] = d.j["materials"];
+  g.j["textures"] = d.j["textures"];
+  g.j["images"] = {{{"bufferView", g.j["bufferViews"].size() - 1}, {"mimeType", "image/png"}}};
+  bytes.clear();
+  th::parseGltf(g.glb(), "quad.glb", {}, nullptr, &bytes);
+  EXPECT_TRUE(bytes == png);
+  // Without a material: no image; with a second, untextured primitive: refused.
+  EXPECT_NO_THROW(th::parseGltf(quad().gltf(), "plain.gltf", {}, nullptr, &bytes));
+  EXPECT_TRUE(bytes.empty());
+  Doc two = d;
+  two.j["meshes"][0]["primitives"].push_back(two.j["meshes"][0]["primitives"][0]);
+  two.j["meshes"][0]["primitives"][1].erase("material");
+  two.j["nodes"] = {{{"mesh", 0}}};
+  try {
+    th::parseGltf(two.gltf(), "two.gltf", {}, nullptr, &bytes);
+    ADD_FAILURE() << "a texture for only some primitives was accepted";
+  } catch (const th::InputError& e) {
+    EXPECT_EQ(e.field(), "meshes[0].primitives[1].material");
+    EXPECT_NE(std::string(e.what()).find("a texture for only some faces"), std::string::npos);
+  }
 }
 
 TEST(Gltf, GlbAndGltfGiveTheSameMesh) {

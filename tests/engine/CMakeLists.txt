@@ -7,6 +7,7 @@ add_executable(test_engine
   test_renderer.cpp
   test_face_deformation.cpp
   test_default_face_render.cpp
+  test_texture_transfer_render.cpp
   test_frame_writer.cpp
   test_render_command.cpp
   test_play_command.cpp

@@ -9,20 +9,19 @@
 // atlas' seams are dilated so that bilinear filtering never reads an unbaked texel.
 //
 // Shapes and units: meshes as th::Mesh (V #V×3 model units, F #F×3, UV #UV×2 in [0, 1] with v
-// up as in OBJ, FUV #F×3); images row-major, top row first (as PNG), 4 bytes per texel (RGBA).
-// Everything is GPU-free and deterministic (the same bytes for the same inputs).
+// up as in OBJ, FUV #F×3; the source's UVs wrap outside [0, 1]); images row-major, top row first
+// (as PNG), 4 bytes per texel (RGBA). Everything is GPU-free and deterministic (the same bytes for
+// the same inputs).
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "common/image_file.h"
 #include "common/mesh.h"
 
 namespace calibrate {
 
-struct Rgba8Image {
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> pixels;  // width·height·4
-};
+using Rgba8Image = th::Rgba8Image;
 
 // Where the input's colour comes from: a texture through the mesh's UVs, or one colour per
 // vertex (#V×3 in [0, 1]); exactly one of the two.
@@ -55,8 +54,9 @@ BakeResult bakeTexture(const th::Mesh& target, const std::vector<bool>& takesCol
                        const BakeOptions& options);
 
 // Throws th::InputError(file, 0, why, field) when the source cannot be baked from: no UVs on
-// some face, a UV that is NaN or outside [0, 1] (beyond a rounding margin), an empty texture or
-// one larger than 16384², vertex colours of the wrong count or outside [0, 1].
+// some face, a UV that is not finite or beyond ±1e4 (UVs outside [0, 1] wrap, as the REPEAT
+// sampler of glTF and the engine does), an empty texture or one larger than 16384², vertex
+// colours of the wrong count or outside [0, 1].
 void checkColourSource(const ColourSource& source, const std::string& file);
 
 // Colour fidelity between two images of equal size over the texels where mask is non-zero

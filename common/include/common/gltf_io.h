@@ -1,7 +1,8 @@
 #pragma once
 // glTF 2.0 triangle meshes (.gltf with embedded or side-car buffers, .glb) read into one th::Mesh,
 // so a head exported from Blender, MakeHuman or a scanner's glTF path can be fitted and measured
-// like an OBJ. Geometry only: materials, images, skins and animations are ignored.
+// like an OBJ. Geometry, plus on request the base colour image: other material properties,
+// skins and animations are ignored.
 //
 // What is read (glTF 2.0 §3.7 meshes, §3.5 node hierarchy, §3.6 accessors):
 //   - every primitive of every mesh instanced by the default scene's nodes (scene 0 when none is
@@ -36,11 +37,17 @@ struct GltfReadStats {
   bool uvsDropped = false;  // some triangle primitive had no TEXCOORD_0
 };
 
-Mesh readGltf(const std::filesystem::path& path, GltfReadStats* stats = nullptr);
+// baseColourImage (optional): set to the encoded bytes (PNG or JPEG, not decoded here) of the
+// image every triangle primitive's material names as pbrMetallicRoughness.baseColorTexture
+// with TEXCOORD_0; left empty when none has one. Primitives that disagree (some textured, some
+// not, or two images) are an InputError naming the material: one texture cannot colour them.
+Mesh readGltf(const std::filesystem::path& path, GltfReadStats* stats = nullptr,
+              std::string* baseColourImage = nullptr);
 // Parses a .glb (by its "glTF" magic) or .gltf text held in memory; `name` is used in errors and
 // `baseDir` resolves relative buffer URIs (empty: only data: URIs and GLB chunks are readable).
 Mesh parseGltf(std::string_view bytes, const std::string& name,
-               const std::filesystem::path& baseDir = {}, GltfReadStats* stats = nullptr);
+               const std::filesystem::path& baseDir = {}, GltfReadStats* stats = nullptr,
+               std::string* baseColourImage = nullptr);
 
 // A mesh file by its extension: .obj (obj_io.h), .gltf or .glb (case-insensitive); any other
 // extension is an InputError.
