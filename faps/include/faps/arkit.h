@@ -17,6 +17,18 @@
 //   - Each row names the FACS action unit(s) it corresponds to and why those FAPs; the values
 //     are authored for talkinghead (the magnitudes follow the viseme/expression tables of
 //     high_level.cpp, e.g. jawOpen = the open_jaw of viseme A: plus a margin).
+//   - Rules the rows follow, so that a mix of shapes spans what MPEG-4 streams do:
+//     a shape moves what its own AU moves (the cheek lift is AU6's cheekSquint, not the smile's
+//     or the lid tightener's); a Left/Right pair that reaches the midline carries half of each
+//     midline FAP (4, 5, 51, 52), so both at 1 move the whole lip; mouthClose undoes exactly the
+//     lower-lip part of jawOpen; AU1 + AU2 raise the whole brow evenly.
+//   - What the 52 shapes cannot express (weights are ≥ 0, and each shape is one fixed
+//     direction): the tongue other than tongueOut (FAPs 43, 44, 46, 47), ears (65–68), pupils
+//     and eyeball thrust (27–30), bend_nose (64); and the opposite of one-way AUs: brows pulled
+//     apart (37/38 < 0), the lower lid lowered (21/22 < 0), the jaw pulled back or the chin
+//     lowered (14/18 < 0), nostrils flared without the nose wrinkling (61/62 alone, AU38), lips
+//     pushed back without rolling in (16/17 < 0). tests/app/test_arkit_capture.cpp measures
+//     the round trip of every shared stream and names the FAPs of its residual.
 #include <array>
 #include <span>
 #include <string_view>
@@ -57,7 +69,10 @@ EyeLookError arkitEyeLookError(double theta);
 // Least-squares ARKit weights for a FAP vector: minimises ‖Σ_s w_s·row_s − x‖ over the FAPs the
 // table uses, w clamped to [0,1] by projected coordinate descent (shapes share FAPs, so this is
 // a true least-squares problem). `scale[n−1]` weighs FAP n's residual (e.g. its FAPU in model
-// units, so the fit is in displacement units); empty = all 1.
+// units, so the fit is in displacement units); empty = all 1. In FAP space with FAPU weights
+// the fit is that of the feature points; a fit of every vertex (the rig's basis times the
+// rows) was measured too and gave the same or a larger worst-vertex residual on the shared
+// streams (it trades the lips' few vertices for the jaw's many), so the FAP fit stays.
 std::array<double, kArkitShapeCount> arkitWeightsFromFaps(const std::array<double, kFapCount>& x,
                                                           std::span<const double> scale = {});
 
