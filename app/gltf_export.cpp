@@ -131,6 +131,13 @@ std::vector<int> vertexParts(const Face& face, const faps::FaceRig& rig,
     names.clear();
     std::fill(part.begin(), part.end(), -1);
   }
+  for (size_t k = 0; k < names.size(); ++k)
+    for (size_t i = 0; i < k; ++i)
+      if (names[i] == names[k])
+        throw th::InputError(face.manifest.manifestPath.string(), 0,
+                             "two parts are both named '" + names[k] +
+                                 "' (each part is a primitive named by extras.part)",
+                             "parts[" + std::to_string(k) + "].name");
   if (!names.empty() && std::find(part.begin(), part.end(), -1) == part.end()) return part;
   names = {"skin", "left_eye", "right_eye"};
   std::fill(part.begin(), part.end(), 0);
@@ -299,12 +306,23 @@ std::vector<MorphTarget> buildMorphTargets(const faps::FaceRig& rig,
     out.erase(std::remove_if(out.begin(), out.end(),
                              [](const MorphTarget& t) { return isZero(t.delta); }),
               out.end());
-  std::set<std::string> seen;
-  for (const MorphTarget& t : out)
-    if (!seen.insert(t.name).second)
-      throw th::InputError("--targets", 0, "two morph targets are both named '" + t.name + "'",
-                           "--targets");
+  (void)targetNames(out);
   return out;
+}
+
+std::vector<std::string> targetNames(const std::vector<MorphTarget>& targets) {
+  std::vector<std::string> names;
+  std::map<std::string, const MorphTarget*> seen;
+  for (const MorphTarget& t : targets) {
+    const auto [it, inserted] = seen.try_emplace(t.name, &t);
+    if (!inserted)
+      throw th::InputError("--targets", 0,
+                           "two morph targets are both named '" + t.name + "' (sets " +
+                               it->second->set + " and " + t.set + ")",
+                           "--targets");
+    names.push_back(t.name);
+  }
+  return names;
 }
 
 std::vector<double> fapTargetWeights(const faps::FaceRig& rig,
@@ -433,8 +451,7 @@ th::GltfBuilder buildFaceGltf(const Face& face, const faps::FaceRig& rig,
     }
 
   nlohmann::json primitives = nlohmann::json::array();
-  nlohmann::json names = nlohmann::json::array();
-  for (const MorphTarget& t : targets) names.push_back(t.name);
+  const nlohmann::json names = targetNames(targets);
   for (size_t p = 0; p < partNames.size(); ++p) {
     std::map<std::pair<int, int>, std::uint32_t> local;
     std::vector<int> source;  // local → face vertex

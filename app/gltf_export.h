@@ -5,9 +5,10 @@
 //   0 "face"  the mesh node (root, no transform, skin 0): one mesh, one primitive per part of the
 //             face (skin, left_eye, right_eye, upper_teeth, lower_teeth, tongue, … from the
 //             manifest's "parts", else skin + eyes by the rig), each primitive's extras.part names
-//             it. Vertices are split where a vertex has several UVs; the application-specific
-//             attribute _TH_VERTEX (float SCALAR) gives each glTF vertex's index in the face's
-//             mesh, which the FDP indexes.
+//             it (two parts of one name are an InputError naming the manifest's parts[k].name).
+//             Vertices are split where a vertex has several UVs; the application-specific attribute
+//             _TH_VERTEX (float SCALAR) gives each glTF vertex's index in the face's mesh, which
+//             the FDP indexes.
 //   1 "body"  the skeleton root (identity, static): carries the part of the neck the head
 //             rotation blends out (FaceRig::headWeight < 1).
 //   2 "head"  child of body, translation = the head-rotation centre (FP 7.1); FAPs 48–50 are its
@@ -83,6 +84,9 @@ struct MorphTarget {
 // The targets of the chosen sets in set order. Throws InputError when two names collide.
 std::vector<MorphTarget> buildMorphTargets(const faps::FaceRig& rig,
                                            const std::vector<TargetSet>& sets, bool dropEmpty);
+// The names in target order (mesh.extras.targetNames): glTF consumers find a target by its name
+// (three.js morphTargetDictionary), so a name used twice is an InputError naming both sets.
+std::vector<std::string> targetNames(const std::vector<MorphTarget>& targets);
 
 struct GltfExportOptions {
   std::vector<TargetSet> sets{TargetSet::Faps};

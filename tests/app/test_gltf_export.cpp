@@ -8,9 +8,11 @@
 #include <cstring>
 #include <fstream>
 #include <random>
+#include <set>
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/json_file.h"
 #include "common/obj_io.h"
 #include "face_folder.h"
 #include "faps/arkit.h"
@@ -476,6 +478,47 @@ TEST(GltfExport, MutatedGlbFacesFailCleanly) {
   }
   EXPECT_GT(rejected, 0);
   std::cout << "mutated GLB faces: " << read << " read, " << rejected << " rejected\n";
+}
+
+TEST(GltfExport, NamesThatCollide) {
+  // Target names: every built-in set together is unique; two targets of one name (as a set added
+  // later could make) are refused naming the name and both sets.
+  const Loaded& l = loaded();
+  const auto all = app::buildMorphTargets(
+      l.rig, app::parseTargetSets("faps,visemes,oculus,arkit,vrm", "--targets"), false);
+  const auto names = app::targetNames(all);
+  EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), all.size());
+  std::vector<app::MorphTarget> twice(2);
+  twice[0].name = twice[1].name = "blink";
+  twice[0].set = "vrm";
+  twice[1].set = "arkit";
+  try {
+    (void)app::targetNames(twice);
+    ADD_FAILURE() << "two targets named blink must be refused";
+  } catch (const th::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'blink'"), std::string::npos) << what;
+    EXPECT_NE(what.find("vrm and arkit"), std::string::npos) << what;
+  }
+  // Part names (one primitive each, extras.part): a face whose manifest names two parts alike is
+  // refused naming the field, and nothing is written.
+  const fs::path dir = th::test::freshTempDir("gltf_collide");
+  fs::copy(defaultFace(), dir / "face", fs::copy_options::recursive);
+  nlohmann::json manifest = th::readJsonFile(dir / "face" / "face.json");
+  ASSERT_GE(manifest["parts"].size(), 3u);
+  manifest["parts"][2]["name"] = manifest["parts"][1]["name"];
+  th::writeFileAtomically(dir / "face" / "face.json", manifest.dump(2));
+  const auto r = th::test::runCommand(std::string(TH_TALKINGHEAD_EXE) + " export --model " +
+                                      (dir / "face").string() + " --out " +
+                                      (dir / "x.glb").string() + " --targets arkit");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("parts[2].name"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(manifest["parts"][1]["name"].get<std::string>()), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "x.glb"));
+  EXPECT_TRUE(th::test::runCommand(std::string(TH_TALKINGHEAD_EXE) + " export --model " +
+                                   defaultFace().string() + " --out " + (dir / "y.glb").string())
+                  .status == 0);
 }
 
 TEST(GltfExport, BadInput) {
