@@ -337,6 +337,14 @@ TEST(ArkitCapture, BadInputNamesLineAndColumn) {
                                        (dir / "y.fap").string() + " --fps 50");
   EXPECT_EQ(ok.status, 0) << ok.output;
   EXPECT_EQ(faps::readFap(dir / "y.fap").frames.size(), 6u);  // 0.1 s at 50 fps: 0, 0.02, … 0.1
+  // An unwritable output: a clear error, nothing written.
+  std::ofstream(dir / "plain_file") << "not a folder\n";
+  const auto unwritable = th::test::runCommand(std::string(TH_TALKINGHEAD_EXE) +
+                                               " fap from-arkit " + (dir / "good.csv").string() +
+                                               " --out " + (dir / "plain_file" / "z.fap").string());
+  EXPECT_NE(unwritable.status, 0);
+  EXPECT_NE(unwritable.output.find("plain_file"), std::string::npos) << unwritable.output;
+  EXPECT_FALSE(fs::exists(dir / "plain_file" / "z.fap"));
 }
 
 TEST(ArkitCapture, CommandsToAndFromArkit) {

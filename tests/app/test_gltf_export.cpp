@@ -74,6 +74,29 @@ void checkStream(const fs::path& fap, const std::string& name) {
   const fs::path glb = outDir() / (name + ".glb");
   app::buildFaceGltf(l.face, l.rig, options, &baked).write(glb);
   const GltfEval eval(glb);
+  // One animation: LINEAR samplers on the stream's frame times; a weights channel on the mesh
+  // node and rotation channels on the head and both eyes.
+  const auto& j = eval.json();
+  ASSERT_EQ(j["animations"].size(), 1u);
+  const auto& anim = j["animations"][0];
+  std::set<std::pair<std::string, std::string>> channels;
+  for (const auto& c : anim["channels"])
+    channels.insert({j["nodes"][c["target"]["node"].get<size_t>()]["name"].get<std::string>(),
+                     c["target"]["path"].get<std::string>()});
+  for (const auto& [node, path] :
+       std::vector<std::pair<std::string, std::string>>{{"face", "weights"},
+                                                        {"head", "rotation"},
+                                                        {"leftEye", "rotation"},
+                                                        {"rightEye", "rotation"}})
+    EXPECT_TRUE(channels.count({node, path})) << node << " " << path;
+  for (const auto& smp : anim["samplers"]) {
+    EXPECT_EQ(smp["interpolation"], "LINEAR");
+    const auto& input = j["accessors"][smp["input"].get<size_t>()];
+    EXPECT_EQ(input["count"].get<size_t>(), baked.frames.size());
+    EXPECT_NEAR(input["max"][0].get<double>(),
+                static_cast<double>(baked.frames.size() - 1) / baked.fps, 1e-5);
+  }
+  EXPECT_EQ(anim["extras"]["fps"].get<double>(), baked.fps);
   const double tol = 1e-5 * l.height;
   double worst = 0;
   int worstFrame = -1;
@@ -267,7 +290,11 @@ TEST(GltfExport, TargetSetsNamesAndSparseTargets) {
   EXPECT_EQ(sets["visemes"].size(), 15u);
   EXPECT_EQ(sets["oculus"].size(), 15u);
   EXPECT_EQ(sets["arkit"].size(), 52u);
-  EXPECT_EQ(sets["vrm"].size(), 18u);
+  EXPECT_EQ(sets["vrm"].get<std::vector<std::string>>(),
+            (std::vector<std::string>{"aa", "ih", "ou", "ee", "oh", "blink", "blinkLeft",
+                                      "blinkRight", "happy", "angry", "sad", "relaxed", "surprised",
+                                      "lookUp", "lookDown", "lookLeft", "lookRight",
+                                      "neutral"}));  // the VRM 1.0 expression presets
   EXPECT_EQ(names.size(), static_cast<size_t>(fapCount) + 15 + 15 + 52 + 18);
   for (const char* n : {"viseme_sil", "viseme_PP", "viseme_U", "eyeBlinkLeft", "jawOpen",
                         "mouthSmileRight", "tongueOut", "aa", "blinkRight", "lookLeft", "neutral"})
