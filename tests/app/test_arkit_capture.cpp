@@ -150,9 +150,10 @@ TEST(ArkitCapture, DemoRoundTripWithinTwoPercentBesideTheTongue) {
 }
 
 TEST(ArkitCapture, XfaceJoyRoundTrip) {
-  // All of xface_joy's FAPs are in the table; what is left is lip detail 52 non-negative
-  // shapes do not span (lips pushed back without rolling in, FAPs 16/17 < 0; inner against
-  // outer contour). The 2 % is not met: the bound is what the table reaches.
+  // All of xface_joy's FAPs are in the table; what is left needs the opposites of one-way shapes
+  // (lips parted without the jaw, AU25; pushed back without rolling in, FAPs 16/17 < 0; the
+  // lower lip up without the chin). The 2 % is not met: the bound is what the table
+  // reaches (5.6 % measured).
   TH_REQUIRE_SHARED(fap, "faps/xface_joy.fap");
   const StreamReport r = reportRoundTrip(fap);
   EXPECT_GT(r.full.peak, 1e-3 * loaded().height);

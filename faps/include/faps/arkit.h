@@ -27,8 +27,9 @@
 //     and eyeball thrust (27–30), bend_nose (64); and the opposite of one-way AUs: brows pulled
 //     apart (37/38 < 0), the lower lid lowered (21/22 < 0), the jaw pulled back or the chin
 //     lowered (14/18 < 0), nostrils flared without the nose wrinkling (61/62 alone, AU38), lips
-//     pushed back without rolling in (16/17 < 0). tests/app/test_arkit_capture.cpp measures
-//     the round trip of every shared stream and names the FAPs of its residual.
+//     parted without the jaw (AU25) or pushed back without rolling in (16/17 < 0).
+//     tests/app/test_arkit_capture.cpp measures the round trip of every shared stream and names the
+//     FAPs of its residual.
 #include <array>
 #include <span>
 #include <string_view>
