@@ -314,6 +314,32 @@ TEST(GltfExport, TargetSetsNamesAndSparseTargets) {
   // Units and FDP summary.
   EXPECT_EQ(j["asset"]["extras"]["units"], "cm");
   EXPECT_EQ(j["scenes"][0]["extras"]["mpeg4"]["featurePoints"].size(), l.face.fdp.items.size());
+  // The extras schema (gltf_export.h): format, per-FAP reference and weight limits from the
+  // rig's ranges, pivots, FAPU, the eye-look error.
+  EXPECT_EQ(j["asset"]["extras"]["format"], "talkinghead-gltf");
+  EXPECT_EQ(j["asset"]["extras"]["version"], 1);
+  const auto& mpeg4 = j["scenes"][0]["extras"]["mpeg4"];
+  ASSERT_EQ(mpeg4["fapTargets"].size(), static_cast<size_t>(fapCount));
+  for (const auto& t : mpeg4["fapTargets"]) {
+    const int n = t["fap"];
+    const double ref = t["reference"], lo = l.rig.minValue[static_cast<size_t>(n - 1)],
+                 hi = l.rig.maxValue[static_cast<size_t>(n - 1)];
+    EXPECT_EQ(ref, std::isfinite(hi) && hi > 0 ? hi : 1000.0) << n;
+    if (std::isfinite(lo))
+      EXPECT_DOUBLE_EQ(t["minWeight"].get<double>(), lo / ref) << n;
+    else
+      EXPECT_TRUE(t["minWeight"].is_null()) << n;
+    if (std::isfinite(hi))
+      EXPECT_DOUBLE_EQ(t["maxWeight"].get<double>(), hi / ref) << n;
+    else
+      EXPECT_TRUE(t["maxWeight"].is_null()) << n;
+    EXPECT_NE(std::find(names.begin(), names.end(), t["target"].get<std::string>()), names.end());
+  }
+  for (int c = 0; c < 3; ++c)
+    EXPECT_DOUBLE_EQ(mpeg4["headPivot"][c].get<double>(), l.rig.headPivot(c));
+  EXPECT_DOUBLE_EQ(mpeg4["fapu"]["MNS0"].get<double>(), l.face.fapu.MNS0);
+  EXPECT_NEAR(mpeg4["eyeLook"]["yawDeg"].get<double>(), 30.0, 1e-9);
+  EXPECT_GT(mpeg4["eyeLook"]["maxAngleErrorDeg"].get<double>(), 0.0);
 
   // A target at weight 1 equals its FAP row on the rig (translational part): jawOpen.
   const int s = faps::arkitShapeIndex("jawOpen");
