@@ -260,6 +260,12 @@ TEST(ArkitCapture, LiveLinkTimecodesJsonLinesAndMediapipe) {
   EXPECT_EQ(s.frames[2].values[2], std::round(jaw));  // jawOpen = 1
   EXPECT_EQ(s.frames[1].values[2], std::round(0.5 * jaw));
   EXPECT_EQ(s.frames[0].values[48], 10000);  // HeadYaw 0.1 rad → FAP 49
+  // --fps 60: resampled linearly between the capture's rows (jawOpen 0, 0.5, 1 at 30 fps).
+  const faps::FapStream r = app::arkitToFap(c, 60, "live.csv");
+  ASSERT_EQ(r.frames.size(), 5u);
+  EXPECT_DOUBLE_EQ(r.fps, 60.0);
+  for (size_t f = 0; f < 5; ++f)
+    EXPECT_EQ(r.frames[f].values[2], std::round(0.25 * static_cast<double>(f) * jaw)) << f;
   // The same capture as JSON lines: ARKit dictionary form and MediaPipe category list.
   std::string jl;
   for (int f = 0; f < 3; ++f) {
