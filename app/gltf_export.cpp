@@ -39,8 +39,12 @@ th::MatX3d displacement(const faps::FaceRig& rig, const FapValues& x) {
   FapValues lin = x;
   for (int n = 1; n <= faps::kFapCount; ++n)
     if (isRotation(n)) lin[static_cast<size_t>(n - 1)] = 0;
-  th::MatX3d out;
-  rig.deformLinear(lin, out);
+  // neutral + basis·lin over the FAPs the vector uses (a target uses a few of the 68).
+  th::MatX3d out = rig.neutral;
+  for (int n = 0; n < faps::kFapCount; ++n)
+    if (lin[static_cast<size_t>(n)] != 0)
+      out += lin[static_cast<size_t>(n)] *
+             Eigen::Map<const th::MatX3d>(rig.basis.col(n).data(), rig.vertexCount(), 3);
   FapValues rot{};
   for (int n = 23; n <= 28; ++n) rot[static_cast<size_t>(n - 1)] = x[static_cast<size_t>(n - 1)];
   const faps::FrameTransforms t = rig.transforms(rot);
