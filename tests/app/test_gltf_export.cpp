@@ -8,9 +8,11 @@
 #include <cstring>
 #include <fstream>
 #include <random>
+#include <set>
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/json_file.h"
 #include "common/obj_io.h"
 #include "face_folder.h"
 #include "faps/arkit.h"
@@ -72,6 +74,29 @@ void checkStream(const fs::path& fap, const std::string& name) {
   const fs::path glb = outDir() / (name + ".glb");
   app::buildFaceGltf(l.face, l.rig, options, &baked).write(glb);
   const GltfEval eval(glb);
+  // One animation: LINEAR samplers on the stream's frame times; a weights channel on the mesh
+  // node and rotation channels on the head and both eyes.
+  const auto& j = eval.json();
+  ASSERT_EQ(j["animations"].size(), 1u);
+  const auto& anim = j["animations"][0];
+  std::set<std::pair<std::string, std::string>> channels;
+  for (const auto& c : anim["channels"])
+    channels.insert({j["nodes"][c["target"]["node"].get<size_t>()]["name"].get<std::string>(),
+                     c["target"]["path"].get<std::string>()});
+  for (const auto& [node, path] :
+       std::vector<std::pair<std::string, std::string>>{{"face", "weights"},
+                                                        {"head", "rotation"},
+                                                        {"leftEye", "rotation"},
+                                                        {"rightEye", "rotation"}})
+    EXPECT_TRUE(channels.count({node, path})) << node << " " << path;
+  for (const auto& smp : anim["samplers"]) {
+    EXPECT_EQ(smp["interpolation"], "LINEAR");
+    const auto& input = j["accessors"][smp["input"].get<size_t>()];
+    EXPECT_EQ(input["count"].get<size_t>(), baked.frames.size());
+    EXPECT_NEAR(input["max"][0].get<double>(),
+                static_cast<double>(baked.frames.size() - 1) / baked.fps, 1e-5);
+  }
+  EXPECT_EQ(anim["extras"]["fps"].get<double>(), baked.fps);
   const double tol = 1e-5 * l.height;
   double worst = 0;
   int worstFrame = -1;
@@ -265,7 +290,11 @@ TEST(GltfExport, TargetSetsNamesAndSparseTargets) {
   EXPECT_EQ(sets["visemes"].size(), 15u);
   EXPECT_EQ(sets["oculus"].size(), 15u);
   EXPECT_EQ(sets["arkit"].size(), 52u);
-  EXPECT_EQ(sets["vrm"].size(), 18u);
+  EXPECT_EQ(sets["vrm"].get<std::vector<std::string>>(),
+            (std::vector<std::string>{"aa", "ih", "ou", "ee", "oh", "blink", "blinkLeft",
+                                      "blinkRight", "happy", "angry", "sad", "relaxed", "surprised",
+                                      "lookUp", "lookDown", "lookLeft", "lookRight",
+                                      "neutral"}));  // the VRM 1.0 expression presets
   EXPECT_EQ(names.size(), static_cast<size_t>(fapCount) + 15 + 15 + 52 + 18);
   for (const char* n : {"viseme_sil", "viseme_PP", "viseme_U", "eyeBlinkLeft", "jawOpen",
                         "mouthSmileRight", "tongueOut", "aa", "blinkRight", "lookLeft", "neutral"})
@@ -285,6 +314,32 @@ TEST(GltfExport, TargetSetsNamesAndSparseTargets) {
   // Units and FDP summary.
   EXPECT_EQ(j["asset"]["extras"]["units"], "cm");
   EXPECT_EQ(j["scenes"][0]["extras"]["mpeg4"]["featurePoints"].size(), l.face.fdp.items.size());
+  // The extras schema (gltf_export.h): format, per-FAP reference and weight limits from the
+  // rig's ranges, pivots, FAPU, the eye-look error.
+  EXPECT_EQ(j["asset"]["extras"]["format"], "talkinghead-gltf");
+  EXPECT_EQ(j["asset"]["extras"]["version"], 1);
+  const auto& mpeg4 = j["scenes"][0]["extras"]["mpeg4"];
+  ASSERT_EQ(mpeg4["fapTargets"].size(), static_cast<size_t>(fapCount));
+  for (const auto& t : mpeg4["fapTargets"]) {
+    const int n = t["fap"];
+    const double ref = t["reference"], lo = l.rig.minValue[static_cast<size_t>(n - 1)],
+                 hi = l.rig.maxValue[static_cast<size_t>(n - 1)];
+    EXPECT_EQ(ref, std::isfinite(hi) && hi > 0 ? hi : 1000.0) << n;
+    if (std::isfinite(lo))
+      EXPECT_DOUBLE_EQ(t["minWeight"].get<double>(), lo / ref) << n;
+    else
+      EXPECT_TRUE(t["minWeight"].is_null()) << n;
+    if (std::isfinite(hi))
+      EXPECT_DOUBLE_EQ(t["maxWeight"].get<double>(), hi / ref) << n;
+    else
+      EXPECT_TRUE(t["maxWeight"].is_null()) << n;
+    EXPECT_NE(std::find(names.begin(), names.end(), t["target"].get<std::string>()), names.end());
+  }
+  for (int c = 0; c < 3; ++c)
+    EXPECT_DOUBLE_EQ(mpeg4["headPivot"][c].get<double>(), l.rig.headPivot(c));
+  EXPECT_DOUBLE_EQ(mpeg4["fapu"]["MNS0"].get<double>(), l.face.fapu.MNS0);
+  EXPECT_NEAR(mpeg4["eyeLook"]["yawDeg"].get<double>(), 30.0, 1e-9);
+  EXPECT_GT(mpeg4["eyeLook"]["maxAngleErrorDeg"].get<double>(), 0.0);
 
   // A target at weight 1 equals its FAP row on the rig (translational part): jawOpen.
   const int s = faps::arkitShapeIndex("jawOpen");
@@ -476,6 +531,47 @@ TEST(GltfExport, MutatedGlbFacesFailCleanly) {
   }
   EXPECT_GT(rejected, 0);
   std::cout << "mutated GLB faces: " << read << " read, " << rejected << " rejected\n";
+}
+
+TEST(GltfExport, NamesThatCollide) {
+  // Target names: every built-in set together is unique; two targets of one name (as a set added
+  // later could make) are refused naming the name and both sets.
+  const Loaded& l = loaded();
+  const auto all = app::buildMorphTargets(
+      l.rig, app::parseTargetSets("faps,visemes,oculus,arkit,vrm", "--targets"), false);
+  const auto names = app::targetNames(all);
+  EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), all.size());
+  std::vector<app::MorphTarget> twice(2);
+  twice[0].name = twice[1].name = "blink";
+  twice[0].set = "vrm";
+  twice[1].set = "arkit";
+  try {
+    (void)app::targetNames(twice);
+    ADD_FAILURE() << "two targets named blink must be refused";
+  } catch (const th::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'blink'"), std::string::npos) << what;
+    EXPECT_NE(what.find("vrm and arkit"), std::string::npos) << what;
+  }
+  // Part names (one primitive each, extras.part): a face whose manifest names two parts alike is
+  // refused naming the field, and nothing is written.
+  const fs::path dir = th::test::freshTempDir("gltf_collide");
+  fs::copy(defaultFace(), dir / "face", fs::copy_options::recursive);
+  nlohmann::json manifest = th::readJsonFile(dir / "face" / "face.json");
+  ASSERT_GE(manifest["parts"].size(), 3u);
+  manifest["parts"][2]["name"] = manifest["parts"][1]["name"];
+  th::writeFileAtomically(dir / "face" / "face.json", manifest.dump(2));
+  const auto r = th::test::runCommand(std::string(TH_TALKINGHEAD_EXE) + " export --model " +
+                                      (dir / "face").string() + " --out " +
+                                      (dir / "x.glb").string() + " --targets arkit");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("parts[2].name"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(manifest["parts"][1]["name"].get<std::string>()), std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(dir / "x.glb"));
+  EXPECT_TRUE(th::test::runCommand(std::string(TH_TALKINGHEAD_EXE) + " export --model " +
+                                   defaultFace().string() + " --out " + (dir / "y.glb").string())
+                  .status == 0);
 }
 
 TEST(GltfExport, BadInput) {
