@@ -1,26 +1,18 @@
 # The `talkinghead` executable: the only target that links engine, calibrate and faps.
-# Library part: face folders and shared CLI helpers (also used by tests).
+# Library part: the shared CLI helpers (also used by tests).
 add_library(th_app STATIC
   batch.cpp
   edit_session.cpp
-  face_folder.cpp
-  fit_face.cpp
-  frame_range.cpp
+  cli_values.cpp
   interrupt.cpp
   gltf_export.cpp
   arkit_capture.cpp
-  gltf_face.cpp
-  measure_json.cpp
   play_options.cpp
   synthetic_head.cpp
   wav_info.cpp
 )
 target_include_directories(th_app PUBLIC .)
-target_link_libraries(th_app PUBLIC th_faps th_calibrate th_speech th_common CLI11::CLI11 PRIVATE th_warnings)
-if(TH_DEFAULT_FACE_DIR)
-  # The generated default face (content/) is what commands use when no face is given.
-  target_compile_definitions(th_app PRIVATE TH_BUILTIN_FACE_DIR="${TH_DEFAULT_FACE_DIR}")
-endif()
+target_link_libraries(th_app PUBLIC th_face th_faps th_calibrate th_speech th_common CLI11::CLI11 PRIVATE th_warnings)
 
 # Subcommands register themselves (commands.h); compile them into the executable directly so
 # the linker keeps every registrar.
@@ -36,7 +28,7 @@ if(TARGET th_default_face)
 endif()
 if(TARGET th_engine)
   # The bridge from faces/rigs to the engine's deformable mesh (also used by engine tests).
-  add_library(th_app_engine STATIC engine_face.cpp frame_writer.cpp edit_scene.cpp edit_actions.cpp video_export.cpp render_job.cpp)
+  add_library(th_app_engine STATIC camera_option.cpp engine_face.cpp frame_writer.cpp edit_scene.cpp edit_actions.cpp video_export.cpp render_job.cpp)
   target_link_libraries(th_app_engine PUBLIC th_app th_engine PRIVATE th_warnings)
   target_link_libraries(talkinghead PRIVATE th_app_engine th_engine)
 endif()

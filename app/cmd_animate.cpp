@@ -3,13 +3,13 @@
 #include <cstdio>
 #include <iostream>
 
+#include "cli_values.h"
 #include "commands.h"
 #include "common/error.h"
 #include "common/obj_io.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/fap_stream.h"
 #include "faps/high_level.h"
-#include "frame_range.h"
 #include "play_options.h"
 
 namespace app {
@@ -29,8 +29,8 @@ void registerAnimateCommand(CLI::App& cli) {
   cmd->callback([] {
     // Read and validate everything before writing anything.
     const faps::FapStream stream = faps::readFap(fap, play.read);
-    const Face face = loadFace(faceOrDefault(model, "--model"));
-    const faps::FaceRig rig = buildRig(face, play.rig);
+    const face::Face face = face::loadFace(face::faceOrDefault(model, "--model"));
+    const faps::FaceRig rig = face::buildRig(face, play.rig);
     const auto resolved = faps::resolveFrames(stream, play.resolve);
     const auto [first, last] = parseFrameRange(frames, static_cast<int>(resolved.size()));
     th::Mesh frameMesh = face.mesh;

@@ -15,6 +15,7 @@
 #include <iostream>
 #include <map>
 
+#include "cli_values.h"
 #include "commands.h"
 #include "common/error.h"
 #include "common/json_file.h"
@@ -25,9 +26,9 @@
 #include "engine/pick.h"
 #include "engine/renderer.h"
 #include "engine/viewer.h"
-#include "face_folder.h"
+#include "face/face.h"
+#include "face/fit_face.h"
 #include "faps/fap_table.h"
-#include "fit_face.h"
 
 namespace app {
 namespace {
@@ -42,15 +43,6 @@ struct EditArgs {
   int samples = 0;  // auto: 1 on lavapipe (interactive frame rate), 4 on a GPU
   std::string method = "refined";
 };
-
-std::pair<int, int> parseEditSize(const std::string& spec) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(spec.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
-      w < 16 || h < 16 || w > 8192 || h > 8192)
-    throw th::InputError("--size", 0, "expected WxH with 16 ≤ W, H ≤ 8192, got '" + spec + "'");
-  return {w, h};
-}
 
 std::string describe(const std::string& name) {
   if (const faps::FeaturePointInfo* fp = faps::findFeaturePoint(name))
@@ -74,7 +66,7 @@ void upload(engine::Renderer& r, const EditScene& scene, const EditSession& sess
 }
 
 int runScript(EditSession& session, const EditArgs& a, const std::vector<nlohmann::json>& actions) {
-  const auto [width, height] = parseEditSize(a.size);
+  const auto [width, height] = parseSize(a.size);
   EditScene scene(session);
   EditView view;
   view.width = width;
@@ -158,7 +150,7 @@ engine::SyntheticInput parseSynthetic(const nlohmann::json& e, const std::string
 }
 
 int runWindow(EditSession& session, const EditArgs& a) {
-  const auto [width, height] = parseEditSize(a.size);
+  const auto [width, height] = parseSize(a.size);
   std::vector<engine::SyntheticInput> synthetic;
   if (!a.syntheticInput.empty()) {
     const nlohmann::json doc = th::readJsonFile(a.syntheticInput);
@@ -382,17 +374,17 @@ void registerEditCommand(CLI::App& cli) {
     if (a.headless && a.script.empty()) throw th::InputError("--headless", 0, "needs --script");
     if (!a.render.empty() && a.script.empty())
       throw th::InputError("--render", 0, "needs --script");
-    parseEditSize(a.size);
+    parseSize(a.size);
     std::vector<nlohmann::json> actions;
     if (!a.script.empty()) actions = readEditScript(a.script);
     EditConfig c;
     c.input = a.input;
     if (!a.landmarks.empty()) c.landmarks = a.landmarks;
-    c.generic = faceOrDefault(a.generic, "--generic");
+    c.generic = face::faceOrDefault(a.generic, "--generic");
     c.out = a.out;
     if (!a.topology.empty()) c.cageTopology = a.topology;
-    c.cacheDir =
-        a.noCache ? fs::path() : (a.cacheDir.empty() ? defaultCacheDir() : fs::path(a.cacheDir));
+    c.cacheDir = a.noCache ? fs::path()
+                           : (a.cacheDir.empty() ? face::defaultCacheDir() : fs::path(a.cacheDir));
     c.options.harmonic.resolution = a.resolution;
     c.options.method =
         a.method == "refined" ? calibrate::FitMethod::Refined : calibrate::FitMethod::Paper;

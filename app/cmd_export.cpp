@@ -7,7 +7,7 @@
 
 #include "commands.h"
 #include "common/error.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/fap_stream.h"
 #include "faps/high_level.h"
 #include "gltf_export.h"
@@ -51,8 +51,8 @@ void registerExportCommand(CLI::App& cli) {
       if (ext != ".glb" && ext != ".gltf")
         throw th::InputError(out, 0, "the output must end in .glb or .gltf", "--out");
     }
-    const Face face = loadFace(faceOrDefault(model, "--model"));
-    const faps::FaceRig rig = buildRig(face, play.rig);
+    const face::Face face = face::loadFace(face::faceOrDefault(model, "--model"));
+    const faps::FaceRig rig = face::buildRig(face, play.rig);
     BakedStream baked;
     if (!fap.empty()) {
       const faps::FapStream stream = faps::readFap(fap, play.read);

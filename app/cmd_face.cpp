@@ -5,7 +5,7 @@
 
 #include "commands.h"
 #include "common/json_file.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "play_options.h"
 
 namespace app {
@@ -23,8 +23,8 @@ void registerFaceCommands(CLI::App& cli) {
   info->add_flag("--json", json, "machine-readable output");
   addPlayOptions(*info, play);
   info->callback([] {
-    const Face f = loadFace(model);
-    const faps::FaceRig rig = buildRig(f, play.rig);
+    const face::Face f = face::loadFace(model);
+    const faps::FaceRig rig = face::buildRig(f, play.rig);
     nlohmann::json j;
     j["name"] = f.manifest.name;
     j["mesh"] = {{"file", f.manifest.mesh.string()},

@@ -7,7 +7,7 @@
 #include "commands.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/high_level.h"
 #include "play_options.h"
 
@@ -33,8 +33,8 @@ void registerFapArkitCommands(CLI::App& cli) {
     const ArkitCapture c = readArkitCapture(capture, timecodeRate);
     const faps::FapStream stream = arkitToFap(c, fps, capture);
     if (!model.empty()) {
-      const Face face = loadFace(faceOrDefault(model, "--model"));
-      const faps::FaceRig rig = buildRig(face);
+      const face::Face face = face::loadFace(face::faceOrDefault(model, "--model"));
+      const faps::FaceRig rig = face::buildRig(face);
       const auto used = stream.fapsUsed();
       std::string missing;
       for (int n = 1; n <= faps::kFapCount; ++n)
@@ -56,8 +56,8 @@ void registerFapArkitCommands(CLI::App& cli) {
   to->add_option("--model", toModel, "face whose FAPU weigh the fit (default: the built-in face)");
   to->callback([] {
     const faps::FapStream s = faps::readFap(stream, play.read);
-    const Face face = loadFace(faceOrDefault(toModel, "--model"));
-    const faps::FaceRig rig = buildRig(face);
+    const face::Face face = face::loadFace(face::faceOrDefault(toModel, "--model"));
+    const faps::FaceRig rig = face::buildRig(face);
     std::vector<std::array<double, faps::kFapCount>> frames;
     for (const auto& f : faps::resolveFrames(s, play.resolve))
       frames.push_back(faps::lowLevelValues(f));

@@ -6,8 +6,8 @@
 #include "cli_checks.h"
 #include "commands.h"
 #include "common/error.h"
-#include "face_folder.h"
-#include "fit_face.h"
+#include "face/face.h"
+#include "face/fit_face.h"
 
 namespace app {
 namespace {
@@ -55,14 +55,15 @@ void registerFitCommand(CLI::App& cli) {
   cmd->add_flag("--no-measure", noMeasure, "skip the fit-quality measurement");
   cmd->add_flag("--quiet", quiet, "no progress bar");
   cmd->callback([] {
-    FitRequest r;
-    r.generic = faceOrDefault(generic, "--generic");
+    face::FitRequest r;
+    r.generic = face::faceOrDefault(generic, "--generic");
     r.input = input;
     r.landmarks = landmarks;
     r.out = out;
     if (!topology.empty()) r.cageTopology = topology;
-    r.cacheDir = noCache ? std::filesystem::path()
-                         : (cacheDir.empty() ? defaultCacheDir() : std::filesystem::path(cacheDir));
+    r.cacheDir =
+        noCache ? std::filesystem::path()
+                : (cacheDir.empty() ? face::defaultCacheDir() : std::filesystem::path(cacheDir));
     r.options.harmonic.resolution = resolution;
     r.options.harmonic.method =
         harmonic == "grid" ? calibrate::HarmonicMethod::Grid : calibrate::HarmonicMethod::Boundary;
@@ -77,27 +78,22 @@ void registerFitCommand(CLI::App& cli) {
     r.options.refine.smoothness = smoothness;
     r.measure = !noMeasure;
     r.progress = !quiet;
-    const nlohmann::json rep = fitFace(r);
-    std::cout << "wrote " << out << " (fit " << rep["timings_s"]["fit_total"].get<double>()
-              << " s, cache " << rep["cache"]["note"].get<std::string>() << ")\n";
-    for (const char* which : {"generic_cage", "input_cage"})
-      for (const auto& n : rep[which]["notes"])
-        std::cout << "  " << which << ": " << n.get<std::string>() << "\n";
-    if (rep.contains("quality")) {
-      const auto& q = rep["quality"];
-      std::cout << "  fitted→input mean " << q["a_to_b"]["percent_of_height"]["mean"].get<double>()
-                << "% max " << q["a_to_b"]["percent_of_height"]["max"].get<double>()
-                << "%, Hausdorff " << q["hausdorff_percent_of_height"].get<double>()
-                << "% of the head height, landmarks within "
-                << q["landmark_max_percent_of_height"].get<double>() << "%, "
-                << q["inverted_triangles"].get<int>() << " inverted triangles ("
-                << rep["method"].get<std::string>() << ")\n";
-      if (rep.contains("quality_paper"))
-        std::cout << "  paper method: fitted→input mean "
-                  << rep["quality_paper"]["a_to_b"]["percent_of_height"]["mean"].get<double>()
-                  << "% max "
-                  << rep["quality_paper"]["a_to_b"]["percent_of_height"]["max"].get<double>()
-                  << "%\n";
+    const face::FitReport rep = face::fitFace(r);
+    std::cout << "wrote " << out << " (fit " << rep.timings.at("fit_total") << " s, cache "
+              << rep.bind.cacheNote << ")\n";
+    for (const std::string& n : rep.genericCage.notes) std::cout << "  generic_cage: " << n << "\n";
+    for (const std::string& n : rep.fit.inputCage.notes) std::cout << "  input_cage: " << n << "\n";
+    if (const auto& q = rep.quality) {
+      std::cout << "  fitted→input mean " << q->percentOfHeight(q->distance.ab.mean) << "% max "
+                << q->percentOfHeight(q->distance.ab.max) << "%, Hausdorff "
+                << q->percentOfHeight(q->distance.hausdorff)
+                << "% of the head height, landmarks within " << q->landmarkMaxPercentOfHeight
+                << "%, " << q->invertedTriangles << " inverted triangles ("
+                << (rep.options.method == calibrate::FitMethod::Refined ? "refined" : "paper")
+                << ")\n";
+      if (const auto& p = rep.qualityPaper)
+        std::cout << "  paper method: fitted→input mean " << p->percentOfHeight(p->distance.ab.mean)
+                  << "% max " << p->percentOfHeight(p->distance.ab.max) << "%\n";
     }
   });
 }

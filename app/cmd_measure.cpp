@@ -12,7 +12,7 @@
 #include "common/gltf_io.h"
 #include "common/json_file.h"
 #include "common/obj_io.h"
-#include "measure_json.h"
+#include "face/measure_json.h"
 
 namespace app {
 namespace {
@@ -53,7 +53,7 @@ void registerMeasureCommand(CLI::App& cli) {
       source = "bounding-box height of A";
     }
     const calibrate::HausdorffDistance d = calibrate::hausdorffDistance(A, B, o);
-    nlohmann::json j = measureJson(d, h, source);
+    nlohmann::json j = face::measureJson(d, h, source);
     j["a"] = a;
     j["b"] = b;
     if (json) {

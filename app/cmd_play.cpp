@@ -19,13 +19,15 @@
 #include <optional>
 #include <sstream>
 
+#include "camera_option.h"
 #include "cli_checks.h"
+#include "cli_values.h"
 #include "commands.h"
 #include "common/error.h"
 #include "engine/camera.h"
 #include "engine/viewer.h"
 #include "engine_face.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/fap_stream.h"
 #include "faps/high_level.h"
 #include "play_options.h"
@@ -99,19 +101,10 @@ std::string activeFaps(const std::array<double, faps::kFapCount>& v) {
 
 void runPlay(const PlayArgs& a) {
   namespace fs = std::filesystem;
-  int width = 0, height = 0;
-  char x = 0;
-  if (std::sscanf(a.size.c_str(), "%d%c%d", &width, &x, &height) != 3 || x != 'x' || width < 16 ||
-      height < 16 || width > 8192 || height > 8192)
-    throw th::InputError("--size", 0, "expected WxH with 16 ≤ W, H ≤ 8192, got '" + a.size + "'");
+  const auto [width, height] = parseSize(a.size);
   if (!(a.speed >= 0.0625 && a.speed <= 16))
     throw th::InputError("--speed", 0, "speed must be within 1/16..16");
-  engine::CameraPreset preset;
-  try {
-    preset = engine::parseCameraPreset(a.camera.c_str());
-  } catch (const std::invalid_argument& e) {
-    throw th::InputError("--camera", 0, e.what());
-  }
+  const engine::CameraPreset preset = parseCameraOption(a.camera);
   const faps::FapStream stream = faps::readFap(a.fap, a.play.read);
   if (!(stream.fps > 0)) throw th::InputError(a.fap, 1, "frame rate must be positive", "FPS");
   const auto resolved = faps::resolveFrames(stream, a.play.resolve);
@@ -128,8 +121,8 @@ void runPlay(const PlayArgs& a) {
     else
       audio.emplace(ffplay, a.wav);
   }
-  const Face face = loadFace(faceOrDefault(a.model, "--model"));
-  const faps::FaceRig rig = buildRig(face, a.play.rig);
+  const face::Face face = face::loadFace(face::faceOrDefault(a.model, "--model"));
+  const faps::FaceRig rig = face::buildRig(face, a.play.rig);
   const engine::DeformableMesh mesh = toDeformableMesh(face, rig);
   const engine::Box box = faceBox(rig);
   std::vector<uint32_t> featureVertices;

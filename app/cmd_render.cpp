@@ -11,15 +11,16 @@
 #include <iostream>
 #include <optional>
 
+#include "camera_option.h"
+#include "cli_values.h"
 #include "commands.h"
 #include "common/error.h"
 #include "engine/camera.h"
 #include "engine/image.h"
 #include "engine_face.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/fap_stream.h"
 #include "faps/high_level.h"
-#include "frame_range.h"
 #include "interrupt.h"
 #include "play_options.h"
 #include "render_job.h"
@@ -29,15 +30,6 @@
 namespace app {
 
 namespace {
-
-std::pair<int, int> parseSize(const std::string& spec) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(spec.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
-      w < 16 || h < 16 || w > 8192 || h > 8192)
-    throw th::InputError("--size", 0, "expected WxH with 16 ≤ W, H ≤ 8192, got '" + spec + "'");
-  return {w, h};
-}
 
 class ProgressBar {
  public:
@@ -95,12 +87,7 @@ void registerRenderCommand(CLI::App& cli) {
       throw th::InputError("--out", 0,
                            "nothing to write: give --out DIR (PNG frames) and/or --mp4 FILE");
     const auto [width, height] = parseSize(size);
-    engine::CameraPreset preset;
-    try {
-      preset = engine::parseCameraPreset(camera.c_str());
-    } catch (const std::invalid_argument& e) {
-      throw th::InputError("--camera", 0, e.what());
-    }
+    const engine::CameraPreset preset = parseCameraOption(camera);
     const faps::FapStream stream = faps::readFap(fap, play.read);
     if (!(stream.fps > 0)) throw th::InputError(fap, 1, "frame rate must be positive", "FPS");
     const auto resolved = faps::resolveFrames(stream, play.resolve);
@@ -122,9 +109,9 @@ void registerRenderCommand(CLI::App& cli) {
       request.mp4 = fs::path(mp4);
     }
     if (!out.empty()) request.pngDir = fs::path(out);
-    const fs::path facePath = faceOrDefault(model, "--model");
-    const Face face = loadFace(facePath);
-    const faps::FaceRig rig = buildRig(face, play.rig);
+    const fs::path facePath = face::faceOrDefault(model, "--model");
+    const face::Face face = face::loadFace(facePath);
+    const faps::FaceRig rig = face::buildRig(face, play.rig);
     const engine::DeformableMesh mesh = toDeformableMesh(face, rig);
 
     request.rig = &rig;

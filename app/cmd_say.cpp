@@ -18,7 +18,7 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/staged_folder.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/high_level.h"
 #include "interrupt.h"
 #include "speech/espeak_synth.h"
@@ -133,8 +133,8 @@ void runSay(const SayArgs& a) {
   if (!a.textFile.empty()) text = th::readWholeFile(a.textFile, kMaxTextBytes);
   if (text.size() > kMaxTextBytes) throw th::InputError("--text", 0, "longer than 4 MiB");
   // The face's ranges of motion bound every FAP (the default face when --model is not given).
-  const fs::path facePath = faceOrDefault(a.model, "--model");
-  const faps::FaceRig rig = buildRig(loadFace(facePath));
+  const fs::path facePath = face::faceOrDefault(a.model, "--model");
+  const faps::FaceRig rig = face::buildRig(face::loadFace(facePath));
   so.minValue = rig.minValue;
   so.maxValue = rig.maxValue;
 

@@ -6,7 +6,7 @@
 #include "commands.h"
 #include "common/obj_io.h"
 #include "common/staged_folder.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "synthetic_head.h"
 
 namespace app {
@@ -25,7 +25,7 @@ void registerWarpCommand(CLI::App& cli) {
     // Written as a whole (common/staged_folder.h): an existing head folder is replaced only by a
     // complete new one, and an unwritable --out fails before any work.
     th::StagedFolder staged(out, "head.obj", "--out");
-    const Face face = loadFace(model);
+    const face::Face face = face::loadFace(model);
     th::Mesh head = face.mesh;
     head.V = warpHead(face.mesh.V, strength);
     // An input head is plain geometry: no UVs or materials.

@@ -5,7 +5,8 @@
 #include <limits>
 #include <map>
 
-#include "calibrate/winding_number.h"
+#include "calibrate/cage_edit.h"
+#include "calibrate/triangle_bvh.h"
 #include "common/error.h"
 #include "common/gltf_io.h"
 #include "common/json_file.h"
@@ -42,8 +43,8 @@ struct EditSession::Impl {
   th::Mesh head;
   std::unique_ptr<calibrate::TriangleBvh> bvh;
   double headDiagonal = 1;
-  Face generic;
-  BoundGeneric bound;
+  face::Face generic;
+  face::BoundGeneric bound;
   std::vector<int> landmarkMirror;  // per canonical index: partner index or itself
   std::vector<int> genericCageMirror;
   int outsideBefore = 0;  // generic vertices outside the undragged cage (for the drag check)
@@ -60,9 +61,9 @@ EditSession::EditSession(const EditConfig& config) : m_impl(std::make_unique<Imp
   if (s.head.F.rows() == 0) throw th::InputError(config.input.string(), 0, "the head has no faces");
   s.bvh = std::make_unique<calibrate::TriangleBvh>(s.head.V, s.head.F);
   s.headDiagonal = diagonal(s.head.V);
-  s.generic = loadFace(config.generic);
-  s.bound = bindGenericFace(s.generic, config.cageTopology, config.cacheDir, config.options,
-                            config.progress);
+  s.generic = face::loadFace(config.generic);
+  s.bound = face::bindGenericFace(s.generic, config.cageTopology, config.cacheDir, config.options,
+                                  config.progress);
 
   // Mirror partners from the generic (x → −x about its landmarks' mid-plane).
   const auto names = calibrate::requiredLandmarkNames();
@@ -102,7 +103,7 @@ EditSession::~EditSession() = default;
 const th::Mesh& EditSession::head() const {
   return m_impl->head;
 }
-const Face& EditSession::generic() const {
+const face::Face& EditSession::generic() const {
   return m_impl->generic;
 }
 const calibrate::GenericBinding& EditSession::binding() const {
@@ -242,7 +243,7 @@ ActionResult EditSession::commit(State next, const std::string& message) {
     try {
       // The head as `fit` sees it: stray vertices and far components left out (fit_face.h).
       th::Mesh head = s.head;
-      ignoreStrayGeometry(head, lm, s.config.input.string());
+      face::ignoreStrayGeometry(head, lm, s.config.input.string());
       auto fit = std::make_shared<calibrate::FitResult>(
           calibrate::fitGeneric(s.bound.binding, s.generic.mesh, s.generic.landmarks, head, lm,
                                 s.bound.topology, s.config.options, s.config.input.string()));
@@ -257,9 +258,8 @@ ActionResult EditSession::commit(State next, const std::string& message) {
     } catch (const th::InputError& e) {
       return {false, std::string("cannot build the input cage: ") + e.what()};
     }
-    const calibrate::TriangleBvh cageBvh(next.fit->inputCage.V, next.fit->inputCage.F);
-    const std::vector<char> inside = calibrate::insideClosed(cageBvh, next.fit->deformed);
-    s.outsideBefore = static_cast<int>(std::count(inside.begin(), inside.end(), char{0}));
+    s.outsideBefore = calibrate::pointsOutsideCage(next.fit->inputCage.V, next.fit->inputCage.F,
+                                                   next.fit->deformed);
   }
   if (next.fit && next.drag.rows() != next.fit->inputCage.V.rows())
     next.drag = th::MatX3d::Zero(next.fit->inputCage.V.rows(), 3);
@@ -374,20 +374,9 @@ ActionResult EditSession::dragCage(int vertex, const Eigen::Vector3d& delta, boo
   // The edited cage must not fold or turn inside out, and the deformed generic must stay in it
   // (no more vertices outside than before any drag).
   const calibrate::Cage& c0 = st.fit->inputCage;
-  const th::MatX3d C = c0.V + next.drag;
-  if (calibrate::signedVolume(C, c0.F) <= 0) return fail("the drag turns the cage inside out");
-  const int facingBefore = calibrate::countFacingTriangles(c0.V, c0.F, c0.centroid);
-  const int facing = calibrate::countFacingTriangles(C, c0.F, c0.centroid);
-  if (facing > facingBefore)
-    return fail("the drag folds the cage (" + std::to_string(facing - facingBefore) +
-                " triangles turn to face the centre)");
-  const calibrate::TriangleBvh cageBvh(C, c0.F);
-  const th::MatX3d deformed = st.fit->deformed + s.bound.binding.H * next.drag;
-  const std::vector<char> inside = calibrate::insideClosed(cageBvh, deformed);
-  const int outside = static_cast<int>(std::count(inside.begin(), inside.end(), char{0}));
-  if (outside > s.outsideBefore)
-    return fail("the drag pushes " + std::to_string(outside - s.outsideBefore) +
-                " vertices of the generic outside its cage");
+  const std::string problem = calibrate::cageEditProblem(
+      c0, c0.V + next.drag, st.fit->deformed + s.bound.binding.H * next.drag, s.outsideBefore);
+  if (!problem.empty()) return fail(problem);
   return commit(std::move(next), "dragged cage vertex " + std::to_string(vertex) +
                                      (partner >= 0 && partner != vertex
                                           ? " and its mirror " + std::to_string(partner)
@@ -442,7 +431,8 @@ ActionResult EditSession::save(const fs::path& dirIn) {
                  "talkinghead edit: the input's cage with the user's corrections");
     calibrate::Cage edited = s.state.fit->inputCage;
     edited.V = c.V;
-    writeFittedFaceFolder(dir, s.generic, fitted(), s.bound.binding.cage, edited, s.config.input);
+    face::writeFittedFaceFolder(dir, s.generic, fitted(), s.bound.binding.cage, edited,
+                                s.config.input);
   } catch (const std::exception& e) {
     return {false, std::string("save failed: ") + e.what()};
   }
@@ -459,81 +449,12 @@ void writePartialLandmarks(const fs::path& path, const std::vector<std::optional
 }
 
 std::vector<std::optional<Mark>> readPartialLandmarks(const fs::path& path, const th::Mesh& mesh) {
-  const std::string file = path.string();
-  const nlohmann::json doc = th::readJsonFile(path);
-  const nlohmann::json& list = th::requireField(doc, "landmarks", file, "");
-  if (!list.is_array()) throw th::InputError(file, 0, "expected an array", "landmarks");
-  // Complete files take the very path `fit` takes, so a resumed session fits identically.
-  bool complete = true;
-  for (std::string_view n : calibrate::requiredLandmarkNames()) {
-    bool found = false;
-    for (const auto& item : list)
-      found = found || (item.is_object() && item.contains("name") && item["name"] == n);
-    complete = complete && found;
-  }
-  std::vector<std::optional<Mark>> marks(calibrate::kLandmarkCount);
-  if (complete) {
-    const calibrate::Landmarks lm = calibrate::readLandmarks(path, mesh);
-    for (size_t i = 0; i < lm.points.size(); ++i)
-      marks[i] = Mark{lm.points[i].vertex, lm.points[i].position};
-    return marks;
-  }
-  const double diag = diagonal(mesh.V);
-  const calibrate::LandmarkCheck check;
-  const calibrate::TriangleBvh bvh(mesh.V, mesh.F);
-  std::map<int, std::string> owner;
-  for (size_t i = 0; i < list.size(); ++i) {
-    const std::string at = "landmarks[" + std::to_string(i) + "]";
-    const nlohmann::json& item = list[i];
-    const std::string name =
-        th::requireString(th::requireField(item, "name", file, at), file, at + ".name");
-    const int k = landmarkIndex(name);
-    if (k < 0) {
-      if (name.rfind("12.", 0) == 0) continue;  // auxiliary points come from the bounding box
-      throw th::InputError(file, 0, "'" + name + "' is not one of the 56 required feature points",
-                           at + ".name");
-    }
-    if (marks[static_cast<size_t>(k)])
-      throw th::InputError(file, 0, "duplicate landmark '" + name + "'", at + ".name");
-    Mark m;
-    const bool hasVertex = item.contains("vertex") && !item["vertex"].is_null();
-    const bool hasPosition = item.contains("position") && !item["position"].is_null();
-    if (!hasVertex && !hasPosition)
-      throw th::InputError(file, 0, "landmark '" + name + "' has neither a vertex nor a position",
-                           at);
-    if (hasVertex) {
-      const long long v = th::requireInteger(item["vertex"], file, at + ".vertex");
-      if (v < 0 || v >= mesh.V.rows())
-        throw th::InputError(file, 0, "vertex " + std::to_string(v) + " is out of range",
-                             at + ".vertex");
-      m.vertex = static_cast<int>(v);
-      if (owner.count(m.vertex))
-        throw th::InputError(file, 0, "'" + name + "' and '" + owner[m.vertex] + "' share a vertex",
-                             at + ".vertex");
-      owner[m.vertex] = name;
-      m.position = mesh.V.row(m.vertex).transpose();
-    }
-    if (hasPosition) {
-      const nlohmann::json& p = item["position"];
-      if (!p.is_array() || p.size() != 3)
-        throw th::InputError(file, 0, "position must be [x, y, z]", at + ".position");
-      Eigen::Vector3d q;
-      for (int c = 0; c < 3; ++c)
-        q[c] = th::requireNumber(p[static_cast<size_t>(c)], file,
-                                 at + ".position[" + std::to_string(c) + "]");
-      if (hasVertex) {
-        if ((q - m.position).norm() > check.maxVertexMismatch * diag)
-          throw th::InputError(file, 0, "position of '" + name + "' is far from its vertex",
-                               at + ".position");
-      } else {
-        if (bvh.closest(q).distance > check.maxSurfaceDistance * diag)
-          throw th::InputError(file, 0, "'" + name + "' lies off the mesh surface",
-                               at + ".position");
-        m.position = q;
-      }
-    }
-    marks[static_cast<size_t>(k)] = m;
-  }
+  // Complete files are checked as `fit` checks them, so a resumed session fits identically.
+  const std::vector<std::optional<calibrate::Landmark>> read =
+      calibrate::readPartialLandmarks(path, mesh);
+  std::vector<std::optional<Mark>> marks(read.size());
+  for (size_t i = 0; i < read.size(); ++i)
+    if (read[i]) marks[i] = Mark{read[i]->vertex, read[i]->position};
   return marks;
 }
 

@@ -24,8 +24,8 @@
 
 #include "calibrate/fit.h"
 #include "calibrate/triangle_bvh.h"
-#include "face_folder.h"
-#include "fit_face.h"
+#include "face/face.h"
+#include "face/fit_face.h"
 
 namespace app {
 
@@ -83,12 +83,12 @@ class EditSession {
   ActionResult undo();
   ActionResult redo();
   // Writes landmarks.json (the head's marks), edited_cage.obj and the fitted face folder
-  // (writeFittedFaceFolder, as `fit`) into `dir` (empty: the configured out).
+  // (face::writeFittedFaceFolder, as `fit`) into `dir` (empty: the configured out).
   ActionResult save(const std::filesystem::path& dir = {});
 
   // ---- state ----
   const th::Mesh& head() const;
-  const Face& generic() const;
+  const face::Face& generic() const;
   const calibrate::GenericBinding& binding() const;
   const calibrate::TriangleBvh& headBvh() const;
   // 56 entries in canonical order (calibrate::requiredLandmarkNames()).

@@ -7,7 +7,7 @@
 
 namespace app {
 
-engine::DeformableMesh toDeformableMesh(const Face& face, const faps::FaceRig& rig,
+engine::DeformableMesh toDeformableMesh(const face::Face& face, const faps::FaceRig& rig,
                                         const EngineFaceOptions& options) {
   const th::Mesh& m = face.mesh;
   const int V = rig.vertexCount();

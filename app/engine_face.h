@@ -9,7 +9,7 @@
 
 #include "engine/camera.h"
 #include "engine/deformable_mesh.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/face_rig.h"
 
 namespace app {
@@ -22,7 +22,7 @@ struct EngineFaceOptions {
 // Builds the mesh: rest = rig.neutral, corner UVs from the OBJ, materials (separate eyeball
 // meshes → Eye, other small components → Mouth, rest → Skin). Throws th::InputError when the
 // face's texture cannot be read.
-engine::DeformableMesh toDeformableMesh(const Face& face, const faps::FaceRig& rig,
+engine::DeformableMesh toDeformableMesh(const face::Face& face, const faps::FaceRig& rig,
                                         const EngineFaceOptions& options = {});
 
 // Coefficients (68 values in FAPU counts, clamped to the rig's ranges of motion as

@@ -111,7 +111,7 @@ bool isZero(const th::MatX3d& d) {
 
 // Each vertex's part (index into names), from the manifest's "parts" when present and complete,
 // else skin / left_eye / right_eye by the rig's eyes.
-std::vector<int> vertexParts(const Face& face, const faps::FaceRig& rig,
+std::vector<int> vertexParts(const face::Face& face, const faps::FaceRig& rig,
                              std::vector<std::string>& names) {
   const int V = rig.vertexCount();
   std::vector<int> part(static_cast<size_t>(V), -1);
@@ -142,7 +142,7 @@ std::vector<int> vertexParts(const Face& face, const faps::FaceRig& rig,
   return part;
 }
 
-std::string manifestUnits(const Face& face) {
+std::string manifestUnits(const face::Face& face) {
   try {
     const nlohmann::json m = th::readJsonFile(face.manifest.manifestPath);
     if (m.contains("units") && m["units"].is_string()) return m["units"].get<std::string>();
@@ -318,7 +318,7 @@ std::vector<double> fapTargetWeights(const faps::FaceRig& rig,
   return w;
 }
 
-th::GltfBuilder buildFaceGltf(const Face& face, const faps::FaceRig& rig,
+th::GltfBuilder buildFaceGltf(const face::Face& face, const faps::FaceRig& rig,
                               const GltfExportOptions& options, const BakedStream* stream) {
   const th::Mesh& mesh = face.mesh;
   const int V = rig.vertexCount();

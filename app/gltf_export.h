@@ -59,7 +59,7 @@
 #include <vector>
 
 #include "common/gltf_writer.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/face_rig.h"
 #include "faps/fap_table.h"
 
@@ -111,7 +111,7 @@ std::vector<double> fapTargetWeights(const faps::FaceRig& rig,
                                      const std::array<double, faps::kFapCount>& values);
 
 // Builds the document. Throws InputError when the face's texture is not a PNG.
-th::GltfBuilder buildFaceGltf(const Face& face, const faps::FaceRig& rig,
+th::GltfBuilder buildFaceGltf(const face::Face& face, const faps::FaceRig& rig,
                               const GltfExportOptions& options, const BakedStream* stream);
 
 }  // namespace app

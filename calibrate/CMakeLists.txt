@@ -11,6 +11,7 @@ add_library(th_calibrate STATIC
   src/binding_cache.cpp
   src/boundary_harmonic.cpp
   src/cage.cpp
+  src/cage_edit.cpp
   src/cholmod_factor.cpp
   src/fit.cpp
   src/fold_untangle.cpp
@@ -22,7 +23,6 @@ add_library(th_calibrate STATIC
   src/layer_potentials.cpp
   src/mean_value.cpp
   src/measure.cpp
-  src/point_triangle.cpp
   src/triangle_bvh.cpp
   src/winding_number.cpp
 )

@@ -9,6 +9,8 @@ add_library(th_common STATIC
   src/gltf_io.cpp
   src/staged_folder.cpp
   src/gltf_writer.cpp
+  src/point_triangle.cpp
+  src/landmarks_json.cpp
 )
 target_include_directories(th_common PUBLIC include)
 # tinygltf (libtinygltf-dev) header-only in gltf_io.cpp: TINYGLTF_IMPLEMENTATION there, its JSON

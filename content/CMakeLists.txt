@@ -10,7 +10,7 @@ target_include_directories(th_content_gen PUBLIC generator)
 target_link_libraries(th_content_gen PUBLIC th_common Eigen3::Eigen PRIVATE PkgConfig::STB th_warnings)
 
 add_executable(th_make_default_face generator/main.cpp)
-target_link_libraries(th_make_default_face PRIVATE th_content_gen th_faps th_calibrate th_common PkgConfig::STB th_warnings)
+target_link_libraries(th_make_default_face PRIVATE th_content_gen th_face th_faps th_calibrate th_common PkgConfig::STB th_warnings)
 
 add_executable(th_preview_face tools/preview_face.cpp)
 target_link_libraries(th_preview_face PRIVATE th_common PkgConfig::STB th_warnings)

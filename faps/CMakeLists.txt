@@ -4,6 +4,7 @@ add_library(th_faps STATIC
   src/fap_stream.cpp
   src/fdp.cpp
   src/fapu.cpp
+  src/face_fapu.cpp
   src/high_level.cpp
   src/face_rig.cpp
   src/demo_stream.cpp

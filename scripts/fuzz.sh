@@ -9,8 +9,8 @@ seconds="${FUZZ_SECONDS:-15}"
 CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTH_FUZZ=ON \
   -DTH_BUILD_TESTS=OFF -DTH_BUILD_BENCH=OFF -DTH_WITH_ENGINE=OFF -DTH_WITH_CONTENT=OFF -DTH_WERROR=ON >/dev/null
 cmake --build build-fuzz --target fuzz_fap_reader fuzz_fdp_reader fuzz_obj_reader \
-  fuzz_gltf_reader fuzz_landmarks_reader fuzz_binding_cache_reader fuzz_arkit_capture_reader fuzz_face_manifest_reader
-for t in fap fdp obj gltf landmarks binding_cache arkit_capture face_manifest; do
+  fuzz_gltf_reader fuzz_landmarks_reader fuzz_landmarks_json_reader fuzz_binding_cache_reader fuzz_arkit_capture_reader fuzz_face_manifest_reader
+for t in fap fdp obj gltf landmarks landmarks_json binding_cache arkit_capture face_manifest; do
   work="build-fuzz/corpus-$t"
   mkdir -p "$work"
   echo "fuzz: ${t} reader for ${seconds}s"

@@ -3,13 +3,15 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 
-#include "calibrate/point_triangle.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/json_file.h"
+#include "common/landmarks_json.h"
 #include "common/obj_io.h"
+#include "common/point_triangle.h"
 
 namespace calibrate {
 namespace {
@@ -86,97 +88,102 @@ th::MatX3d Landmarks::positions() const {
   return P;
 }
 
-double distanceToMesh(const th::MatX3d& V, const th::MatX3i& F, const Eigen::Vector3d& q) {
-  double best = std::numeric_limits<double>::infinity();
-  for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const double d2 =
-        pointTriangleDistanceSquared(q, V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2)));
-    best = std::min(best, d2);
-  }
-  return std::sqrt(best);
+namespace {
+int canonicalIndex(std::string_view name) {
+  const auto it = std::find(kNames.begin(), kNames.end(), name);
+  return it == kNames.end() ? -1 : static_cast<int>(it - kNames.begin());
 }
 
-Landmarks parseLandmarks(const std::string& text, const std::string& file, const th::Mesh& mesh,
-                         const LandmarkCheck& check) {
-  const nlohmann::json doc = th::parseJson(text, file);
-  const nlohmann::json& list = th::requireField(doc, "landmarks", file, "");
-  if (!list.is_array()) throw InputError(file, 0, "expected an array", "landmarks");
+using Slots = std::vector<std::optional<Landmark>>;  // one per canonical name
+
+// The file's points, each checked against the mesh, in canonical slots.
+Slots parseSlots(const std::string& text, const std::string& file, const th::Mesh& mesh,
+                 const LandmarkCheck& check) {
+  th::LandmarksFormat format;
+  format.refuseName = [](const std::string& name) -> std::string {
+    return canonicalIndex(name) < 0 ? "is not one of the 56 required feature points" : "";
+  };
+  const std::vector<th::MarkedPoint> marked =
+      th::parseLandmarksJson(text, file, mesh.vertexCount(), format);
   const double diag = (mesh.V.rows() > 0) ? th::boundingBox(mesh.V).extent().norm() : 1.0;
-  std::map<std::string, Landmark> byName;
+  Slots slots(kLandmarkCount);
   std::map<int, std::string> vertexOwner;
-  for (size_t i = 0; i < list.size(); ++i) {
-    const std::string path = "landmarks[" + std::to_string(i) + "]";
-    const nlohmann::json& item = list[i];
+  for (const th::MarkedPoint& m : marked) {
     Landmark l;
-    l.name = th::requireString(th::requireField(item, "name", file, path), file, path + ".name");
-    if (std::find(kNames.begin(), kNames.end(), l.name) == kNames.end()) {
-      // The 8 auxiliary points are computed from the bounding box, never read.
-      if (l.name.rfind("12.", 0) == 0) continue;
-      throw InputError(file, 0, "'" + l.name + "' is not one of the 56 required feature points",
-                       path + ".name");
-    }
-    if (byName.count(l.name))
-      throw InputError(file, 0, "duplicate landmark '" + l.name + "'", path + ".name");
-    const bool hasVertex = item.contains("vertex") && !item["vertex"].is_null();
-    const bool hasPosition = item.contains("position") && !item["position"].is_null();
-    if (!hasVertex && !hasPosition)
-      throw InputError(file, 0, "landmark '" + l.name + "' has neither a vertex nor a position",
-                       path);
-    if (hasVertex) {
-      long long v = th::requireInteger(item["vertex"], file, path + ".vertex");
-      if (v < 0 || v >= mesh.V.rows())
-        throw InputError(file, 0,
-                         "vertex " + std::to_string(v) + " of '" + l.name +
-                             "' is out of range for a mesh of " + std::to_string(mesh.V.rows()) +
-                             " vertices",
-                         path + ".vertex");
-      l.vertex = static_cast<int>(v);
+    l.name = m.name;
+    if (m.vertex >= 0) {
+      l.vertex = m.vertex;
       if (auto it = vertexOwner.find(l.vertex); it != vertexOwner.end())
         throw InputError(file, 0,
                          "'" + l.name + "' and '" + it->second + "' are on the same vertex " +
                              std::to_string(l.vertex),
-                         path + ".vertex");
+                         m.field + ".vertex");
       vertexOwner[l.vertex] = l.name;
       l.position = mesh.V.row(l.vertex).transpose();
     }
-    if (hasPosition) {
-      const nlohmann::json& p = item["position"];
-      if (!p.is_array() || p.size() != 3)
-        throw InputError(file, 0, "position must be [x, y, z]", path + ".position");
-      Eigen::Vector3d q;
-      for (int k = 0; k < 3; ++k)
-        q[k] = th::requireNumberInRange(p[static_cast<size_t>(k)], -th::kMaxCoordinate,
-                                        th::kMaxCoordinate, file,
-                                        path + ".position[" + std::to_string(k) + "]");
-      if (hasVertex) {
+    if (m.position) {
+      const Eigen::Vector3d& q = *m.position;
+      if (m.vertex >= 0) {
         if ((q - l.position).norm() > check.maxVertexMismatch * diag)
           throw InputError(file, 0,
                            "position of '" + l.name + "' is " +
                                std::to_string((q - l.position).norm()) + " away from its vertex " +
                                std::to_string(l.vertex),
-                           path + ".position");
+                           m.field + ".position");
       } else {
-        const double d = distanceToMesh(mesh.V, mesh.F, q);
+        const double d = th::distanceToMesh(mesh.V, mesh.F, q);
         if (d > check.maxSurfaceDistance * diag)
           throw InputError(
               file, 0,
               "'" + l.name + "' lies " + std::to_string(d) + " off the mesh surface (more than " +
                   std::to_string(check.maxSurfaceDistance * 100) + "% of the diagonal)",
-              path + ".position");
+              m.field + ".position");
         l.position = q;
       }
     }
-    byName[l.name] = l;
+    slots[static_cast<size_t>(canonicalIndex(l.name))] = std::move(l);
   }
+  return slots;
+}
+
+bool complete(const Slots& slots) {
+  return std::all_of(slots.begin(), slots.end(), [](const auto& s) { return s.has_value(); });
+}
+
+void checkLeftRight(const Slots& slots, const std::string& file) {
+  std::map<std::string, Landmark> byName;
+  for (const auto& s : slots) byName[s->name] = *s;
+  checkLeftRight(byName, file);
+}
+}  // namespace
+
+Landmarks parseLandmarks(const std::string& text, const std::string& file, const th::Mesh& mesh,
+                         const LandmarkCheck& check) {
+  const Slots slots = parseSlots(text, file, mesh, check);
   std::string missing;
-  for (std::string_view n : kNames)
-    if (!byName.count(std::string(n))) missing += (missing.empty() ? "" : ", ") + std::string(n);
+  for (size_t i = 0; i < slots.size(); ++i)
+    if (!slots[i]) missing += (missing.empty() ? "" : ", ") + std::string(kNames[i]);
   if (!missing.empty())
     throw InputError(file, 0, "missing required landmarks: " + missing, "landmarks");
-  if (check.leftRightOrder) checkLeftRight(byName, file);
+  if (check.leftRightOrder) checkLeftRight(slots, file);
   Landmarks out;
-  for (std::string_view n : kNames) out.points.push_back(byName.at(std::string(n)));
+  for (const auto& s : slots) out.points.push_back(*s);
   return out;
+}
+
+std::vector<std::optional<Landmark>> parsePartialLandmarks(const std::string& text,
+                                                           const std::string& file,
+                                                           const th::Mesh& mesh,
+                                                           const LandmarkCheck& check) {
+  Slots slots = parseSlots(text, file, mesh, check);
+  if (complete(slots) && check.leftRightOrder) checkLeftRight(slots, file);
+  return slots;
+}
+
+std::vector<std::optional<Landmark>> readPartialLandmarks(const std::filesystem::path& path,
+                                                          const th::Mesh& mesh,
+                                                          const LandmarkCheck& check) {
+  return parsePartialLandmarks(th::readWholeFile(path), path.string(), mesh, check);
 }
 
 Landmarks readLandmarks(const std::filesystem::path& path, const th::Mesh& mesh,

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "calibrate/point_triangle.h"
+#include "common/point_triangle.h"
 
 namespace calibrate {
 namespace {
@@ -107,8 +107,8 @@ SurfacePoint TriangleBvh::closest(const Eigen::Vector3d& q, int hintFace) const 
   }
   const auto consider = [&](int f) {
     Eigen::Vector3d c;
-    const double d2 = pointTriangleDistanceSquared(q, m_V.row(m_F(f, 0)), m_V.row(m_F(f, 1)),
-                                                   m_V.row(m_F(f, 2)), &c);
+    const double d2 = th::pointTriangleDistanceSquared(q, m_V.row(m_F(f, 0)), m_V.row(m_F(f, 1)),
+                                                       m_V.row(m_F(f, 2)), &c);
     if (d2 < best2) {
       best2 = d2;
       best.face = f;

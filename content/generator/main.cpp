@@ -10,6 +10,7 @@
 #include "common/error.h"
 #include "common/json_file.h"
 #include "common/obj_io.h"
+#include "face/face.h"
 #include "faps/fdp.h"
 #include "faps/zone_builder.h"
 #include "feature_points.h"
@@ -119,15 +120,12 @@ int main(int argc, char** argv) {
     fp["absent"] = absent;
     th::writeJsonFile(out / "feature_points.json", fp);
 
-    nlohmann::json manifest;
-    manifest["format"] = "talkinghead-face";
-    manifest["version"] = 1;
-    manifest["name"] = "talkinghead-generic";
-    manifest["mesh"] = meshFile;
-    manifest["fdp"] = "generic_head.fdp";
-    manifest["landmarks"] = "generic_head.landmarks.json";
-    manifest["texture"] = "skin.png";
-    manifest["units"] = "cm";
+    face::FaceManifest manifest;
+    manifest.name = "talkinghead-generic";
+    manifest.mesh = out / meshFile;
+    manifest.fdp = out / "generic_head.fdp";
+    manifest.landmarks = out / "generic_head.landmarks.json";
+    manifest.texture = out / "skin.png";
     nlohmann::json partsJson = nlohmann::json::array();
     int first = 0;
     for (const Part& p : parts) {
@@ -135,8 +133,7 @@ int main(int argc, char** argv) {
           {{"name", p.name}, {"first_vertex", first}, {"vertex_count", p.mesh.vertexCount()}});
       first += p.mesh.vertexCount();
     }
-    manifest["parts"] = partsJson;
-    th::writeJsonFile(out / "face.json", manifest);
+    face::writeFaceManifest(out, manifest, {{"units", "cm"}, {"parts", partsJson}});
     std::cout << "th_make_default_face: " << mesh.vertexCount() << " vertices, " << mesh.faceCount()
               << " triangles, " << fdp.items.size() << " FDP items, "
               << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()

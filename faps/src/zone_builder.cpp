@@ -11,6 +11,9 @@
 
 #include "common/error.h"
 #include "common/json_file.h"
+#include "common/landmarks_json.h"
+#include "common/point_triangle.h"
+#include "faps/face_fapu.h"
 #include "faps/fap_table.h"
 #include "faps/fapu.h"
 
@@ -187,29 +190,6 @@ std::vector<double> geodesic(const Graph& g, const std::vector<int>& sources, do
   return dist;
 }
 
-// Closest distance from q to triangle abc (Ericson, Real-Time Collision Detection §5.1.5).
-double pointTriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                             const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return ap.norm();
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return bp.norm();
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return cp.norm();
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
-  const double denom = 1.0 / (va + vb + vc);
-  return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
-}
-
 Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points,
                  const std::string& meshName, const std::string& source, ZoneBuildReport* report);
 
@@ -278,12 +258,7 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points,
   const Graph graph = buildGraph(mesh, meshName);
   FeaturePoints positions;
   for (const auto& [name, v] : points) positions[name] = mesh.V.row(v).transpose();
-  Fapu fapu;
-  try {
-    fapu = measureFapu(positions);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(source, 0, std::string("cannot measure the FAPU: ") + e.what());
-  }
+  const Fapu fapu = measureFaceFapu(mesh.V, Fdp{}, positions, source).fapu;
   int componentCount = 0;
   const std::vector<int> component = th::connectedComponents(n, mesh.F, &componentCount);
   const double maxRadius = 1.8 * std::max({fapu.MW0, fapu.ES0, 2.0 * fapu.IRISD0});
@@ -617,66 +592,32 @@ Fdp buildFdpFrom(const th::Mesh& mesh, const FeaturePointVertices& points,
 
 FeaturePointVertices readFeaturePointVertices(const std::string& path, const th::Mesh& mesh,
                                               double maxOffSurface) {
-  const nlohmann::json doc = th::readJsonFile(path);
-  const char* key =
-      doc.is_object() && doc.contains("feature_points") ? "feature_points" : "landmarks";
-  const nlohmann::json& list = th::requireField(doc, key, path, "");
-  if (!list.is_array()) throw InputError(path, 0, "expected an array", key);
+  th::LandmarksFormat format;
+  format.featurePointsKey = true;
+  format.refuseName = [](const std::string& name) -> std::string {
+    return isKnownName(name) ? "" : "is not an MPEG-4 feature point name";
+  };
   const double diag = mesh.vertexCount() > 0 ? th::boundingBox(mesh.V).extent().norm() : 1.0;
   FeaturePointVertices out;
-  for (size_t i = 0; i < list.size(); ++i) {
-    const std::string where = std::string(key) + "[" + std::to_string(i) + "]";
-    const nlohmann::json& item = list[i];
-    const std::string name =
-        th::requireString(th::requireField(item, "name", path, where), path, where + ".name");
-    if (name.rfind("12.", 0) == 0) continue;  // Standardize Me's bounding-box helpers
-    if (!isKnownName(name))
-      throw InputError(path, 0, "'" + name + "' is not an MPEG-4 feature point name",
-                       where + ".name");
-    if (out.count(name))
-      throw InputError(path, 0, "feature point " + name + " is given twice", where + ".name");
-    const bool hasVertex = item.contains("vertex") && !item["vertex"].is_null();
-    const bool hasPosition = item.contains("position") && !item["position"].is_null();
-    if (!hasVertex && !hasPosition)
-      throw InputError(path, 0, "feature point " + name + " has neither a vertex nor a position",
-                       where);
-    int vertex = -1;
-    if (hasVertex) {
-      const long long v = th::requireInteger(item["vertex"], path, where + ".vertex");
-      if (v < 0 || v >= mesh.vertexCount())
-        throw InputError(path, 0,
-                         "feature point " + name + ": vertex " + std::to_string(v) +
-                             " is outside the mesh's " + std::to_string(mesh.vertexCount()) +
-                             " vertices",
-                         where + ".vertex");
-      vertex = static_cast<int>(v);
-    }
-    if (hasPosition) {
-      const nlohmann::json& p = item["position"];
-      if (!p.is_array() || p.size() != 3)
-        throw InputError(path, 0, "position must be [x, y, z]", where + ".position");
-      Eigen::Vector3d q;
-      for (int k = 0; k < 3; ++k)
-        q[k] = th::requireNumber(p[static_cast<size_t>(k)], path, where + ".position");
+  for (const th::MarkedPoint& m : th::readLandmarksJson(path, mesh.vertexCount(), format)) {
+    int vertex = m.vertex;
+    if (m.position) {
+      const Eigen::Vector3d& q = *m.position;
       if (vertex >= 0) {
         const double off = (mesh.V.row(vertex).transpose() - q).norm();
         if (off > maxOffSurface * diag)
           throw InputError(path, 0,
-                           "feature point " + name + ": position is " + std::to_string(off) +
+                           "feature point " + m.name + ": position is " + std::to_string(off) +
                                " away from its vertex " + std::to_string(vertex),
-                           where + ".position");
+                           m.field + ".position");
       } else {
-        double best = kInf;
-        for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-          best = std::min(
-              best, pointTriangleDistance(q, mesh.V.row(mesh.F(f, 0)), mesh.V.row(mesh.F(f, 1)),
-                                          mesh.V.row(mesh.F(f, 2))));
+        const double best = th::distanceToMesh(mesh.V, mesh.F, q);
         if (best > maxOffSurface * diag)
           throw InputError(path, 0,
-                           "feature point " + name + " is not on the surface: it lies " +
+                           "feature point " + m.name + " is not on the surface: it lies " +
                                std::to_string(best) + " from the mesh (limit " +
                                std::to_string(maxOffSurface * diag) + ")",
-                           where + ".position");
+                           m.field + ".position");
         double bestV = kInf;
         for (int v = 0; v < mesh.vertexCount(); ++v) {
           const double dv = (mesh.V.row(v).transpose() - q).squaredNorm();
@@ -687,7 +628,7 @@ FeaturePointVertices readFeaturePointVertices(const std::string& path, const th:
         }
       }
     }
-    out[name] = vertex;
+    out[m.name] = vertex;
   }
   return out;
 }

@@ -93,3 +93,17 @@ if(TARGET th_default_face)
   add_dependencies(test_arkit_capture th_default_face)
 endif()
 gtest_discover_tests(test_arkit_capture DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_SETUP gltf_files)
+
+# The exit-code rule per subcommand (README "Errors and outputs").
+add_executable(test_exit_codes test_exit_codes.cpp)
+target_link_libraries(test_exit_codes PRIVATE th_common th_test_support th_warnings)
+target_compile_definitions(test_exit_codes PRIVATE TH_TALKINGHEAD_EXE="$<TARGET_FILE:talkinghead>"
+  TH_DEFAULT_FACE_DIR="${TH_DEFAULT_FACE_DIR}")
+if(TARGET th_engine)
+  target_compile_definitions(test_exit_codes PRIVATE TH_WITH_ENGINE)
+endif()
+add_dependencies(test_exit_codes talkinghead)
+if(TARGET th_default_face)
+  add_dependencies(test_exit_codes th_default_face)
+endif()
+gtest_discover_tests(test_exit_codes DISCOVERY_TIMEOUT 60)

@@ -8,14 +8,14 @@
 #include <functional>
 #include <vector>
 
-#include "face_folder.h"
+#include "face/face.h"
 
 namespace th::test {
 
 struct DefaultHead {
   std::filesystem::path head, landmarks;
   DefaultHead() {
-    const app::FaceManifest m = app::readFaceManifest(app::defaultFacePath());
+    const face::FaceManifest m = face::readFaceManifest(face::defaultFacePath());
     head = m.mesh;
     landmarks = m.landmarks;
   }

@@ -8,7 +8,7 @@
 
 #include "arkit_capture.h"
 #include "common/error.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/arkit.h"
 #include "faps/high_level.h"
 #include "gltf_eval.h"
@@ -20,14 +20,14 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Loaded {
-  app::Face face;
+  face::Face face;
   faps::FaceRig rig;
   double height = 0;
 };
 const Loaded& loaded() {
   static const Loaded l = [] {
-    Loaded r{app::loadFace(th::test::binaryDir() / "content" / "default-face"), {}, 0};
-    r.rig = app::buildRig(r.face);
+    Loaded r{face::loadFace(th::test::binaryDir() / "content" / "default-face"), {}, 0};
+    r.rig = face::buildRig(r.face);
     r.height = th::boundingBox(r.rig.neutral).extent().y();
     return r;
   }();

@@ -12,8 +12,8 @@
 #include "common/obj_io.h"
 #include "edit_session.h"
 #include "edit_test_support.h"
-#include "face_folder.h"
-#include "fit_face.h"
+#include "face/face.h"
+#include "face/fit_face.h"
 #include "test_support.h"
 
 namespace {
@@ -120,7 +120,7 @@ TEST(EditScript, TwoDragsAndAnUndoLeaveFitPlusTheRemainingDrag) {
   app::EditConfig config;
   config.input = head;
   config.landmarks = landmarks;
-  config.generic = app::defaultFacePath();
+  config.generic = face::defaultFacePath();
   config.out = tmp / "session";
   config.cacheDir = cacheDir();
   config.options.method = calibrate::FitMethod::Paper;  // drags then act exactly as S·H·D
@@ -271,7 +271,7 @@ TEST(EditSession, ResumesPartialMarksUndoRedoAndRejectsBadDrags) {
   app::EditConfig config;
   config.input = d.head;
   config.landmarks = tmp / "partial.json";
-  config.generic = app::defaultFacePath();
+  config.generic = face::defaultFacePath();
   config.out = tmp / "out";
   config.cacheDir = cacheDir();
   app::EditSession s(config);

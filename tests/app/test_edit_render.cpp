@@ -14,7 +14,7 @@
 #include "edit_test_support.h"
 #include "engine/pick.h"
 #include "engine_test_support.h"
-#include "face_folder.h"
+#include "face/face.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -31,7 +31,7 @@ app::EditConfig configFor(const DefaultHead& d, const fs::path& out,
   app::EditConfig c;
   c.input = d.head;
   c.landmarks = landmarks;
-  c.generic = app::defaultFacePath();
+  c.generic = face::defaultFacePath();
   c.out = out;
   c.cacheDir = cacheDir();
   return c;

@@ -3,17 +3,17 @@
 // paper).
 #include <gtest/gtest.h>
 
-#include "fit_face.h"
+#include "face/fit_face.h"
 #include "test_support.h"
 
 namespace {
 
 // A refined fit that also reports the paper's figures (report.json "quality_paper").
-app::FitRequest refinedRequest(const std::filesystem::path& generic,
-                               const std::filesystem::path& input,
-                               const std::filesystem::path& landmarks,
-                               const std::filesystem::path& out) {
-  app::FitRequest r;
+face::FitRequest refinedRequest(const std::filesystem::path& generic,
+                                const std::filesystem::path& input,
+                                const std::filesystem::path& landmarks,
+                                const std::filesystem::path& out) {
+  face::FitRequest r;
   r.generic = generic;
   r.input = input;
   r.landmarks = landmarks;
@@ -27,9 +27,9 @@ TEST(FitRefined, BeatsThePaperOnASharedHead) {
   TH_REQUIRE_SHARED(head, "heads/lee_perry_smith.obj");
   TH_REQUIRE_SHARED(marks, "heads/lee_perry_smith.landmarks.json");
   TH_REQUIRE_SHARED(generic, "standardizeme/generic_model.obj");
-  const app::FitRequest r = refinedRequest(th::test::sourceDir() / "content/standardizeme", head,
-                                           marks, th::test::freshTempDir("fit_refined") / "face");
-  const nlohmann::json rep = app::fitFace(r);
+  const face::FitRequest r = refinedRequest(th::test::sourceDir() / "content/standardizeme", head,
+                                            marks, th::test::freshTempDir("fit_refined") / "face");
+  const nlohmann::json rep = face::fitFace(r).toJson();
   const auto& q = rep["quality"];
   const auto& paper = rep["quality_paper"];
   const double refinedMean = q["a_to_b"]["percent_of_height"]["mean"].get<double>();
@@ -82,7 +82,7 @@ TEST(FitRefined, BeatsThePaperOnASharedHead) {
 
 #include "calibrate/cage_refine.h"
 #include "common/obj_io.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/fap_table.h"
 #include "synthetic_head.h"
 
@@ -93,10 +93,10 @@ namespace {
 // feature points on their landmarks, fold no triangle the generic does not, and move the parts
 // that are not skin (eyes, teeth, tongue) rigidly, in their sockets.
 TEST(FitRefined, RecoversAKnownWarpOfTheDefaultFace) {
-  const std::filesystem::path face = app::defaultFacePath();
+  const std::filesystem::path face = face::defaultFacePath();
   if (face.empty() || !std::filesystem::exists(face / "face.json"))
     GTEST_SKIP() << "default face not generated (TH_WITH_CONTENT=OFF)";
-  const app::Face generic = app::loadFace(face);
+  const face::Face generic = face::loadFace(face);
   const auto dir = th::test::freshTempDir("fit_known_warp");
   const th::MatX3d warped = app::warpHead(generic.mesh.V, 1.0);
   th::Mesh surface = generic.mesh;
@@ -110,9 +110,9 @@ TEST(FitRefined, RecoversAKnownWarpOfTheDefaultFace) {
     l.vertex = -1;
   }
   calibrate::writeLandmarks(dir / "head.landmarks.json", marks, "head.obj");
-  const app::FitRequest r =
+  const face::FitRequest r =
       refinedRequest(face, dir / "head.obj", dir / "head.landmarks.json", dir / "fitted");
-  const nlohmann::json rep = app::fitFace(r);
+  const nlohmann::json rep = face::fitFace(r).toJson();
   const th::Mesh fitted = th::readObj(r.out / "mesh.obj");
   ASSERT_EQ(fitted.vertexCount(), generic.mesh.vertexCount());
   const double height = calibrate::headHeight(warped, marks);
@@ -165,9 +165,9 @@ TEST(FitRefined, RecoversAKnownWarpOfTheDefaultFace) {
   // FAP playback on the refined fit: FAPU measured on the fitted geometry (the warp changes
   // them), and each FAP moves its own feature point by value × FAPU along the standard's
   // direction, exactly as on the generic.
-  const app::Face fittedFace = app::loadFace(r.out);
+  const face::Face fittedFace = face::loadFace(r.out);
   EXPECT_GT(std::abs(fittedFace.fapu.MNS0 - generic.fapu.MNS0), 1e-3 * generic.fapu.MNS0);
-  const faps::FaceRig rig = app::buildRig(fittedFace);
+  const faps::FaceRig rig = face::buildRig(fittedFace);
   struct Case {
     int fap;
     const char* fp;
@@ -204,10 +204,10 @@ TEST(FitRefined, RecoversAKnownWarpOfTheDefaultFace) {
 // fit→input 0.33 % mean, 5.0 % max. Issue 7's targets: mean ≤ 0.25 %, max ≤ 2 % (2.00 here).
 TEST(FitRefined, HugsAnUnseenHeadWhoseEarsDifferFromTheGenerics) {
   TH_REQUIRE_SHARED(generic, "standardizeme/generic_model.obj");
-  const std::filesystem::path face = app::defaultFacePath();
+  const std::filesystem::path face = face::defaultFacePath();
   if (face.empty() || !std::filesystem::exists(face / "face.json"))
     GTEST_SKIP() << "default face not generated (TH_WITH_CONTENT=OFF)";
-  const app::Face other = app::loadFace(face);
+  const face::Face other = face::loadFace(face);
   const auto dir = th::test::freshTempDir("fit_unseen_warp");
   th::Mesh surface = other.mesh;
   surface.V = app::warpHead(other.mesh.V, 1.6);
@@ -218,10 +218,10 @@ TEST(FitRefined, HugsAnUnseenHeadWhoseEarsDifferFromTheGenerics) {
     l.vertex = -1;
   }
   calibrate::writeLandmarks(dir / "head.landmarks.json", marks, "head.obj");
-  const app::FitRequest r =
+  const face::FitRequest r =
       refinedRequest(th::test::sourceDir() / "content/standardizeme", dir / "head.obj",
                      dir / "head.landmarks.json", dir / "fitted");
-  const nlohmann::json rep = app::fitFace(r);
+  const nlohmann::json rep = face::fitFace(r).toJson();
   const auto& q = rep["quality"];
   const auto& paper = rep["quality_paper"];
   EXPECT_LT(q["a_to_b"]["percent_of_height"]["mean"].get<double>(), 0.25);

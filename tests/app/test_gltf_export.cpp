@@ -12,14 +12,14 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/obj_io.h"
-#include "face_folder.h"
+#include "face/face.h"
+#include "face/gltf_face.h"
 #include "faps/arkit.h"
 #include "faps/fap_stream.h"
 #include "faps/high_level.h"
 #include "glb_writer.h"
 #include "gltf_eval.h"
 #include "gltf_export.h"
-#include "gltf_face.h"
 #include "test_support.h"
 
 namespace {
@@ -38,15 +38,15 @@ fs::path defaultFace() {
 }
 
 struct Loaded {
-  app::Face face;
+  face::Face face;
   faps::FaceRig rig;
   double height = 0;
 };
 
 const Loaded& loaded() {
   static const Loaded l = [] {
-    Loaded r{app::loadFace(defaultFace()), {}, 0};
-    r.rig = app::buildRig(r.face);
+    Loaded r{face::loadFace(defaultFace()), {}, 0};
+    r.rig = face::buildRig(r.face);
     r.height = th::boundingBox(r.rig.neutral).extent().y();
     return r;
   }();
@@ -156,8 +156,8 @@ TEST(GltfExport, StandardizeMeFaceEqualsItsRig) {
   // The seed's generic model (one surface, no manifest parts, its own texture with colour-space
   // chunks): the same exactness on another topology. Its GLB joins the node checks.
   TH_REQUIRE_SHARED(mesh, "standardizeme/generic_model.obj");
-  const app::Face face = app::loadFace(th::test::sourceDir() / "content/standardizeme");
-  const faps::FaceRig rig = app::buildRig(face);
+  const face::Face face = face::loadFace(th::test::sourceDir() / "content/standardizeme");
+  const faps::FaceRig rig = face::buildRig(face);
   const double height = th::boundingBox(rig.neutral).extent().y();
   const app::BakedStream baked = bake(th::test::sourceDir() / "content/faps/demo.fap");
   app::GltfExportOptions options;
@@ -404,12 +404,12 @@ TEST(GltfExport, AnExportedGlbIsAFace) {
   const fs::path dir = th::test::freshTempDir("gltf_face");
   const fs::path glb = dir / "face.glb";
   app::buildFaceGltf(l.face, l.rig, options, nullptr).write(glb);
-  const app::Face back = app::loadFace(glb);
+  const face::Face back = face::loadFace(glb);
   ASSERT_EQ(back.mesh.vertexCount(), l.face.mesh.vertexCount());
   EXPECT_EQ(back.mesh.faceCount(), l.face.mesh.faceCount());
   EXPECT_EQ(back.fdp, l.face.fdp);
   EXPECT_TRUE(back.mesh.hasUV());
-  const faps::FaceRig rig = app::buildRig(back);
+  const faps::FaceRig rig = face::buildRig(back);
   const app::BakedStream baked = bake(th::test::sourceDir() / "content/faps/demo.fap");
   th::MatX3d a, b;
   double worst = 0;
@@ -431,7 +431,7 @@ TEST(GltfExport, AnExportedGlbIsAFace) {
   m.F = l.face.mesh.F;
   th::writeFileAtomically(dir / "plain.glb", th::test::glbFromMesh(m));
   try {
-    app::loadFace(dir / "plain.glb");
+    face::loadFace(dir / "plain.glb");
     ADD_FAILURE() << "a GLB not written by talkinghead must be refused";
   } catch (const th::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("asset"), std::string::npos) << e.what();
@@ -439,7 +439,7 @@ TEST(GltfExport, AnExportedGlbIsAFace) {
   options.quantize = true;
   app::buildFaceGltf(l.face, l.rig, options, nullptr).write(dir / "q.glb");
   try {
-    app::loadFace(dir / "q.glb");
+    face::loadFace(dir / "q.glb");
     ADD_FAILURE() << "a quantized GLB must be refused";
   } catch (const th::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("quantize"), std::string::npos) << e.what();
@@ -468,7 +468,7 @@ TEST(GltfExport, MutatedGlbFacesFailCleanly) {
     }
     if (i % 10 == 9) t.resize(rng() % t.size());  // truncated
     try {
-      (void)app::parseGltfFace(t, "mutated.glb");
+      (void)face::parseGltfFace(t, "mutated.glb");
       ++read;
     } catch (const th::InputError&) {
       ++rejected;

@@ -21,8 +21,8 @@
 #include "common/json_file.h"
 #include "common/obj_io.h"
 #include "common/staged_folder.h"
-#include "face_folder.h"
-#include "fit_face.h"
+#include "face/face.h"
+#include "face/fit_face.h"
 #include "test_support.h"
 
 namespace {
@@ -65,7 +65,7 @@ const fs::path& person() {
   static const fs::path dir = [] {
     const fs::path d = th::test::freshTempDir("reliability_person");
     const CommandResult r =
-        run("warp --model " + q(app::defaultFacePath()) + " --out " + q(d / "person"));
+        run("warp --model " + q(face::defaultFacePath()) + " --out " + q(d / "person"));
     EXPECT_EQ(r.status, 0) << r.output;
     return d / "person";
   }();
@@ -130,7 +130,7 @@ TEST(ErrorContract, EveryCommandMapsBadInputToTwoAndTheEnvironmentToThree) {
       {"fap demo --out " + q(dir / "d.fap") + " --fps nan", 2, "--fps"},
       {"fap demo --out /proc/talkinghead/d.fap", 3, "/proc/talkinghead"},
       {"face info --model " + q(dir), 2, "face.json"},
-      {"warp --model " + q(app::defaultFacePath()) + " --out " + q(dir / "w") + " --strength nan",
+      {"warp --model " + q(face::defaultFacePath()) + " --out " + q(dir / "w") + " --strength nan",
        2, "--strength"},
       {"fit --input " + q(dir / "none.obj") + " --landmarks x --out " + q(dir / "f"), 2,
        "none.obj"},
@@ -165,7 +165,7 @@ TEST(ErrorContract, EveryCommandMapsBadInputToTwoAndTheEnvironmentToThree) {
 // Defect 7: "mesh": "/dev/zero" read 4.2 GB and ended in bad_alloc; refused before reading.
 TEST(ErrorContract, ADeviceAsAManifestPartIsRefusedAtOnce) {
   const fs::path dir = th::test::freshTempDir("reliability_devzero");
-  const app::FaceManifest m = app::readFaceManifest(app::defaultFacePath());
+  const face::FaceManifest m = face::readFaceManifest(face::defaultFacePath());
   nlohmann::json doc = {
       {"mesh", "/dev/zero"}, {"fdp", m.fdp.string()}, {"landmarks", m.landmarks.string()}};
   std::ofstream(dir / "face.json") << doc.dump();
@@ -223,7 +223,7 @@ TEST(FitFolder, ANonUtf8InputNameGivesACompleteFolder) {
   ASSERT_EQ(r.status, 0) << r.output;
   for (const char* f : kFaceFiles) EXPECT_TRUE(fs::exists(dir / "face" / f)) << f;
   EXPECT_NO_THROW(readJson(dir / "face" / "report.json"));
-  EXPECT_NO_THROW(app::loadFace(dir / "face"));
+  EXPECT_NO_THROW(face::loadFace(dir / "face"));
   EXPECT_TRUE(others(dir, {"face", "t\xeate.obj"}).empty());
 }
 
@@ -243,7 +243,7 @@ TEST(FitFolder, KillAtEveryCommitStepKeepsTheOldFolderOrTheNewOne) {
     EXPECT_EQ(readJson(dir / "face" / "report.json")["input"], (dir / "old_head.obj").string());
     EXPECT_TRUE(slurp(dir / "face" / "texture.png") == oldTexture);
     EXPECT_TRUE(slurp(dir / "face" / "mesh.obj") == oldMesh);
-    EXPECT_NO_THROW(app::loadFace(dir / "face"));
+    EXPECT_NO_THROW(face::loadFace(dir / "face"));
   };
   for (const char* env : {"TH_TEST_KILL_AT_COMMIT_STEP=1",
                           "TH_TEST_KILL_AT_COMMIT_STEP=2 TH_TEST_NO_RENAME_EXCHANGE=1"}) {
@@ -397,7 +397,7 @@ TEST(FitInput, SwappedLeftRightLandmarksAreRefused) {
   }
   EXPECT_FALSE(fs::exists(dir / "out"));
   // Every real landmark set passes: the built-in face's, and the shared heads' when present.
-  EXPECT_NO_THROW(app::loadFace(app::defaultFacePath()));
+  EXPECT_NO_THROW(face::loadFace(face::defaultFacePath()));
   for (const char* name : {"ict_identity_s1", "ict_identity_s7", "ict_neutral", "lee_perry_smith",
                            "makehuman_base", "standardizeme_example"}) {
     const fs::path obj = th::test::sharedData(std::string("heads/") + name + ".obj");
@@ -418,7 +418,7 @@ TEST(FitInput, NanOptionsAreRefusedBeforeWork) {
                                   dir / "out", std::string("--smoothness ") + v));
     EXPECT_EQ(r.status, 2) << v << ": " << r.output;
     EXPECT_NE(r.output.find("--smoothness"), std::string::npos) << r.output;
-    r = run("warp --model " + q(app::defaultFacePath()) + " --out " + q(dir / "w") +
+    r = run("warp --model " + q(face::defaultFacePath()) + " --out " + q(dir / "w") +
             " --strength " + v);
     EXPECT_EQ(r.status, 2) << v << ": " << r.output;
   }
@@ -450,7 +450,7 @@ TEST(FitFaults, DiskFullOrARenameErrorAtTheNthCallKeepsTheOldFolderOrTheNewOne) 
       const nlohmann::json report = readJson(dir / "face" / "report.json");
       if (r.status == 0) {
         EXPECT_EQ(report["input"], (dir / "new_head.obj").string());
-        EXPECT_NO_THROW(app::loadFace(dir / "face"));
+        EXPECT_NO_THROW(face::loadFace(dir / "face"));
         EXPECT_TRUE(slurp(dir / "face" / "texture.png") == oldTexture);
         ++survived;
       } else {

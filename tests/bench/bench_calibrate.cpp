@@ -26,7 +26,7 @@
 #include "common/json_file.h"
 #include "common/obj_io.h"
 #include "common/stopwatch.h"
-#include "fit_face.h"
+#include "face/fit_face.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -240,7 +240,7 @@ int fit(calibrate::HarmonicMethod method, int resolution, const std::string& hea
                          {"landmarks", (kSm / "generic_landmarks.json").string()},
                          {"texture", (kSm / "texture.png").string()}};
   th::writeJsonFile(tmp / "generic" / "face.json", face);
-  app::FitRequest r;
+  face::FitRequest r;
   r.generic = tmp / "generic";
   r.input = kShared / "data" / "heads" / (head + ".obj");
   r.landmarks = kShared / "data" / "heads" / (head + ".landmarks.json");
@@ -248,13 +248,13 @@ int fit(calibrate::HarmonicMethod method, int resolution, const std::string& hea
   r.cacheDir = tmp / "cache";
   r.options.harmonic = harmonicOptions(method, resolution, 0);
   r.measure = false;
-  app::fitFace(r);  // warms the cache
+  face::fitFace(r);  // warms the cache
   const double before = peakMiB();
   double best = 1e9;
   nlohmann::json last;
   for (int i = 0; i < 5; ++i) {
     const auto t0 = Clock::now();
-    last = app::fitFace(r);
+    last = face::fitFace(r).toJson();
     best = std::min(best, th::secondsSince(t0));
   }
   std::printf("fit %s %s R=%d with warm cache: best of 5 %.3f s (stages:",

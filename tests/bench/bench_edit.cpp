@@ -20,8 +20,8 @@
 #include "edit_scene.h"
 #include "edit_session.h"
 #include "engine/renderer.h"
-#include "face_folder.h"
-#include "fit_face.h"
+#include "face/face.h"
+#include "face/fit_face.h"
 
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -59,13 +59,13 @@ int main(int argc, char** argv) {
     c.input = head;
     c.landmarks = fs::path(TH_SHARED_DIR) / "data/heads/ict_neutral.landmarks.json";
   } else {
-    c.generic = app::defaultFacePath();
-    const app::FaceManifest m = app::readFaceManifest(c.generic);
+    c.generic = face::defaultFacePath();
+    const face::FaceManifest m = face::readFaceManifest(c.generic);
     c.input = m.mesh;
     c.landmarks = m.landmarks;
   }
   c.out = fs::temp_directory_path() / "bench_edit";
-  c.cacheDir = app::defaultCacheDir();
+  c.cacheDir = face::defaultCacheDir();
   c.progress = true;
   const auto t0 = Clock::now();
   app::EditSession session(c);

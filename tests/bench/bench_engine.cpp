@@ -16,7 +16,7 @@
 #include "engine/camera.h"
 #include "engine/renderer.h"
 #include "engine_face.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/fap_stream.h"
 #include "faps/high_level.h"
 
@@ -72,8 +72,8 @@ int main(int argc, char** argv) {
       samples = std::atoi(argv[i + 1]);
   }
   try {
-    const app::Face face = app::loadFace(facePath);
-    const faps::FaceRig rig = app::buildRig(face);
+    const face::Face face = face::loadFace(facePath);
+    const faps::FaceRig rig = face::buildRig(face);
     const engine::DeformableMesh mesh = app::toDeformableMesh(face, rig);
     const auto resolved = faps::resolveFrames(faps::readFap(fapPath));
     std::vector<engine::FrameInput> inputs;

@@ -35,8 +35,8 @@
 #include "common/json_file.h"
 #include "common/obj_io.h"
 #include "common/stopwatch.h"
-#include "face_folder.h"
-#include "fit_face.h"
+#include "face/face.h"
+#include "face/fit_face.h"
 #include "synthetic_head.h"
 
 namespace {
@@ -151,7 +151,7 @@ struct Head {
 
 // The default face warped by `strength` and re-triangulated, its landmarks carried along.
 Head unseenHead(const fs::path& dir, double strength) {
-  const app::Face face = app::loadFace(app::defaultFacePath());
+  const face::Face face = face::loadFace(face::defaultFacePath());
   th::Mesh surface = face.mesh;
   surface.V = app::warpHead(face.mesh.V, strength);
   const th::Mesh head = app::retriangulate(surface);
@@ -322,7 +322,7 @@ int main(int argc, char** argv) {
     for (const std::string& n : names)
       heads.push_back({n, kShared / "data/heads" / (n + ".obj"),
                        kShared / "data/heads" / (n + ".landmarks.json")});
-    if (unseen && !app::defaultFacePath().empty() && fs::exists(app::defaultFacePath()))
+    if (unseen && !face::defaultFacePath().empty() && fs::exists(face::defaultFacePath()))
       for (double s : strengths) heads.push_back(unseenHead(out, s));
     std::printf(
         "generic %s; %% of head height (top of head to 2.1); times: fit with a warm cache\n",
@@ -338,7 +338,7 @@ int main(int argc, char** argv) {
       }
       const th::Mesh input = th::readObj(h.obj);
       for (const bool isRefined : {false, true}) {
-        app::FitRequest r;
+        face::FitRequest r;
         r.generic = generic;
         r.input = h.obj;
         r.landmarks = h.landmarks;
@@ -346,8 +346,8 @@ int main(int argc, char** argv) {
         r.cacheDir = out / "cache";
         r.options.method = calibrate::FitMethod::Paper;
         if (isRefined) r.options = refined;
-        app::fitFace(r);  // warms the cache
-        const nlohmann::json rep = app::fitFace(r);
+        face::fitFace(r);  // warms the cache
+        const nlohmann::json rep = face::fitFace(r).toJson();
         const Row row = rowOf(rep);
         std::printf("%-22s %-7s %6.3f/%6.2f  %6.3f/%6.2f  %6.2f %7.4f %5d %5.2fs", h.name.c_str(),
                     isRefined ? "refined" : "paper", row.f2iMean, row.f2iMax, row.i2fMean,

@@ -23,7 +23,7 @@
 
 #include "engine/renderer.h"
 #include "engine_face.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/fap_stream.h"
 #include "faps/high_level.h"
 #include "render_job.h"
@@ -72,8 +72,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bench_render_video: ffmpeg not on PATH\n");
       return 1;
     }
-    const app::Face face = app::loadFace(app::faceOrDefault(facePath, "--face"));
-    const faps::FaceRig rig = app::buildRig(face);
+    const face::Face face = face::loadFace(face::faceOrDefault(facePath, "--face"));
+    const faps::FaceRig rig = face::buildRig(face);
     const engine::DeformableMesh mesh = app::toDeformableMesh(face, rig);
     const faps::FapStream stream = faps::readFap(fapPath);
     const auto resolved = faps::resolveFrames(stream);

@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/fap_stream.h"
 #include "faps/high_level.h"
 #include "speech/espeak_synth.h"
@@ -57,8 +57,8 @@ int main(int argc, char** argv) {
       {"es", "Mi madre bebe un poco de vino blanco, y Pablo compra pan en el mercado."},
       {"hu", "A mama megmosta a piros almát, és Péter bement a boltba kenyérért."}};
   try {
-    const app::Face face = app::loadFace(app::defaultFacePath());
-    const faps::FaceRig rig = app::buildRig(face);
+    const face::Face face = face::loadFace(face::defaultFacePath());
+    const faps::FaceRig rig = face::buildRig(face);
     const int upper = face.fdp.find("2.2")->controlVertex,
               lower = face.fdp.find("2.3")->controlVertex;
     const fs::path dir = fs::temp_directory_path() / ("bench_say_" + std::to_string(getpid()));

@@ -1,4 +1,4 @@
-// End to end: `fit` (app/fit_face.h) of the seed's generic onto shared heads, the binding
+// End to end: `fit` (face/fit_face.h) of the seed's generic onto shared heads, the binding
 // cache's reuse and rebuild, and linear precision of the generic's harmonic coordinates.
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include "common/error.h"
 #include "common/json_file.h"
 #include "common/obj_io.h"
-#include "face_folder.h"
-#include "fit_face.h"
+#include "face/face.h"
+#include "face/fit_face.h"
 #include "glb_writer.h"
 #include "seed_binding.h"
 #include "test_support.h"
@@ -20,20 +20,19 @@ namespace fs = std::filesystem;
 // A face folder whose manifest points into ../shared (nothing copied).
 fs::path seedGenericFace(const fs::path& sm, const std::string& name) {
   const fs::path dir = th::test::freshTempDir(name);
-  nlohmann::json j = {{"format", "talkinghead-face"},
-                      {"version", 1},
-                      {"name", "standardizeme-generic"},
-                      {"mesh", (sm / "generic_model.obj").string()},
-                      {"fdp", (sm / "generic_model.fdp").string()},
-                      {"landmarks", (sm / "generic_landmarks.json").string()},
-                      {"texture", (sm / "texture.png").string()}};
-  th::writeJsonFile(dir / "face.json", j);
+  face::FaceManifest m;
+  m.name = "standardizeme-generic";
+  m.mesh = sm / "generic_model.obj";
+  m.fdp = sm / "generic_model.fdp";
+  m.landmarks = sm / "generic_landmarks.json";
+  m.texture = sm / "texture.png";
+  face::writeFaceManifest(dir, m);
   return dir;
 }
 
-app::FitRequest request(const fs::path& generic, const fs::path& heads, const std::string& head,
-                        const fs::path& out) {
-  app::FitRequest r;
+face::FitRequest request(const fs::path& generic, const fs::path& heads, const std::string& head,
+                         const fs::path& out) {
+  face::FitRequest r;
   r.generic = generic;
   r.input = heads / (head + ".obj");
   r.landmarks = heads / (head + ".landmarks.json");
@@ -47,13 +46,13 @@ TEST(Fit, WritesALoadableFaceFolderAndReusesTheCache) {
   TH_REQUIRE_SHARED(heads, "heads");
   const fs::path generic = seedGenericFace(sm, "fit_generic");
   const fs::path tmp = th::test::freshTempDir("fit_e2e");
-  app::FitRequest r = request(generic, heads, "standardizeme_example", tmp / "out");
+  face::FitRequest r = request(generic, heads, "standardizeme_example", tmp / "out");
   r.cacheDir = tmp / "cache";
-  const nlohmann::json rep = app::fitFace(r);
+  const nlohmann::json rep = face::fitFace(r).toJson();
   EXPECT_FALSE(rep["cache"]["used"].get<bool>());
 
-  const app::Face g = app::loadFace(generic);
-  const app::Face f = app::loadFace(tmp / "out");
+  const face::Face g = face::loadFace(generic);
+  const face::Face f = face::loadFace(tmp / "out");
   EXPECT_EQ(f.mesh.vertexCount(), g.mesh.vertexCount());
   EXPECT_EQ(f.mesh.F, g.mesh.F);
   EXPECT_EQ(f.mesh.UV, g.mesh.UV);
@@ -80,17 +79,17 @@ TEST(Fit, WritesALoadableFaceFolderAndReusesTheCache) {
     EXPECT_TRUE(rep["timings_s"].contains(stage)) << stage;
 
   // Second run: the cache is used and gives the same face.
-  const nlohmann::json rep2 = app::fitFace(r);
+  const nlohmann::json rep2 = face::fitFace(r).toJson();
   EXPECT_TRUE(rep2["cache"]["used"].get<bool>());
-  EXPECT_LT((app::loadFace(tmp / "out").mesh.V - f.mesh.V).cwiseAbs().maxCoeff(), 1e-5);
+  EXPECT_LT((face::loadFace(tmp / "out").mesh.V - f.mesh.V).cwiseAbs().maxCoeff(), 1e-5);
 
   // A truncated cache is rebuilt, not trusted.
   const fs::path cacheFile = rep["cache"]["file"].get<std::string>();
   fs::resize_file(cacheFile, fs::file_size(cacheFile) / 3);
-  const nlohmann::json rep3 = app::fitFace(r);
+  const nlohmann::json rep3 = face::fitFace(r).toJson();
   EXPECT_FALSE(rep3["cache"]["used"].get<bool>());
   EXPECT_NE(rep3["cache"]["note"].get<std::string>().find("truncated"), std::string::npos);
-  EXPECT_TRUE(app::fitFace(r)["cache"]["used"].get<bool>());
+  EXPECT_TRUE(face::fitFace(r).bind.fromCache);
 }
 
 // A head given as GLB (common/gltf_io.h) fits as its OBJ does: the reader keeps the vertex
@@ -103,12 +102,12 @@ TEST(Fit, AGlbHeadFitsAsItsObjDoes) {
   const fs::path tmp = th::test::freshTempDir("fit_glb");
   const th::Mesh head = th::readObj(heads / "ict_neutral.obj");
   std::ofstream(tmp / "ict_neutral.glb", std::ios::binary) << th::test::glbFromMesh(head);
-  app::FitRequest r = request(generic, heads, "ict_neutral", tmp / "from_obj");
+  face::FitRequest r = request(generic, heads, "ict_neutral", tmp / "from_obj");
   r.cacheDir = tmp / "cache";
-  app::fitFace(r);
+  face::fitFace(r);
   r.input = tmp / "ict_neutral.glb";
   r.out = tmp / "from_glb";
-  const nlohmann::json rep = app::fitFace(r);
+  const nlohmann::json rep = face::fitFace(r).toJson();
   EXPECT_TRUE(rep["cache"]["used"].get<bool>());
   const th::Mesh a = th::readObj(tmp / "from_obj" / "mesh.obj");
   const th::Mesh b = th::readObj(tmp / "from_glb" / "mesh.obj");
@@ -124,10 +123,10 @@ TEST(Fit, EveryHeadFitsWithTheSeedTopologyToo) {
   const fs::path tmp = th::test::freshTempDir("fit_all");
   for (const char* head : {"lee_perry_smith", "makehuman_base", "ict_identity_s7"}) {
     SCOPED_TRACE(head);
-    app::FitRequest r = request(generic, heads, head, tmp / head);
+    face::FitRequest r = request(generic, heads, head, tmp / head);
     r.cageTopology = sm / "cage_topology.json";
     r.cacheDir = tmp / "cache";
-    const nlohmann::json rep = app::fitFace(r);
+    const nlohmann::json rep = face::fitFace(r).toJson();
     EXPECT_LT(rep["quality"]["a_to_b"]["percent_of_height"]["mean"].get<double>(), 3.0);
     EXPECT_EQ(rep["input_cage"]["folds_remaining"].get<int>(), 0);
   }
@@ -139,15 +138,15 @@ TEST(Fit, BadInputIsAnInputError) {
   const fs::path generic = seedGenericFace(sm, "fit_generic_bad");
   const fs::path tmp = th::test::freshTempDir("fit_bad");
   // Landmarks of another head: indices and positions do not match this mesh.
-  app::FitRequest r = request(generic, heads, "makehuman_base", tmp / "out");
+  face::FitRequest r = request(generic, heads, "makehuman_base", tmp / "out");
   r.landmarks = heads / "ict_neutral.landmarks.json";
-  EXPECT_THROW(app::fitFace(r), th::InputError);
+  EXPECT_THROW(face::fitFace(r), th::InputError);
   // A missing landmark.
   nlohmann::json lm = th::readJsonFile(heads / "makehuman_base.landmarks.json");
   lm["landmarks"].erase(lm["landmarks"].begin() + 5);
   th::writeJsonFile(tmp / "missing.json", lm);
   r.landmarks = tmp / "missing.json";
-  EXPECT_THROW(app::fitFace(r), th::InputError);
+  EXPECT_THROW(face::fitFace(r), th::InputError);
   EXPECT_FALSE(fs::exists(tmp / "out" / "face.json"));  // nothing written on failure
 }
 
@@ -178,15 +177,15 @@ TEST(Fit, AHeadAHundredTimesLargerFitsTheSameUpToScale) {
     for (auto& l : lm["landmarks"])
       for (auto& x : l["position"]) x = x.get<double>() * s;
     th::writeJsonFile(tmp / "head.landmarks.json", lm);
-    app::FitRequest plain = request(generic, heads, "makehuman_base", tmp / "plain");
+    face::FitRequest plain = request(generic, heads, "makehuman_base", tmp / "plain");
     plain.cacheDir = tmp / "cache";
     plain.measure = false;
-    app::fitFace(plain);
-    app::FitRequest scaled = plain;
+    face::fitFace(plain);
+    face::FitRequest scaled = plain;
     scaled.input = tmp / "head.obj";
     scaled.landmarks = tmp / "head.landmarks.json";
     scaled.out = tmp / "scaled";
-    app::fitFace(scaled);
+    face::fitFace(scaled);
     const th::Mesh a = th::readObj(tmp / "plain" / "mesh.obj"),
                    b = th::readObj(tmp / "scaled" / "mesh.obj");
     const double diag = th::boundingBox(a.V).extent().norm();

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <random>
 
-#include "calibrate/point_triangle.h"
 #include "calibrate/triangle_bvh.h"
+#include "common/point_triangle.h"
 #include "grid_mesh.h"
 
 namespace {
@@ -26,7 +26,7 @@ TEST(TriangleBvh, ClosestMatchesBruteForceWithAnyHint) {
     for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
       Eigen::Vector3d c;
       brute =
-          std::min(brute, std::sqrt(pointTriangleDistanceSquared(
+          std::min(brute, std::sqrt(th::pointTriangleDistanceSquared(
                               q, m.V.row(m.F(f, 0)), m.V.row(m.F(f, 1)), m.V.row(m.F(f, 2)), &c)));
     }
     const SurfacePoint plain = bvh.closest(q);

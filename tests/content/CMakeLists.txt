@@ -6,7 +6,7 @@ add_executable(test_content
   test_fdp_build.cpp
   test_default_face_fit.cpp
 )
-target_link_libraries(test_content PRIVATE th_app th_faps th_calibrate th_common th_test_support th_warnings)
+target_link_libraries(test_content PRIVATE th_face th_faps th_calibrate th_common th_test_support th_warnings)
 target_compile_definitions(test_content PRIVATE
   TH_DEFAULT_FACE_DIR="${TH_DEFAULT_FACE_DIR}"
   TH_TALKINGHEAD_EXE="$<TARGET_FILE:talkinghead>"

@@ -8,7 +8,7 @@
 #include <iostream>
 #include <set>
 
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/fap_stream.h"
 #include "faps/fap_table.h"
 #include "faps/high_level.h"
@@ -16,12 +16,12 @@
 
 namespace {
 
-const app::Face& face() {
-  static const app::Face f = app::loadFace(TH_DEFAULT_FACE_DIR);
+const face::Face& face() {
+  static const face::Face f = face::loadFace(TH_DEFAULT_FACE_DIR);
   return f;
 }
 const faps::FaceRig& rig() {
-  static const faps::FaceRig r = app::buildRig(face());
+  static const faps::FaceRig r = face::buildRig(face());
   return r;
 }
 int vertexOf(const std::string& name) {

@@ -4,7 +4,7 @@
 
 #include <cstdlib>
 
-#include "face_folder.h"
+#include "face/face.h"
 #include "test_support.h"
 
 namespace {
@@ -22,10 +22,10 @@ int run(const std::string& cmd) {
 }
 
 void expectAnimatable(const fs::path& folder) {
-  const app::Face fitted = app::loadFace(folder);
-  const faps::FaceRig rig = app::buildRig(fitted);
+  const face::Face fitted = face::loadFace(folder);
+  const faps::FaceRig rig = face::buildRig(fitted);
   for (int n = 3; n <= 68; ++n) EXPECT_TRUE(rig.active[static_cast<size_t>(n - 1)]) << "FAP " << n;
-  const app::Face generic = app::loadFace(TH_DEFAULT_FACE_DIR);
+  const face::Face generic = face::loadFace(TH_DEFAULT_FACE_DIR);
   EXPECT_EQ(fitted.mesh.vertexCount(), generic.mesh.vertexCount());
   EXPECT_EQ(fitted.fdp.items.size(), generic.fdp.items.size());
 }

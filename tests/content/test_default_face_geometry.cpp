@@ -8,15 +8,16 @@
 #include "calibrate/landmarks.h"
 #include "common/atomic_file.h"
 #include "common/json_file.h"
-#include "face_folder.h"
+#include "common/point_triangle.h"
+#include "face/face.h"
 #include "faps/fap_table.h"
 #include "mesh_checks.h"
 #include "test_support.h"
 
 namespace {
 
-const app::Face& face() {
-  static const app::Face f = app::loadFace(TH_DEFAULT_FACE_DIR);
+const face::Face& face() {
+  static const face::Face f = face::loadFace(TH_DEFAULT_FACE_DIR);
   return f;
 }
 Eigen::Vector3d fp(const char* name) {
@@ -145,7 +146,7 @@ TEST(DefaultFace, IsLeftRightSymmetric) {
     if (components().label[static_cast<size_t>(v)] != 0) continue;
     Eigen::Vector3d q = m.V.row(v).transpose();
     q.x() = -q.x();
-    worst = std::max(worst, calibrate::distanceToMesh(m.V, skinF, q));
+    worst = std::max(worst, th::distanceToMesh(m.V, skinF, q));
   }
   EXPECT_LT(worst, 0.015 * face().fapu.ES0) << "worst mirrored distance";
   // Paired feature points mirror each other.

@@ -10,7 +10,7 @@
 
 #include "engine_face.h"
 #include "engine_test_support.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/fap_stream.h"
 #include "faps/high_level.h"
 
@@ -19,15 +19,15 @@ namespace {
 namespace fs = std::filesystem;
 
 struct LoadedFace {
-  app::Face face;
+  face::Face face;
   faps::FaceRig rig;
   engine::Box box;
 };
 
 const LoadedFace& defaultFace() {
   static const LoadedFace f = [] {
-    app::Face face = app::loadFace(app::defaultFacePath());
-    faps::FaceRig rig = app::buildRig(face);
+    face::Face face = face::loadFace(face::defaultFacePath());
+    faps::FaceRig rig = face::buildRig(face);
     const engine::Box box = app::faceBox(rig);
     return LoadedFace{std::move(face), std::move(rig), box};
   }();
@@ -42,9 +42,9 @@ std::vector<std::array<double, faps::kFapCount>> demoFrames() {
   return out;
 }
 
-#define TH_REQUIRE_DEFAULT_FACE()                        \
-  if (!fs::exists(app::defaultFacePath() / "face.json")) \
-  GTEST_SKIP() << "no built-in face at " << app::defaultFacePath() << " (TH_WITH_CONTENT=OFF?)"
+#define TH_REQUIRE_DEFAULT_FACE()                         \
+  if (!fs::exists(face::defaultFacePath() / "face.json")) \
+  GTEST_SKIP() << "no built-in face at " << face::defaultFacePath() << " (TH_WITH_CONTENT=OFF?)"
 
 engine::Camera camera(engine::CameraPreset preset, int width, int height) {
   return engine::presetCamera(preset, defaultFace().box,

@@ -9,7 +9,7 @@
 
 #include "engine_face.h"
 #include "engine_test_support.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/fap_stream.h"
 #include "faps/high_level.h"
 #include "seed_face.h"
@@ -21,8 +21,8 @@ namespace fs = std::filesystem;
 TEST(EngineFace, GpuMatchesCpuReferenceOnEverySharedStream) {
   TH_REQUIRE_SHARED(sm, "standardizeme");
   TH_REQUIRE_SHARED(fapDir, "faps");
-  const app::Face face = app::loadFace(th::test::writeSeedFaceFolder("engine_face_eq", sm));
-  const faps::FaceRig rig = app::buildRig(face);
+  const face::Face face = face::loadFace(th::test::writeSeedFaceFolder("engine_face_eq", sm));
+  const faps::FaceRig rig = face::buildRig(face);
   app::EngineFaceOptions eo;
   eo.loadTexture = false;
   const engine::DeformableMesh mesh = app::toDeformableMesh(face, rig, eo);

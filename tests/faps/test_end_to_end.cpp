@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "common/obj_io.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/fap_stream.h"
 #include "faps/high_level.h"
 #include "test_support.h"
@@ -31,12 +31,12 @@ struct Case {
 TEST(EndToEnd, SeedFaceFeaturePointsMoveByFapu) {
   TH_REQUIRE_SHARED(sm, "standardizeme");
   const fs::path dir = writeSeedFace(th::test::freshTempDir("e2e_seed_face"), sm);
-  app::Face face = app::loadFace(dir);
+  face::Face face = face::loadFace(dir);
   // FAPU measured on the face, not the header (header MNS0 = 1.1; the face's is ~2).
   EXPECT_GT(face.fapu.MNS0, 1.3);
   EXPECT_LT(face.fapu.MNS0, 3.0);
   EXPECT_NEAR(face.fapu.ES0, 6.3, 0.3);
-  faps::FaceRig rig = app::buildRig(face);
+  faps::FaceRig rig = face::buildRig(face);
   // Each FAP that an item of this FDP drives moves its own feature point by exactly
   // value × FAPU along the standard's positive direction (Standard gain).
   const Case cases[] = {{6, "2.4"},  {12, "2.4"}, {7, "2.5"},  {13, "2.5"}, {53, "8.3"},
@@ -72,8 +72,8 @@ TEST(EndToEnd, AnimateXfaceJoyOnTheSeedFace) {
   for (auto& e : fs::directory_iterator(out)) frames += e.path().extension() == ".obj";
   EXPECT_EQ(frames, 108);
 
-  app::Face face = app::loadFace(dir);
-  faps::FaceRig rig = app::buildRig(face);
+  face::Face face = face::loadFace(dir);
+  faps::FaceRig rig = face::buildRig(face);
   const auto resolved = faps::resolveFrames(faps::readFap(joyPath));
   // Pick the frame where the left inner corner is raised most (FAP 12) and check the written
   // OBJ: the mouth corner 2.4 moves up, and its head-relative motion matches FAPU (the head

@@ -6,12 +6,12 @@
 #include <string>
 
 #include "common/error.h"
-#include "face_folder.h"
+#include "face/face.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
-    const app::FaceManifest m = app::parseFaceManifest(text, "/nonexistent-fuzz/face.json");
+    const face::FaceManifest m = face::parseFaceManifest(text, "/nonexistent-fuzz/face.json");
     if (m.mesh.empty() || m.fdp.empty() || m.landmarks.empty()) std::abort();
   } catch (const th::InputError&) {
   }

@@ -7,6 +7,7 @@
 
 #include "calibrate/landmarks.h"
 #include "common/error.h"
+#include "common/point_triangle.h"
 
 namespace {
 // An 8×8 grid of unit squares' corners in z = 0 (vertex i at (i mod 8, i div 8, 0)), as in
@@ -39,7 +40,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (p.name != names[i] || p.vertex < -1 || p.vertex >= mesh.vertexCount() ||
           !p.position.allFinite())
         std::abort();
-      if (calibrate::distanceToMesh(mesh.V, mesh.F, p.position) > 0.02 * std::sqrt(98.0))
+      if (th::distanceToMesh(mesh.V, mesh.F, p.position) > 0.02 * std::sqrt(98.0))
         std::abort();  // the reader's own off-surface bound is 1 % of the diagonal (≈ 9.9)
     }
   } catch (const th::InputError&) {

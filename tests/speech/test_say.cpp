@@ -11,7 +11,7 @@
 #include <fstream>
 
 #include "common/json_file.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/fap_stream.h"
 #include "faps/high_level.h"
 #include "speech/lip_sync_metrics.h"
@@ -36,11 +36,11 @@ std::string q(const fs::path& p) {
 
 // A face, its rig and the CPU deformation of a stream's frames.
 struct Playback {
-  app::Face face;
+  face::Face face;
   faps::FaceRig rig;
   int upper = -1, lower = -1;  // FP 2.2, 2.3 control vertices
   explicit Playback(const fs::path& facePath)
-      : face(app::loadFace(facePath)), rig(app::buildRig(face)) {
+      : face(face::loadFace(facePath)), rig(face::buildRig(face)) {
     upper = face.fdp.find("2.2")->controlVertex;
     lower = face.fdp.find("2.3")->controlVertex;
   }
@@ -100,7 +100,7 @@ TEST(Say, DefaultFaceClosesLipsOnBilabialsAndMatchesTheAudio) {
             1.0 / s.stream.fps);
   EXPECT_EQ(s.wav.channels, 1);
   EXPECT_EQ(s.wav.bitsPerSample, 16);
-  const Playback pb(app::defaultFacePath());
+  const Playback pb(face::defaultFacePath());
   expectClosures(s, pb, "default face");
   // Silences longer than 200 ms: closed, beyond 60 ms from their edges.
   const std::vector<double> gap = pb.lipGap(s.frames);
@@ -126,7 +126,7 @@ TEST(Say, ExpressionKeepsClosuresAndSeedsRepeat) {
                                "' --expression joy:0.8 --seed 7 --out " + q(dir / "a"));
   ASSERT_EQ(r.status, 0) << r.output;
   const Said s = readSaid(dir / "a");
-  const Playback pb(app::defaultFacePath());
+  const Playback pb(face::defaultFacePath());
   expectClosures(s, pb, "joy:0.8");
   ASSERT_TRUE(s.stream.frames[0].mask[1]);
   EXPECT_EQ(s.stream.frames[0].expression.select1, 1);
@@ -158,7 +158,7 @@ TEST(Say, MouthOpeningFollowsTheAudioWithin40ms) {
       " Open your mouth wide and say ah, oh, and ee, all day long.' --out " + q(dir / "out"));
   ASSERT_EQ(r.status, 0) << r.output;
   const Said s = readSaid(dir / "out");
-  const Playback pb(app::defaultFacePath());
+  const Playback pb(face::defaultFacePath());
   const std::vector<double> mouth = pb.lipGap(s.frames);
   std::ifstream in(dir / "out" / "speech.wav", std::ios::binary);
   in.seekg(s.wav.dataOffset);
@@ -183,7 +183,7 @@ TEST(Say, MinuteOfSpeechStaysInRangeWithoutInvertedTriangles) {
   ASSERT_EQ(r.status, 0) << r.output;
   const Said s = readSaid(dir / "out");
   EXPECT_GT(s.wav.durationSeconds(), 55.0);
-  const Playback pb(app::defaultFacePath());
+  const Playback pb(face::defaultFacePath());
   const auto& F = pb.face.mesh.F;
   auto normals = [&](const faps::MatX3d& V) {
     faps::MatX3d n(F.rows(), 3);
@@ -251,7 +251,7 @@ TEST(Say, TimedPhonemesFromAnotherTtsAndMp4) {
   ASSERT_EQ(r.status, 0) << r.output;
   const Said s = readSaid(dir / "out");
   EXPECT_EQ(s.phonemes.phonemes.size(), u.phonemes.size());
-  expectClosures(s, Playback(app::defaultFacePath()), ".pho input",
+  expectClosures(s, Playback(face::defaultFacePath()), ".pho input",
                  6);  // M-a-m-a b-ought b-ig m-a-p
   const CommandResult probe = runCommand(
       "ffprobe -v error -select_streams a:0 -show_entries stream=duration -of default=nw=1:nk=1 " +

@@ -4,10 +4,12 @@
 // used in ../shared/data/heads/*.landmarks.json:
 //   { "landmarks": [ { "name": "2.1", "vertex": 5624, "position": [x, y, z] }, ... ] }
 // Each point needs a vertex index (0-based) and/or a position; when both are given they must
-// agree. Points are returned in the canonical order of requiredLandmarkNames().
+// agree. The syntax is common/landmarks_json.h's (the one reader of this layout). Points are
+// returned in the canonical order of requiredLandmarkNames().
 #include <Eigen/Core>
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -53,6 +55,16 @@ Landmarks readLandmarks(const std::filesystem::path& path, const th::Mesh& mesh,
                         const LandmarkCheck& check = {});
 Landmarks parseLandmarks(const std::string& text, const std::string& file, const th::Mesh& mesh,
                          const LandmarkCheck& check = {});
+// The same checks with missing points allowed (a partial set while marking, `edit`): one slot
+// per canonical name, empty where the file has none. A complete file is checked as
+// parseLandmarks checks it, left/right order included.
+std::vector<std::optional<Landmark>> readPartialLandmarks(const std::filesystem::path& path,
+                                                          const th::Mesh& mesh,
+                                                          const LandmarkCheck& check = {});
+std::vector<std::optional<Landmark>> parsePartialLandmarks(const std::string& text,
+                                                           const std::string& file,
+                                                           const th::Mesh& mesh,
+                                                           const LandmarkCheck& check = {});
 
 // Writes the same JSON layout (atomically).
 void writeLandmarks(const std::filesystem::path& path, const Landmarks& landmarks,
@@ -60,8 +72,5 @@ void writeLandmarks(const std::filesystem::path& path, const Landmarks& landmark
 // The same layout for any list of points (e.g. a partial set while marking), in list order.
 void writeLandmarkPoints(const std::filesystem::path& path, const std::vector<Landmark>& points,
                          const std::string& meshName);
-
-// Closest distance from q to the triangle mesh (exact point–triangle distance).
-double distanceToMesh(const th::MatX3d& V, const th::MatX3i& F, const Eigen::Vector3d& q);
 
 }  // namespace calibrate

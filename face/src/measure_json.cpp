@@ -1,6 +1,6 @@
-#include "measure_json.h"
+#include "face/measure_json.h"
 
-namespace app {
+namespace face {
 namespace {
 nlohmann::json oneSided(const calibrate::OneSidedDistance& d, double height) {
   nlohmann::json j = {
@@ -42,4 +42,4 @@ nlohmann::json splitJson(const calibrate::ClosestPointSplit& split, double heigh
            {{"beyond_border", split.beyondBorderShareOfSum}, {"behind", split.behindShareOfSum}}}};
 }
 
-}  // namespace app
+}  // namespace face

@@ -6,7 +6,7 @@
 
 #include "calibrate/measure.h"
 
-namespace app {
+namespace face {
 
 // height ≤ 0 leaves the percentages out.
 nlohmann::json measureJson(const calibrate::HausdorffDistance& d, double height,
@@ -15,4 +15,4 @@ nlohmann::json measureJson(const calibrate::HausdorffDistance& d, double height,
 // The split of one direction by where its closest points lie (calibrate::oneSidedDistanceSplit).
 nlohmann::json splitJson(const calibrate::ClosestPointSplit& split, double height);
 
-}  // namespace app
+}  // namespace face

@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <string>
 
-#include "face_folder.h"
+#include "face/face.h"
 
-namespace app {
+namespace face {
 
 // True for a path ending in .glb or .gltf (case-insensitive).
 bool isGltfFacePath(const std::filesystem::path& path);
@@ -18,4 +18,4 @@ Face loadGltfFace(const std::filesystem::path& path);
 // The same from GLB bytes in memory; `name` is used in errors and as the manifest path.
 Face parseGltfFace(const std::string& bytes, const std::string& name);
 
-}  // namespace app
+}  // namespace face

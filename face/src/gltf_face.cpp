@@ -1,4 +1,4 @@
-#include "gltf_face.h"
+#include "face/gltf_face.h"
 
 #include <cstring>
 #include <nlohmann/json.hpp>
@@ -7,7 +7,7 @@
 #include "common/error.h"
 #include "faps/fdp.h"
 
-namespace app {
+namespace face {
 
 namespace fs = std::filesystem;
 using th::InputError;
@@ -217,4 +217,4 @@ static Face parseGltfFaceUnchecked(const std::string& bytes, const std::string& 
   return face;
 }
 
-}  // namespace app
+}  // namespace face

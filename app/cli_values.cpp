@@ -1,11 +1,21 @@
-#include "frame_range.h"
+#include "cli_values.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "common/error.h"
 #include "common/text_lines.h"
 
 namespace app {
+
+std::pair<int, int> parseSize(const std::string& spec, const std::string& option) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(spec.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') ||
+      w < 16 || h < 16 || w > 8192 || h > 8192)
+    throw th::InputError(option, 0, "expected WxH with 16 ≤ W, H ≤ 8192, got '" + spec + "'");
+  return {w, h};
+}
 
 std::pair<int, int> parseFrameRange(const std::string& spec, int count) {
   int first = 0, last = count - 1;

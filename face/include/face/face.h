@@ -12,6 +12,7 @@
 // `--model` accepts the folder or the manifest path itself.
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
@@ -21,7 +22,7 @@
 #include "faps/fapu.h"
 #include "faps/fdp.h"
 
-namespace app {
+namespace face {
 
 struct FaceManifest {
   std::filesystem::path manifestPath;
@@ -53,7 +54,10 @@ std::filesystem::path defaultFacePath();
 // `given` when not empty, else defaultFacePath(); th::InputError naming `option` when that
 // folder does not exist either.
 std::filesystem::path faceOrDefault(const std::string& given, const std::string& option);
-void writeFaceManifest(const std::filesystem::path& folder, const FaceManifest& manifest);
+// Writes folder/face.json (atomically) with paths relative to `folder`; `extra` adds fields
+// beyond the format's (e.g. the default face's "units" and "parts"), which readers ignore.
+void writeFaceManifest(const std::filesystem::path& folder, const FaceManifest& manifest,
+                       const nlohmann::json& extra = nlohmann::json::object());
 
 // Loads and validates every part; throws th::InputError naming the file and field.
 Face loadFace(const std::filesystem::path& folderOrManifest);
@@ -61,4 +65,4 @@ Face loadFace(const std::filesystem::path& folderOrManifest);
 // Builds the CPU reference rig for a loaded face.
 faps::FaceRig buildRig(const Face& face, const faps::RigOptions& options = {});
 
-}  // namespace app
+}  // namespace face

@@ -1,8 +1,10 @@
+#include "common/point_triangle.h"
+
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
-#include "calibrate/point_triangle.h"
-
-namespace calibrate {
+namespace th {
 
 double pointTriangleDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                                     const Eigen::Vector3d& b, const Eigen::Vector3d& c,
@@ -62,4 +64,14 @@ double pointTriangleDistanceSquared(const Eigen::Vector3d& p, const Eigen::Vecto
   return (p - q).squaredNorm();
 }
 
-}  // namespace calibrate
+double distanceToMesh(const MatX3d& V, const MatX3i& F, const Eigen::Vector3d& q) {
+  double best = std::numeric_limits<double>::infinity();
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const double d2 =
+        pointTriangleDistanceSquared(q, V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2)));
+    best = std::min(best, d2);
+  }
+  return std::sqrt(best);
+}
+
+}  // namespace th

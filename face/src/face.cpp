@@ -1,6 +1,6 @@
-#include "face_folder.h"
+#include "face/face.h"
 
-#include "gltf_face.h"
+#include "face/gltf_face.h"
 
 #include <cstdlib>
 
@@ -8,8 +8,9 @@
 #include "common/error.h"
 #include "common/json_file.h"
 #include "common/obj_io.h"
+#include "faps/face_fapu.h"
 
-namespace app {
+namespace face {
 namespace fs = std::filesystem;
 using th::InputError;
 
@@ -76,9 +77,9 @@ fs::path faceOrDefault(const std::string& given, const std::string& option) {
   return p;
 }
 
-void writeFaceManifest(const fs::path& folder, const FaceManifest& m) {
+void writeFaceManifest(const fs::path& folder, const FaceManifest& m, const nlohmann::json& extra) {
   auto rel = [&](const fs::path& p) { return fs::relative(p, folder).generic_string(); };
-  nlohmann::json doc;
+  nlohmann::json doc = extra.is_object() ? extra : nlohmann::json::object();
   doc["format"] = "talkinghead-face";
   doc["version"] = 1;
   doc["name"] = m.name;
@@ -99,22 +100,13 @@ Face loadFace(const fs::path& folderOrManifest) {
     face.fdp = faps::readFdp(face.manifest.fdp, face.mesh.vertexCount());
     face.landmarks = calibrate::readLandmarks(face.manifest.landmarks, face.mesh);
   }
-  for (const calibrate::Landmark& l : face.landmarks.points) face.points[l.name] = l.position;
-  for (const auto& [name, p] : faps::featurePointsFromFdp(face.fdp, face.mesh.V))
-    face.points[name] = p;
-  if (!face.points.count("9.15")) {
-    Eigen::Vector3d sn;
-    if (faps::estimateSubnasale(face.mesh.V, face.points, &sn)) {
-      face.points["9.15"] = sn;
-      face.fapuReport.notes.push_back("9.15 (subnasale) estimated from the mid-sagittal profile");
-    }
-  }
-  try {
-    face.fapu = faps::measureFapu(face.points, &face.fapuReport);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(face.manifest.manifestPath.string(), 0,
-                     std::string("cannot measure FAPU: ") + e.what());
-  }
+  faps::FeaturePoints marked;
+  for (const calibrate::Landmark& l : face.landmarks.points) marked[l.name] = l.position;
+  faps::FaceFapu measured = faps::measureFaceFapu(face.mesh.V, face.fdp, std::move(marked),
+                                                  face.manifest.manifestPath.string());
+  face.points = std::move(measured.points);
+  face.fapu = measured.fapu;
+  face.fapuReport = std::move(measured.report);
   return face;
 }
 
@@ -126,4 +118,4 @@ faps::FaceRig buildRig(const Face& face, const faps::RigOptions& options) {
   }
 }
 
-}  // namespace app
+}  // namespace face

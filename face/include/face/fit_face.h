@@ -12,9 +12,12 @@
 #include <string>
 
 #include "calibrate/fit.h"
-#include "face_folder.h"
+#include "face/face.h"
+#include "face/fit_report.h"
+#include "face/fitted_face_folder.h"
+#include "face/stray_geometry.h"
 
-namespace app {
+namespace face {
 
 struct FitRequest {
   std::filesystem::path generic;                      // face folder or face.json
@@ -45,41 +48,13 @@ BoundGeneric bindGenericFace(const Face& generic,
                              const std::filesystem::path& cacheDir,
                              const calibrate::FitOptions& options, bool showProgress);
 
-// The one writer of a fitted face folder (everything but report.json): mesh.obj with
-// `fittedV` (#generic V × 3) on the generic's topology and UVs, face.fdp with the FAPU measured
-// on it, landmarks.json, generic_cage.obj, input_cage.obj, the texture and face.json; `input`
-// names the head (folder name, headers). Used by `fit` and `edit`, so both write the same
-// bytes for the same positions. Returns the folder read back (it must load as a face).
-struct FittedFaceFolder {
-  Face face;
-  faps::Fapu fapu;
-  nlohmann::json fapuNotes;
-};
-FittedFaceFolder writeFittedFaceFolder(const std::filesystem::path& out, const Face& generic,
-                                       const th::MatX3d& fittedV,
-                                       const calibrate::Cage& genericCage,
-                                       const calibrate::Cage& inputCage,
-                                       const std::filesystem::path& input);
-
-// Geometry of an input head that fitFace leaves out (issue 22): vertices no triangle uses, and
-// connected components none of whose vertices lies within half the landmarks' bounding-box
-// diagonal of that box (and that hold under half the triangles): their triangles are removed
-// and the unused vertices moved onto a surface vertex, so every vertex index stays valid.
-// th::InputError when a landmark sits on such a vertex.
-struct StrayGeometry {
-  int unreferencedVertices = 0;  // after the far components' triangles are removed
-  int farComponents = 0, farTriangles = 0;
-};
-StrayGeometry ignoreStrayGeometry(th::Mesh& mesh, const calibrate::Landmarks& landmarks,
-                                  const std::string& landmarksFile);
-
 // Returns the report (also written to out/report.json). Throws th::InputError on bad input.
 // The folder is written transactionally (th::StagedFolder): `out` must be absent, empty or a
 // face folder (face.json), its writability is checked before any work, and it is replaced only
 // by a complete new folder. A binding cache that cannot be written is a warning.
-nlohmann::json fitFace(const FitRequest& request);
+FitReport fitFace(const FitRequest& request);
 
 // Default cache folder: $XDG_CACHE_HOME/talkinghead or ~/.cache/talkinghead (empty if neither).
 std::filesystem::path defaultCacheDir();
 
-}  // namespace app
+}  // namespace face

@@ -1,0 +1,47 @@
+#pragma once
+// What one `talkinghead fit` did and measured, typed; report.json is its toJson(). Distances in
+// model units, percentages of the input head's height (top of the head to 2.1,
+// calibrate::headHeight); seconds of wall time.
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calibrate/fit.h"
+#include "calibrate/measure.h"
+#include "face/stray_geometry.h"
+#include "faps/fapu.h"
+
+namespace face {
+
+// One fitted mesh against the input head (a = fitted, b = input).
+struct FitQuality {
+  calibrate::HausdorffDistance distance;
+  calibrate::ClosestPointSplit inputToFitted;  // b → a by where the closest fitted point lies
+  double headHeight = 0;
+  int invertedTriangles = 0;  // against the generic's own orientation
+  double landmarkMaxPercentOfHeight = 0;
+  double percentOfHeight(double d) const;
+};
+
+struct FitReport {
+  std::string generic, input, landmarks;  // the manifest and files as given
+  std::string topology;                   // where the cage topology came from
+  StrayGeometry ignored;
+  std::string cacheFile;  // empty: no cache
+  calibrate::BindReport bind;
+  calibrate::FitOptions options;
+  calibrate::Cage genericCage;
+  calibrate::FitResult fit;  // its record; the positions (V, deformed, paperV) left empty
+  faps::Fapu fapu;           // measured on the fitted face
+  nlohmann::json fapuNotes = nlohmann::json::array();
+  std::map<std::string, double> timings;   // stage → seconds ("fit_total": all but measuring)
+  std::optional<FitQuality> quality;       // absent with FitRequest::measure false
+  std::optional<FitQuality> qualityPaper;  // refined with FitRequest::compare
+
+  // report.json's layout (README "fit").
+  nlohmann::json toJson() const;
+};
+
+}  // namespace face

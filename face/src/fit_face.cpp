@@ -1,0 +1,215 @@
+#include "face/fit_face.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+#include <unistd.h>
+
+#include "calibrate/measure.h"
+#include "common/atomic_file.h"
+#include "common/error.h"
+#include "common/gltf_io.h"
+#include "common/json_file.h"
+#include "common/obj_io.h"
+#include "common/staged_folder.h"
+#include "common/stopwatch.h"
+#include "face/face.h"
+#include "face/fit_report.h"
+#include "faps/face_rig.h"
+
+namespace face {
+namespace fs = std::filesystem;
+namespace {
+
+// Triangles whose normal turned against the generic's own (calibrate::invertedTriangles).
+int invertedTriangles(const th::Mesh& generic, const th::MatX3d& V) {
+  const std::vector<bool> inv = calibrate::invertedTriangles(generic.V, generic.F, V);
+  return static_cast<int>(std::count(inv.begin(), inv.end(), true));
+}
+using th::Clock;
+
+// Peak memory of a grid solve, from the measured 4.75 GB at resolution 128 on the seed's
+// generic (issue 22), scaled as a 3-D grid's Cholesky factor grows (∝ unknowns^4/3 ∝ r⁴).
+double estimatedGridBytes(int resolution) {
+  const double r = resolution / 128.0;
+  return 4.75e9 * r * r * r * r;
+}
+
+double physicalMemoryBytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), size = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && size > 0 ? static_cast<double>(pages) * static_cast<double>(size) : 0.0;
+}
+
+std::string hex(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+}  // namespace
+
+fs::path defaultCacheDir() {
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return fs::path(x) / "talkinghead";
+  if (const char* h = std::getenv("HOME"); h && *h) return fs::path(h) / ".cache" / "talkinghead";
+  return {};
+}
+
+BoundGeneric bindGenericFace(const Face& generic, const std::optional<fs::path>& cageTopology,
+                             const fs::path& cacheDir, const calibrate::FitOptions& options,
+                             bool showProgress) {
+  const auto t = Clock::now();
+  BoundGeneric out;
+  calibrate::CageTopology& topology = out.topology;
+  if (cageTopology) {
+    topology = calibrate::readCageTopology(*cageTopology);
+  } else {
+    try {
+      topology = calibrate::deriveCageTopology(
+          calibrate::baseCagePoints(generic.landmarks, generic.mesh.V));
+    } catch (const std::invalid_argument& e) {
+      throw th::InputError(generic.manifest.landmarks.string(), 0,
+                           std::string("cannot derive the cage topology: ") + e.what());
+    }
+  }
+  out.topologySeconds = th::secondsSince(t);
+
+  fs::path& cacheFile = out.cacheFile;
+  if (!cacheDir.empty()) {
+    const std::uint64_t key = calibrate::bindingKey(generic.mesh, generic.landmarks, topology,
+                                                    options.cage, options.harmonic);
+    cacheFile = cacheDir / ("binding-" + hex(key) + ".bin");
+    // A cold fit killed while saving its cache leaves ".binding-….bin.tmp<pid>_…" (~50 MB).
+    th::sweepStaleEntries(cacheDir, ".binding-", ".tmp");
+  }
+  std::error_code ec;
+  if (options.harmonic.method == calibrate::HarmonicMethod::Grid &&
+      (cacheFile.empty() || !fs::exists(cacheFile, ec))) {
+    const double need = estimatedGridBytes(options.harmonic.resolution),
+                 have = physicalMemoryBytes();
+    if (have > 0 && need > 0.9 * have)
+      throw th::EnvironmentError(
+          "--resolution " + std::to_string(options.harmonic.resolution) + " needs about " +
+          std::to_string(static_cast<long long>(need / 1e9 + 0.5)) +
+          " GB for the harmonic solve; this machine has " +
+          std::to_string(static_cast<long long>(have / 1e9 + 0.5)) + " GB (use a lower one)");
+  }
+  calibrate::ProgressFn progress;
+  if (showProgress)
+    progress = [](int done, int all) {
+      const int width = 30, filled = width * done / std::max(all, 1);
+      std::cerr << "\rharmonic coordinates [" << std::string(static_cast<size_t>(filled), '#')
+                << std::string(static_cast<size_t>(width - filled), ' ') << "] " << done << "/"
+                << all << (done == all ? "\n" : "") << std::flush;
+    };
+  try {
+    out.binding = calibrate::bindGeneric(generic.mesh, generic.landmarks, topology, options,
+                                         cacheFile, &out.report, progress);
+  } catch (const std::invalid_argument& e) {
+    throw th::InputError(generic.manifest.mesh.string(), 0,
+                         std::string("cannot bind the generic: ") + e.what());
+  }
+  // The cache keeps H in float32; rounding a fresh H the same way makes the fit the same to the
+  // last bit whether its binding was just built, loaded from the cache or never cached.
+  if (!out.report.fromCache) out.binding.H = out.binding.H.cast<float>().cast<double>();
+  if (!out.report.cacheWarning.empty())
+    std::cerr << "warning: " << out.report.cacheWarning << " (the fit goes on)\n";
+  return out;
+}
+
+FitReport fitFace(const FitRequest& req) {
+  // The output folder first: a read-only file system, /proc or a file in the way fail now, not
+  // after the fit; everything is written into a staging folder swapped in at the end.
+  th::StagedFolder staged(req.out, "face.json", "--out");
+  FitReport report;
+  std::map<std::string, double>& timings = report.timings;
+  const auto total = Clock::now();
+
+  auto t = Clock::now();
+  const Face generic = loadFace(req.generic);
+  timings["load_generic"] = th::secondsSince(t);
+
+  t = Clock::now();
+  th::Mesh input = th::readMesh(req.input);  // OBJ, glTF or GLB
+  const calibrate::Landmarks inputLandmarks = calibrate::readLandmarks(req.landmarks, input);
+  const StrayGeometry stray = ignoreStrayGeometry(input, inputLandmarks, req.landmarks.string());
+  if (stray.unreferencedVertices > 0 || stray.farComponents > 0)
+    std::cerr << "warning: " << req.input.string() << ": ignoring " << stray.unreferencedVertices
+              << " vertices no triangle uses and " << stray.farComponents
+              << " components far from the landmarks (" << stray.farTriangles << " triangles)\n";
+  timings["load_input"] = th::secondsSince(t);
+
+  t = Clock::now();
+  BoundGeneric bound =
+      bindGenericFace(generic, req.cageTopology, req.cacheDir, req.options, req.progress);
+  timings["topology"] = bound.topologySeconds;
+  timings["bind"] = th::secondsSince(t) - bound.topologySeconds;
+
+  t = Clock::now();
+  calibrate::FitResult fit =
+      calibrate::fitGeneric(bound.binding, generic.mesh, generic.landmarks, input, inputLandmarks,
+                            bound.topology, req.options, req.input.string());
+  timings["input_cage"] = fit.cageSeconds;
+  timings["deform_and_rescale"] = fit.deformSeconds;
+  if (req.options.method == calibrate::FitMethod::Refined) timings["refine"] = fit.refineSeconds;
+
+  t = Clock::now();
+  const FittedFaceFolder written = writeFittedFaceFolder(
+      staged.path(), generic, fit.V, bound.binding.cage, fit.inputCage, req.input);
+  timings["write"] = th::secondsSince(t);
+  th::Mesh fitted = generic.mesh;  // exact positions (the written OBJ is rounded)
+  fitted.V = fit.V;
+
+  report.generic = generic.manifest.manifestPath.string();
+  report.input = req.input.string();
+  report.landmarks = req.landmarks.string();
+  report.topology = bound.topology.origin;
+  report.ignored = stray;
+  report.cacheFile = bound.cacheFile.string();
+  report.bind = bound.report;
+  report.options = req.options;
+  report.genericCage = bound.binding.cage;
+  report.fapu = written.fapu;
+  report.fapuNotes = written.fapuNotes;
+  timings["fit_total"] = th::secondsSince(total);
+  if (req.measure) {
+    t = Clock::now();
+    const double h = calibrate::headHeight(input.V, inputLandmarks);
+    // Input→fit once, split by where its closest fitted points lie (issue 7: how much of it is
+    // input geometry the generic has no counterpart for); its whole is the usual b_to_a.
+    const auto measureFit = [&](const th::Mesh& fittedMesh, const th::MatX3d& V) {
+      FitQuality q;
+      q.inputToFitted = calibrate::oneSidedDistanceSplit(input, fittedMesh);
+      q.distance.ab = calibrate::oneSidedDistance(fittedMesh, input);
+      q.distance.ba = q.inputToFitted.all;
+      q.distance.hausdorff = std::max(q.distance.ab.max, q.distance.ba.max);
+      q.headHeight = h;
+      q.invertedTriangles = invertedTriangles(generic.mesh, V);
+      double worst = 0;
+      for (const calibrate::Landmark& l : inputLandmarks.points) {
+        const calibrate::Landmark* g = generic.landmarks.find(l.name);
+        if (g && g->vertex >= 0)
+          worst = std::max(worst, (V.row(g->vertex).transpose() - l.position).norm());
+      }
+      q.landmarkMaxPercentOfHeight = 100 * worst / h;
+      return q;
+    };
+    report.quality = measureFit(written.face.mesh, fitted.V);
+    if (req.compare && fit.paperV.rows() == fitted.V.rows()) {
+      th::Mesh paper = fitted;
+      paper.V = fit.paperV;
+      report.qualityPaper = measureFit(paper, paper.V);
+    }
+    timings["measure"] = th::secondsSince(t);
+  }
+  fit.V.resize(0, 3);  // the report keeps the fit's record, not its positions
+  fit.deformed.resize(0, 3);
+  fit.paperV.resize(0, 3);
+  report.fit = std::move(fit);
+  th::writeJsonFile(staged.path() / "report.json", report.toJson());
+  staged.commit();
+  return report;
+}
+
+}  // namespace face
