@@ -2,6 +2,7 @@
 // a face with the CPU reference deformer and writes one OBJ per frame (vertex order and UVs kept).
 #include <cstdio>
 #include <iostream>
+#include <memory>
 
 #include "cli_values.h"
 #include "commands.h"
@@ -15,24 +16,28 @@
 namespace app {
 
 namespace {
+struct AnimateArgs {
+  std::string model, fap, out, frames;
+  PlayOptions play;
+};
+
 void registerAnimateCommand(CLI::App& cli) {
+  auto a = std::make_shared<AnimateArgs>();  // owned by the callback
   CLI::App* cmd =
       cli.add_subcommand("animate", "Deform a face by a FAP stream on the CPU; one OBJ per frame");
-  static std::string model, fap, out, frames;
-  static PlayOptions play;
-  cmd->add_option("--model", model,
+  cmd->add_option("--model", a->model,
                   "face folder (or its face.json); default: the built-in generic face");
-  cmd->add_option("--fap", fap, "the .fap stream")->required();
-  cmd->add_option("--out", out, "output folder for frame_NNNNN.obj")->required();
-  cmd->add_option("--frames", frames, "inclusive frame range A:B (0-based)");
-  addPlayOptions(*cmd, play);
-  cmd->callback([] {
+  cmd->add_option("--fap", a->fap, "the .fap stream")->required();
+  cmd->add_option("--out", a->out, "output folder for frame_NNNNN.obj")->required();
+  cmd->add_option("--frames", a->frames, "inclusive frame range A:B (0-based)");
+  addPlayOptions(*cmd, a->play);
+  cmd->callback([a] {
     // Read and validate everything before writing anything.
-    const faps::FapStream stream = faps::readFap(fap, play.read);
-    const face::Face face = face::loadFace(face::faceOrDefault(model, "--model"));
-    const faps::FaceRig rig = face::buildRig(face, play.rig);
-    const auto resolved = faps::resolveFrames(stream, play.resolve);
-    const auto [first, last] = parseFrameRange(frames, static_cast<int>(resolved.size()));
+    const faps::FapStream stream = faps::readFap(a->fap, a->play.read);
+    const face::Face face = face::loadFace(face::faceOrDefault(a->model, "--model"));
+    const faps::FaceRig rig = face::buildRig(face, a->play.rig);
+    const auto resolved = faps::resolveFrames(stream, a->play.resolve);
+    const auto [first, last] = parseFrameRange(a->frames, static_cast<int>(resolved.size()));
     th::Mesh frameMesh = face.mesh;
     th::MatX3d positions;
     for (int i = first; i <= last; ++i) {
@@ -40,10 +45,10 @@ void registerAnimateCommand(CLI::App& cli) {
       frameMesh.V = positions;
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05d.obj", i);
-      th::writeObj(std::filesystem::path(out) / name, frameMesh, nullptr,
-                   "talkinghead animate: " + fap + " frame " + std::to_string(i));
+      th::writeObj(std::filesystem::path(a->out) / name, frameMesh, nullptr,
+                   "talkinghead animate: " + a->fap + " frame " + std::to_string(i));
     }
-    std::cout << "wrote " << (last - first + 1) << " frames to " << out << "\n";
+    std::cout << "wrote " << (last - first + 1) << " frames to " << a->out << "\n";
   });
 }
 

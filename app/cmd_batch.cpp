@@ -8,6 +8,7 @@
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <memory>
 
 #include <chrono>
 #include <cstdio>
@@ -219,15 +220,15 @@ void registerBatchCommand(CLI::App& cli) {
   CLI::App* cmd = cli.add_subcommand(
       "batch",
       "Run a JSON-lines manifest of jobs (fit, render, say, …), resumable; see docs/batch.md");
-  static BatchArgs a;
-  cmd->add_option("manifest", a.manifest, "JOBS.jsonl")->required();
-  cmd->add_option("--index", a.index,
+  auto a = std::make_shared<BatchArgs>();  // owned by the callback
+  cmd->add_option("manifest", a->manifest, "JOBS.jsonl")->required();
+  cmd->add_option("--index", a->index,
                   "run only job N (0-based; SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX)");
-  cmd->add_option("--shard", a.shard, "run the jobs with index % N == I (I/N)");
-  cmd->add_option("--jobs", a.jobs, "jobs at a time")->capture_default_str();
-  cmd->add_flag("--dry-run", a.dryRun, "print the planned jobs as JSON lines; run nothing");
-  cmd->callback([] {
-    const int code = runBatch(a);
+  cmd->add_option("--shard", a->shard, "run the jobs with index % N == I (I/N)");
+  cmd->add_option("--jobs", a->jobs, "jobs at a time")->capture_default_str();
+  cmd->add_flag("--dry-run", a->dryRun, "print the planned jobs as JSON lines; run nothing");
+  cmd->callback([a] {
+    const int code = runBatch(*a);
     if (code != kExitOk) throw BatchFailed(code);
   });
 }

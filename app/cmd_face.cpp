@@ -2,6 +2,7 @@
 // animated — mesh size, feature points, FAPU measured on the face next to the FDP header's
 // values (reported only), the FAPs that act on it, and every estimate or fix the rig made.
 #include <iostream>
+#include <memory>
 
 #include "commands.h"
 #include "common/json_file.h"
@@ -11,20 +12,24 @@
 namespace app {
 namespace {
 
+struct FaceInfoArgs {
+  std::string model;
+  bool json = false;
+  PlayOptions play;
+};
+
 void registerFaceCommands(CLI::App& cli) {
+  auto a = std::make_shared<FaceInfoArgs>();  // owned by the callback
   CLI::App* face = cli.add_subcommand("face", "Inspect face folders");
   face->require_subcommand(1);
   CLI::App* info =
       face->add_subcommand("info", "Mesh, feature points, FAPU and active FAPs of a face");
-  static std::string model;
-  static bool json = false;
-  static PlayOptions play;
-  info->add_option("--model", model, "face folder (or its face.json)")->required();
-  info->add_flag("--json", json, "machine-readable output");
-  addPlayOptions(*info, play);
-  info->callback([] {
-    const face::Face f = face::loadFace(model);
-    const faps::FaceRig rig = face::buildRig(f, play.rig);
+  info->add_option("--model", a->model, "face folder (or its face.json)")->required();
+  info->add_flag("--json", a->json, "machine-readable output");
+  addPlayOptions(*info, a->play);
+  info->callback([a] {
+    const face::Face f = face::loadFace(a->model);
+    const faps::FaceRig rig = face::buildRig(f, a->play.rig);
     nlohmann::json j;
     j["name"] = f.manifest.name;
     j["mesh"] = {{"file", f.manifest.mesh.string()},
@@ -51,7 +56,7 @@ void registerFaceCommands(CLI::App& cli) {
     nlohmann::json notes = f.fapuReport.notes;
     for (const std::string& n : rig.notes) notes.push_back(n);
     j["notes"] = notes;
-    if (json) {
+    if (a->json) {
       std::cout << th::dumpJson(j) << "\n";
       return;
     }

@@ -1,6 +1,7 @@
 // `talkinghead fap info FILE [--json]`: what a FAP stream holds.
 #include <cmath>
 #include <iostream>
+#include <memory>
 
 #include "faps/demo_stream.h"
 
@@ -44,27 +45,33 @@ nlohmann::json describe(const faps::FapStream& s, const std::string& file) {
 }  // namespace
 
 namespace {
+struct FapArgs {
+  std::string file;
+  bool json = false;
+  faps::FapReadOptions options;
+  std::string demoOut;
+  double demoSeconds = 6.0, demoFps = 25.0;
+};
+
 void registerFapCommands(CLI::App& cli) {
+  auto a = std::make_shared<FapArgs>();  // owned by the callback
   CLI::App* fap = cli.add_subcommand("fap", "Inspect MPEG-4 FAP streams");
   fap->require_subcommand(1);
   CLI::App* info =
       fap->add_subcommand("info", "Print a .fap stream's header, frame count and FAPs used");
-  static std::string file;
-  static bool json = false;
-  static faps::FapReadOptions options;
-  info->add_option("FILE", file, "the .fap file")->required();
-  info->add_flag("--json", json, "machine-readable output");
-  info->add_flag("--allow-fractional", options.allowFractional, "accept non-integer FAP values");
-  info->add_flag("--allow-frame-count-mismatch", options.allowFrameCountMismatch,
+  info->add_option("FILE", a->file, "the .fap file")->required();
+  info->add_flag("--json", a->json, "machine-readable output");
+  info->add_flag("--allow-fractional", a->options.allowFractional, "accept non-integer FAP values");
+  info->add_flag("--allow-frame-count-mismatch", a->options.allowFrameCountMismatch,
                  "accept a header frame count that disagrees with the frames");
-  info->callback([] {
-    const faps::FapStream s = faps::readFap(file, options);
-    const nlohmann::json j = describe(s, file);
-    if (json) {
+  info->callback([a] {
+    const faps::FapStream s = faps::readFap(a->file, a->options);
+    const nlohmann::json j = describe(s, a->file);
+    if (a->json) {
       std::cout << th::dumpJson(j) << "\n";
       return;
     }
-    std::cout << file << ": version " << s.version << ", \"" << s.name << "\", " << s.fps
+    std::cout << a->file << ": version " << s.version << ", \"" << s.name << "\", " << s.fps
               << " fps, " << s.frames.size() << " frames (" << j["duration_s"].get<double>()
               << " s), " << j["fap_count"].get<int>() << " FAPs used:";
     for (const auto& n : j["faps_used"]) std::cout << " " << n.get<int>();
@@ -72,14 +79,12 @@ void registerFapCommands(CLI::App& cli) {
   });
 
   CLI::App* demo = fap->add_subcommand("demo", "Write the built-in demonstration FAP stream");
-  static std::string demoOut;
-  static double demoSeconds = 6.0, demoFps = 25.0;
-  demo->add_option("--out", demoOut, "output .fap file")->required();
-  demo->add_option("--seconds", demoSeconds, "duration")->check(FiniteRange(0.1, 600.0));
-  demo->add_option("--fps", demoFps, "frame rate")->check(FiniteRange(1.0, 240.0));
-  demo->callback([] {
-    faps::writeFap(demoOut, faps::demoStream(demoSeconds, demoFps));
-    std::cout << "wrote " << demoOut << "\n";
+  demo->add_option("--out", a->demoOut, "output .fap file")->required();
+  demo->add_option("--seconds", a->demoSeconds, "duration")->check(FiniteRange(0.1, 600.0));
+  demo->add_option("--fps", a->demoFps, "frame rate")->check(FiniteRange(1.0, 240.0));
+  demo->callback([a] {
+    faps::writeFap(a->demoOut, faps::demoStream(a->demoSeconds, a->demoFps));
+    std::cout << "wrote " << a->demoOut << "\n";
   });
 }
 

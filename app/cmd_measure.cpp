@@ -3,6 +3,7 @@
 // also as % of A's head height (top of head to 2.1 with --landmarks, else A's bounding-box
 // height, or --height).
 #include <iostream>
+#include <memory>
 
 #include "calibrate/fit.h"
 #include "calibrate/measure.h"
@@ -17,36 +18,40 @@
 namespace app {
 namespace {
 
+struct MeasureArgs {
+  std::string a, b, landmarks;  // the meshes A and B, A's landmarks
+  bool json = false, noEdges = false, noFaces = false;
+  long long samples = 0;
+  double height = 0;
+};
+
 void registerMeasureCommand(CLI::App& cli) {
   CLI::App* cmd = cli.add_subcommand(
       "measure", "Surface distances between two meshes (MeshLab-style Hausdorff)");
-  static std::string a, b, landmarks;
-  static bool json = false, noEdges = false, noFaces = false;
-  static long long samples = 0;
-  static double height = 0;
-  cmd->add_option("A", a, "first mesh (OBJ, glTF or GLB)")->required();
-  cmd->add_option("B", b, "second mesh (OBJ, glTF or GLB)")->required();
-  cmd->add_flag("--json", json, "machine-readable output");
-  cmd->add_option("--samples", samples,
+  auto m = std::make_shared<MeasureArgs>();  // owned by the callback
+  cmd->add_option("A", m->a, "first mesh (OBJ, glTF or GLB)")->required();
+  cmd->add_option("B", m->b, "second mesh (OBJ, glTF or GLB)")->required();
+  cmd->add_flag("--json", m->json, "machine-readable output");
+  cmd->add_option("--samples", m->samples,
                   "edge and face samples each (default: the sampled mesh's vertex count)")
       ->check(FiniteRange(0, 1e9));
-  cmd->add_flag("--no-edges", noEdges, "do not sample edges");
-  cmd->add_flag("--no-faces", noFaces, "do not sample faces");
-  cmd->add_option("--landmarks", landmarks, "A's landmarks: percentages of top of head to 2.1");
-  cmd->add_option("--height", height, "reference height for the percentages (model units of A)")
+  cmd->add_flag("--no-edges", m->noEdges, "do not sample edges");
+  cmd->add_flag("--no-faces", m->noFaces, "do not sample faces");
+  cmd->add_option("--landmarks", m->landmarks, "A's landmarks: percentages of top of head to 2.1");
+  cmd->add_option("--height", m->height, "reference height for the percentages (model units of A)")
       ->check(FiniteRange(0, 1e12));
-  cmd->callback([] {
-    const th::Mesh A = th::readMesh(a), B = th::readMesh(b);
-    if (samples < 0) throw th::InputError("--samples", 0, "must be ≥ 0");
+  cmd->callback([m] {
+    const th::Mesh A = th::readMesh(m->a), B = th::readMesh(m->b);
+    if (m->samples < 0) throw th::InputError("--samples", 0, "must be ≥ 0");
     calibrate::SamplingOptions o;
-    o.samples = samples;
-    o.edges = !noEdges;
-    o.faces = !noFaces;
-    double h = height;
+    o.samples = m->samples;
+    o.edges = !m->noEdges;
+    o.faces = !m->noFaces;
+    double h = m->height;
     std::string source = "--height";
-    if (h <= 0 && !landmarks.empty()) {
-      h = calibrate::headHeight(A.V, calibrate::readLandmarks(landmarks, A));
-      source = "top of head to 2.1 (" + landmarks + ")";
+    if (h <= 0 && !m->landmarks.empty()) {
+      h = calibrate::headHeight(A.V, calibrate::readLandmarks(m->landmarks, A));
+      source = "top of head to 2.1 (" + m->landmarks + ")";
     }
     if (h <= 0) {
       h = th::boundingBox(A.V).extent().y();
@@ -54,9 +59,9 @@ void registerMeasureCommand(CLI::App& cli) {
     }
     const calibrate::HausdorffDistance d = calibrate::hausdorffDistance(A, B, o);
     nlohmann::json j = face::measureJson(d, h, source);
-    j["a"] = a;
-    j["b"] = b;
-    if (json) {
+    j["a"] = m->a;
+    j["b"] = m->b;
+    if (m->json) {
       std::cout << th::dumpJson(j) << "\n";
       return;
     }

@@ -11,6 +11,7 @@
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <memory>
 
 #include <chrono>
 #include <cmath>
@@ -298,26 +299,28 @@ void runPlay(const PlayArgs& a) {
 void registerPlayCommand(CLI::App& cli) {
   CLI::App* cmd =
       cli.add_subcommand("play", "Play a FAP stream on a face in a window, in real time");
-  static PlayArgs a;
-  cmd->add_option("--model", a.model, "face folder (or its face.json); default: the built-in face");
-  cmd->add_option("--fap", a.fap, "the .fap stream")->required();
-  cmd->add_option("--wav", a.wav, "audio played along (through ffplay)");
-  cmd->add_option("--size", a.size, "initial window size WxH")->capture_default_str();
-  cmd->add_option("--camera", a.camera, "front | three-quarter | profile | orbit")
+  auto a = std::make_shared<PlayArgs>();  // owned by the callback
+  cmd->add_option("--model", a->model,
+                  "face folder (or its face.json); default: the built-in face");
+  cmd->add_option("--fap", a->fap, "the .fap stream")->required();
+  cmd->add_option("--wav", a->wav, "audio played along (through ffplay)");
+  cmd->add_option("--size", a->size, "initial window size WxH")->capture_default_str();
+  cmd->add_option("--camera", a->camera, "front | three-quarter | profile | orbit")
       ->capture_default_str();
-  cmd->add_option("--speed", a.speed, "playback speed")
+  cmd->add_option("--speed", a->speed, "playback speed")
       ->check(FiniteRange(0.0625, 16))
       ->capture_default_str();
-  cmd->add_flag("--loop", a.loop, "loop the stream");
-  cmd->add_flag("--overlay", a.overlay, "mark the feature points; list active FAPs in the title");
-  cmd->add_flag("--validation", a.validation, "enable the Vulkan validation layer");
-  cmd->add_flag("--allow-audio-mismatch", a.allowAudioMismatch,
+  cmd->add_flag("--loop", a->loop, "loop the stream");
+  cmd->add_flag("--overlay", a->overlay, "mark the feature points; list active FAPs in the title");
+  cmd->add_flag("--validation", a->validation, "enable the Vulkan validation layer");
+  cmd->add_flag("--allow-audio-mismatch", a->allowAudioMismatch,
                 "play audio whose length differs from the stream");
-  cmd->add_option("--exit-after-frames", a.exitAfterFrames,
+  cmd->add_option("--exit-after-frames", a->exitAfterFrames,
                   "quit after presenting N frames (tests)");
-  cmd->add_option("--test-resize", a.testResize, "resize the window to WxH after 5 frames (tests)");
-  addPlayOptions(*cmd, a.play);
-  cmd->callback([] { runPlay(a); });
+  cmd->add_option("--test-resize", a->testResize,
+                  "resize the window to WxH after 5 frames (tests)");
+  addPlayOptions(*cmd, a->play);
+  cmd->callback([a] { runPlay(*a); });
 }
 
 const CommandRegistrar kRegistrar(31, registerPlayCommand);

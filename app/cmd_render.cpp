@@ -5,6 +5,7 @@
 // and video start together at the first frame) and, when --out is given, to PNG files
 // (frame_NNNNN.png, NNNNN = stream frame index).
 #include <unistd.h>
+#include <memory>
 
 #include <cstdio>
 #include <filesystem>
@@ -56,62 +57,67 @@ class ProgressBar {
   int m_lastDecile = -1;
 };
 
+struct RenderArgs {
+  std::string model, fap, wav, size = "512x512", out, mp4, camera = "front", frames;
+  bool validation = false, allowAudioMismatch = false;
+  int samples = 4;
+  PlayOptions play;
+};
+
 void registerRenderCommand(CLI::App& cli) {
+  auto a = std::make_shared<RenderArgs>();  // owned by the callback
   CLI::App* cmd = cli.add_subcommand(
       "render", "Render a FAP stream on a face headless: an MP4 and/or PNG frames");
-  static std::string model, fap, wav, size = "512x512", out, mp4, camera = "front", frames;
-  static bool validation = false, allowAudioMismatch = false;
-  static int samples = 4;
-  static PlayOptions play;
-  cmd->add_option("--model", model, "face folder (or its face.json); default: the built-in face");
-  cmd->add_option("--fap", fap, "the .fap stream")->required();
-  cmd->add_option("--wav", wav, "audio to mux into the MP4 (its length must match the stream)");
-  cmd->add_option("--size", size, "image size WxH")->capture_default_str();
-  cmd->add_option("--out", out,
+  cmd->add_option("--model", a->model,
+                  "face folder (or its face.json); default: the built-in face");
+  cmd->add_option("--fap", a->fap, "the .fap stream")->required();
+  cmd->add_option("--wav", a->wav, "audio to mux into the MP4 (its length must match the stream)");
+  cmd->add_option("--size", a->size, "image size WxH")->capture_default_str();
+  cmd->add_option("--out", a->out,
                   "write frame_NNNNN.png into this folder (replaced whole when the render ends)");
-  cmd->add_option("--mp4", mp4, "encode an MP4, frames piped straight to ffmpeg");
-  cmd->add_option("--camera", camera, "front | three-quarter | profile | orbit")
+  cmd->add_option("--mp4", a->mp4, "encode an MP4, frames piped straight to ffmpeg");
+  cmd->add_option("--camera", a->camera, "front | three-quarter | profile | orbit")
       ->capture_default_str();
-  cmd->add_option("--frames", frames, "inclusive frame range A:B (0-based)");
-  cmd->add_option("--msaa", samples, "samples per pixel (1 or 4)")
+  cmd->add_option("--frames", a->frames, "inclusive frame range A:B (0-based)");
+  cmd->add_option("--msaa", a->samples, "samples per pixel (1 or 4)")
       ->check(CLI::IsMember({1, 4}))
       ->capture_default_str();
-  cmd->add_flag("--validation", validation, "enable the Vulkan validation layer");
-  cmd->add_flag("--allow-audio-mismatch", allowAudioMismatch,
+  cmd->add_flag("--validation", a->validation, "enable the Vulkan validation layer");
+  cmd->add_flag("--allow-audio-mismatch", a->allowAudioMismatch,
                 "pad or cut audio whose length differs from the stream");
-  addPlayOptions(*cmd, play);
-  cmd->callback([] {
+  addPlayOptions(*cmd, a->play);
+  cmd->callback([a] {
     namespace fs = std::filesystem;
     // Everything is read and checked before anything is written or the GPU is touched.
-    if (out.empty() && mp4.empty())
+    if (a->out.empty() && a->mp4.empty())
       throw th::InputError("--out", 0,
                            "nothing to write: give --out DIR (PNG frames) and/or --mp4 FILE");
-    const auto [width, height] = parseSize(size);
-    const engine::CameraPreset preset = parseCameraOption(camera);
-    const faps::FapStream stream = faps::readFap(fap, play.read);
-    if (!(stream.fps > 0)) throw th::InputError(fap, 1, "frame rate must be positive", "FPS");
-    const auto resolved = faps::resolveFrames(stream, play.resolve);
+    const auto [width, height] = parseSize(a->size);
+    const engine::CameraPreset preset = parseCameraOption(a->camera);
+    const faps::FapStream stream = faps::readFap(a->fap, a->play.read);
+    if (!(stream.fps > 0)) throw th::InputError(a->fap, 1, "frame rate must be positive", "FPS");
+    const auto resolved = faps::resolveFrames(stream, a->play.resolve);
     const int count = static_cast<int>(resolved.size());
-    const auto [first, last] = parseFrameRange(frames, count);
+    const auto [first, last] = parseFrameRange(a->frames, count);
     std::optional<fs::path> wavPath;
-    if (!wav.empty()) {
-      wavPath = wav;
+    if (!a->wav.empty()) {
+      wavPath = a->wav;
       const WavInfo info = readWavInfo(*wavPath);
-      if (!allowAudioMismatch)
+      if (!a->allowAudioMismatch)
         checkAudioMatchesStream(*wavPath, info, count / stream.fps, stream.fps);
     }
     RenderRequest request;
-    if (!mp4.empty()) {
+    if (!a->mp4.empty()) {
       request.ffmpeg = findExecutable("ffmpeg");
       if (request.ffmpeg.empty())
         throw th::EnvironmentError(
             "--mp4 needs the ffmpeg executable on PATH (Debian: apt-get install ffmpeg)");
-      request.mp4 = fs::path(mp4);
+      request.mp4 = fs::path(a->mp4);
     }
-    if (!out.empty()) request.pngDir = fs::path(out);
-    const fs::path facePath = face::faceOrDefault(model, "--model");
+    if (!a->out.empty()) request.pngDir = fs::path(a->out);
+    const fs::path facePath = face::faceOrDefault(a->model, "--model");
     const face::Face face = face::loadFace(facePath);
-    const faps::FaceRig rig = face::buildRig(face, play.rig);
+    const faps::FaceRig rig = face::buildRig(face, a->play.rig);
     const engine::DeformableMesh mesh = toDeformableMesh(face, rig);
 
     request.rig = &rig;
@@ -122,8 +128,8 @@ void registerRenderCommand(CLI::App& cli) {
     request.last = last;
     request.width = width;
     request.height = height;
-    request.samples = samples;
-    request.validation = validation;
+    request.samples = a->samples;
+    request.validation = a->validation;
     request.camera = preset;
     request.wav = wavPath;
     ProgressBar bar(last - first + 1);
@@ -135,13 +141,13 @@ void registerRenderCommand(CLI::App& cli) {
     };
     installInterruptHandlers();
     const RenderResult result = renderStream(request);
-    if (validation && result.validationMessages > 0)
+    if (a->validation && result.validationMessages > 0)
       std::fprintf(stderr, "render: %d Vulkan validation messages\n", result.validationMessages);
-    if (!out.empty())
-      std::cout << "wrote " << result.frames << " frames to " << out << " (" << result.seconds
+    if (!a->out.empty())
+      std::cout << "wrote " << result.frames << " frames to " << a->out << " (" << result.seconds
                 << " s)\n";
-    if (!mp4.empty())
-      std::cout << "wrote " << mp4 << " (" << result.frames / stream.fps << " s of video, "
+    if (!a->mp4.empty())
+      std::cout << "wrote " << a->mp4 << " (" << result.frames / stream.fps << " s of video, "
                 << result.seconds << " s, " << result.frames / result.seconds << " fps)\n";
   });
 }

@@ -7,6 +7,7 @@
 // head motion; speech/), written into DIR as one transaction. --mp4 renders the stream with
 // its audio through `render`; --play plays it in a window through `play`.
 #include <unistd.h>
+#include <memory>
 
 #include <cmath>
 #include <cstdio>
@@ -217,39 +218,40 @@ void runSay(const SayArgs& a) {
 void registerSayCommand(CLI::App& cli) {
   CLI::App* cmd = cli.add_subcommand(
       "say", "Speak text (espeak-ng): speech.wav, phonemes.json and a lip-synchronised speech.fap");
-  static SayArgs a;
-  cmd->add_option("--text", a.text, "the text to speak (UTF-8)");
-  cmd->add_option("--text-file", a.textFile, "a UTF-8 text file to speak (≤ 4 MiB)");
-  cmd->add_option("--phonemes", a.phonemes,
+  auto a = std::make_shared<SayArgs>();  // owned by the callback
+  cmd->add_option("--text", a->text, "the text to speak (UTF-8)");
+  cmd->add_option("--text-file", a->textFile, "a UTF-8 text file to speak (≤ 4 MiB)");
+  cmd->add_option("--phonemes", a->phonemes,
                   "timed phonemes from another TTS: MBROLA .pho or phonemes.json (with --wav)");
-  cmd->add_option("--wav", a.wav, "the audio the --phonemes time");
-  cmd->add_option("--out", a.out, "output folder (replaced whole when done)");
-  cmd->add_option("--voice", a.voice, "espeak-ng voice (say --list-voices)")->capture_default_str();
-  cmd->add_option("--rate", a.rate, "words per minute")
+  cmd->add_option("--wav", a->wav, "the audio the --phonemes time");
+  cmd->add_option("--out", a->out, "output folder (replaced whole when done)");
+  cmd->add_option("--voice", a->voice, "espeak-ng voice (say --list-voices)")
+      ->capture_default_str();
+  cmd->add_option("--rate", a->rate, "words per minute")
       ->check(CLI::Range(80, 450))
       ->capture_default_str();
-  cmd->add_option("--pitch", a.pitch, "base pitch")
+  cmd->add_option("--pitch", a->pitch, "base pitch")
       ->check(CLI::Range(0, 100))
       ->capture_default_str();
-  cmd->add_option("--fps", a.fps, "frame rate of speech.fap")
+  cmd->add_option("--fps", a->fps, "frame rate of speech.fap")
       ->check(FiniteRange(1, 240))
       ->capture_default_str();
   cmd->add_option(
-      "--expression", a.expression,
+      "--expression", a->expression,
       "blend an expression, NAME:INTENSITY (joy:0.6; joy sadness anger fear disgust surprise)");
-  cmd->add_option("--seed", a.seed, "seed of blinks and head motion")->capture_default_str();
-  cmd->add_flag("--no-blinks", a.noBlinks, "no blinks");
-  cmd->add_flag("--no-head-motion", a.noHead, "no head motion");
-  cmd->add_option("--model", a.model,
+  cmd->add_option("--seed", a->seed, "seed of blinks and head motion")->capture_default_str();
+  cmd->add_flag("--no-blinks", a->noBlinks, "no blinks");
+  cmd->add_flag("--no-head-motion", a->noHead, "no head motion");
+  cmd->add_option("--model", a->model,
                   "face to bound the FAPs by and to render (default: built-in)");
-  cmd->add_option("--mp4", a.mp4, "also render the speech with its audio to this MP4");
-  cmd->add_option("--size", a.size, "MP4 size WxH")->capture_default_str();
-  cmd->add_option("--camera", a.camera, "front | three-quarter | profile | orbit")
+  cmd->add_option("--mp4", a->mp4, "also render the speech with its audio to this MP4");
+  cmd->add_option("--size", a->size, "MP4 size WxH")->capture_default_str();
+  cmd->add_option("--camera", a->camera, "front | three-quarter | profile | orbit")
       ->capture_default_str();
-  cmd->add_flag("--play", a.play, "play the speech in a window with its audio");
-  cmd->add_flag("--list-voices", a.listVoices, "list espeak-ng's voices and exit");
-  cmd->add_option("--play-frames", a.playFrames, "with --play: quit after N frames (tests)");
-  cmd->callback([] { runSay(a); });
+  cmd->add_flag("--play", a->play, "play the speech in a window with its audio");
+  cmd->add_flag("--list-voices", a->listVoices, "list espeak-ng's voices and exit");
+  cmd->add_option("--play-frames", a->playFrames, "with --play: quit after N frames (tests)");
+  cmd->callback([a] { runSay(*a); });
 }
 
 const CommandRegistrar kRegistrar(35, registerSayCommand);

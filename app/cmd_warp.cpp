@@ -1,6 +1,7 @@
 // `talkinghead warp --model FACE --out DIR [--strength S]`: writes a smoothly warped copy of a
 // face's mesh with its landmarks (same vertex indices) — a ready-made input head for `fit`.
 #include <iostream>
+#include <memory>
 
 #include "cli_checks.h"
 #include "commands.h"
@@ -12,22 +13,26 @@
 namespace app {
 namespace {
 
+struct WarpArgs {
+  std::string model, out;
+  double strength = 1.0;
+};
+
 void registerWarpCommand(CLI::App& cli) {
+  auto a = std::make_shared<WarpArgs>();  // owned by the callback
   CLI::App* cmd =
       cli.add_subcommand("warp", "Make a synthetic input head by smoothly warping a face");
-  static std::string model, out;
-  static double strength = 1.0;
-  cmd->add_option("--model", model, "face folder (or its face.json)")->required();
-  cmd->add_option("--out", out, "output folder (head.obj, head.landmarks.json)")->required();
-  cmd->add_option("--strength", strength, "warp strength (0 = identity)")
+  cmd->add_option("--model", a->model, "face folder (or its face.json)")->required();
+  cmd->add_option("--out", a->out, "output folder (head.obj, head.landmarks.json)")->required();
+  cmd->add_option("--strength", a->strength, "warp strength (0 = identity)")
       ->check(FiniteRange(0.0, 3.0));
-  cmd->callback([] {
+  cmd->callback([a] {
     // Written as a whole (common/staged_folder.h): an existing head folder is replaced only by a
     // complete new one, and an unwritable --out fails before any work.
-    th::StagedFolder staged(out, "head.obj", "--out");
-    const face::Face face = face::loadFace(model);
+    th::StagedFolder staged(a->out, "head.obj", "--out");
+    const face::Face face = face::loadFace(a->model);
     th::Mesh head = face.mesh;
-    head.V = warpHead(face.mesh.V, strength);
+    head.V = warpHead(face.mesh.V, a->strength);
     // An input head is plain geometry: no UVs or materials.
     head.UV.resize(0, 2);
     head.FUV.resize(0, 3);
@@ -40,7 +45,7 @@ void registerWarpCommand(CLI::App& cli) {
     th::writeObj(dir / "head.obj", head, nullptr, "talkinghead warp of " + face.manifest.name);
     calibrate::writeLandmarks(dir / "head.landmarks.json", landmarks, "head.obj");
     staged.commit();
-    std::cout << "wrote " << (std::filesystem::path(out) / "head.obj").string()
+    std::cout << "wrote " << (std::filesystem::path(a->out) / "head.obj").string()
               << " and head.landmarks.json\n";
   });
 }

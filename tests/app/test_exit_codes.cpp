@@ -43,42 +43,42 @@ TEST(ExitCodes, EverySubcommandMapsBadInputToTwoAndTheEnvironmentToThree) {
       << "\n";
   const std::string model = " --model " + q(face);
   const std::string headOfFace = q(face / "generic_head.obj");
-  const std::string proc = "/proc/talkinghead/";
+  const std::string procDir = "/proc/talkinghead", proc = procDir + "/";  // never creatable
   std::vector<Case> cases = {
       {"fap info " + q(dir / "bad.fap"), 2, "bad.fap:2"},
-      {"fap demo --out " + proc + "d.fap", 3, proc},
+      {"fap demo --out " + proc + "d.fap", 3, procDir},
       {"fap from-arkit " + q(dir / "bad.csv") + " --out " + q(dir / "s.fap"), 2, "bad.csv:1"},
       {"fap to-arkit " + q(dir / "bad.fap") + " --out " + q(dir / "c.csv"), 2, "bad.fap:2"},
-      {"fap to-arkit " + q(demo) + " --out " + proc + "c.csv", 3, proc},
+      {"fap to-arkit " + q(demo) + " --out " + proc + "c.csv", 3, procDir},
       {"face info --model " + q(dir / "badface"), 2, "face.json"},
       {"fdp build --mesh " + q(dir / "bad.obj") + " --landmarks x --out " + q(dir / "o.fdp"), 2,
        "bad.obj:1"},
       {"fdp build --mesh " + headOfFace + " --landmarks " +
            q(face / "generic_head.landmarks.json") + " --out " + proc + "o.fdp",
-       3, proc},
+       3, procDir},
       {"warp --model " + q(dir / "badface") + " --out " + q(dir / "w"), 2, "face.json"},
-      {"warp" + model + " --out " + proc + "w", 3, proc},
+      {"warp" + model + " --out " + proc + "w", 3, procDir},
       {"fit --input " + q(dir / "bad.obj") + " --landmarks x --out " + q(dir / "f"), 2,
        "bad.obj:1"},
-      {"fit --input " + q(dir / "bad.obj") + " --landmarks x --out " + proc + "f", 3, proc},
+      {"fit --input " + q(dir / "bad.obj") + " --landmarks x --out " + proc + "f", 3, procDir},
       {"measure " + q(dir / "bad.obj") + " " + q(dir / "bad.obj"), 2, "bad.obj:1"},
       {"animate" + model + " --fap " + q(dir / "bad.fap") + " --out " + q(dir / "a"), 2,
        "bad.fap:2"},
-      {"animate" + model + " --fap " + q(demo) + " --out " + proc + "a --frames 0:1", 3, proc},
+      {"animate" + model + " --fap " + q(demo) + " --out " + proc + "a --frames 0:1", 3, procDir},
       {"export" + model + " --fap " + q(dir / "bad.fap") + " --out " + q(dir / "e.glb"), 2,
        "bad.fap:2"},
-      {"export" + model + " --out " + proc + "e.glb", 3, proc},
+      {"export" + model + " --out " + proc + "e.glb", 3, procDir},
       {"say --phonemes " + q(dir / "bad.phonemes.json") + " --wav x.wav --out " + q(dir / "s"), 2,
        "bad.phonemes.json"},
-      {"say --phonemes " + q(dir / "p.json") + " --wav x.wav --out " + proc + "s", 3, proc},
+      {"say --phonemes " + q(dir / "p.json") + " --wav x.wav --out " + proc + "s", 3, procDir},
       {"batch " + q(dir / "bad.jsonl"), 2, "bad.jsonl:1"},
-      {"batch " + q(dir / "env.jsonl"), 3, proc},  // the job's class passed on
+      {"batch " + q(dir / "env.jsonl"), 3, procDir},  // the job's class passed on
   };
 #ifdef TH_WITH_ENGINE
   const std::vector<Case> gpu = {
       {"render" + model + " --fap " + q(dir / "bad.fap") + " --out " + q(dir / "r"), 2,
        "bad.fap:2"},
-      {"render" + model + " --fap " + q(demo) + " --out " + proc + "r --frames 0:1", 3, proc},
+      {"render" + model + " --fap " + q(demo) + " --out " + proc + "r --frames 0:1", 3, procDir},
       {"play" + model + " --fap " + q(dir / "bad.fap"), 2, "bad.fap:2"},
       {"play" + model + " --fap " + q(demo), 3, "no display"},
       {"edit --input " + headOfFace + " --landmarks " + q(dir / "bad.landmarks.json") + " --out " +
