@@ -107,3 +107,12 @@ if(TARGET th_default_face)
   add_dependencies(test_exit_codes th_default_face)
 endif()
 gtest_discover_tests(test_exit_codes DISCOVERY_TIMEOUT 60)
+
+# The one parser of sizes, frame ranges and cameras.
+add_executable(test_cli_values test_cli_values.cpp)
+target_link_libraries(test_cli_values PRIVATE th_app th_test_support th_warnings)
+if(TARGET th_app_engine)
+  target_link_libraries(test_cli_values PRIVATE th_app_engine)
+  target_compile_definitions(test_cli_values PRIVATE TH_WITH_ENGINE)
+endif()
+gtest_discover_tests(test_cli_values DISCOVERY_TIMEOUT 60)
