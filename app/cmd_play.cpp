@@ -11,6 +11,7 @@
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <memory>
 
 #include <chrono>
 #include <cmath>
@@ -19,13 +20,15 @@
 #include <optional>
 #include <sstream>
 
+#include "camera_option.h"
 #include "cli_checks.h"
+#include "cli_values.h"
 #include "commands.h"
 #include "common/error.h"
 #include "engine/camera.h"
 #include "engine/viewer.h"
 #include "engine_face.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "faps/fap_stream.h"
 #include "faps/high_level.h"
 #include "play_options.h"
@@ -99,19 +102,10 @@ std::string activeFaps(const std::array<double, faps::kFapCount>& v) {
 
 void runPlay(const PlayArgs& a) {
   namespace fs = std::filesystem;
-  int width = 0, height = 0;
-  char x = 0;
-  if (std::sscanf(a.size.c_str(), "%d%c%d", &width, &x, &height) != 3 || x != 'x' || width < 16 ||
-      height < 16 || width > 8192 || height > 8192)
-    throw th::InputError("--size", 0, "expected WxH with 16 ≤ W, H ≤ 8192, got '" + a.size + "'");
+  const auto [width, height] = parseSize(a.size);
   if (!(a.speed >= 0.0625 && a.speed <= 16))
     throw th::InputError("--speed", 0, "speed must be within 1/16..16");
-  engine::CameraPreset preset;
-  try {
-    preset = engine::parseCameraPreset(a.camera.c_str());
-  } catch (const std::invalid_argument& e) {
-    throw th::InputError("--camera", 0, e.what());
-  }
+  const engine::CameraPreset preset = parseCameraOption(a.camera);
   const faps::FapStream stream = faps::readFap(a.fap, a.play.read);
   if (!(stream.fps > 0)) throw th::InputError(a.fap, 1, "frame rate must be positive", "FPS");
   const auto resolved = faps::resolveFrames(stream, a.play.resolve);
@@ -128,8 +122,8 @@ void runPlay(const PlayArgs& a) {
     else
       audio.emplace(ffplay, a.wav);
   }
-  const Face face = loadFace(faceOrDefault(a.model, "--model"));
-  const faps::FaceRig rig = buildRig(face, a.play.rig);
+  const face::Face face = face::loadFace(face::faceOrDefault(a.model, "--model"));
+  const faps::FaceRig rig = face::buildRig(face, a.play.rig);
   const engine::DeformableMesh mesh = toDeformableMesh(face, rig);
   const engine::Box box = faceBox(rig);
   std::vector<uint32_t> featureVertices;
@@ -305,26 +299,28 @@ void runPlay(const PlayArgs& a) {
 void registerPlayCommand(CLI::App& cli) {
   CLI::App* cmd =
       cli.add_subcommand("play", "Play a FAP stream on a face in a window, in real time");
-  static PlayArgs a;
-  cmd->add_option("--model", a.model, "face folder (or its face.json); default: the built-in face");
-  cmd->add_option("--fap", a.fap, "the .fap stream")->required();
-  cmd->add_option("--wav", a.wav, "audio played along (through ffplay)");
-  cmd->add_option("--size", a.size, "initial window size WxH")->capture_default_str();
-  cmd->add_option("--camera", a.camera, "front | three-quarter | profile | orbit")
+  auto a = std::make_shared<PlayArgs>();  // owned by the callback
+  cmd->add_option("--model", a->model,
+                  "face folder (or its face.json); default: the built-in face");
+  cmd->add_option("--fap", a->fap, "the .fap stream")->required();
+  cmd->add_option("--wav", a->wav, "audio played along (through ffplay)");
+  cmd->add_option("--size", a->size, "initial window size WxH")->capture_default_str();
+  cmd->add_option("--camera", a->camera, "front | three-quarter | profile | orbit")
       ->capture_default_str();
-  cmd->add_option("--speed", a.speed, "playback speed")
+  cmd->add_option("--speed", a->speed, "playback speed")
       ->check(FiniteRange(0.0625, 16))
       ->capture_default_str();
-  cmd->add_flag("--loop", a.loop, "loop the stream");
-  cmd->add_flag("--overlay", a.overlay, "mark the feature points; list active FAPs in the title");
-  cmd->add_flag("--validation", a.validation, "enable the Vulkan validation layer");
-  cmd->add_flag("--allow-audio-mismatch", a.allowAudioMismatch,
+  cmd->add_flag("--loop", a->loop, "loop the stream");
+  cmd->add_flag("--overlay", a->overlay, "mark the feature points; list active FAPs in the title");
+  cmd->add_flag("--validation", a->validation, "enable the Vulkan validation layer");
+  cmd->add_flag("--allow-audio-mismatch", a->allowAudioMismatch,
                 "play audio whose length differs from the stream");
-  cmd->add_option("--exit-after-frames", a.exitAfterFrames,
+  cmd->add_option("--exit-after-frames", a->exitAfterFrames,
                   "quit after presenting N frames (tests)");
-  cmd->add_option("--test-resize", a.testResize, "resize the window to WxH after 5 frames (tests)");
-  addPlayOptions(*cmd, a.play);
-  cmd->callback([] { runPlay(a); });
+  cmd->add_option("--test-resize", a->testResize,
+                  "resize the window to WxH after 5 frames (tests)");
+  addPlayOptions(*cmd, a->play);
+  cmd->callback([a] { runPlay(*a); });
 }
 
 const CommandRegistrar kRegistrar(31, registerPlayCommand);

@@ -24,8 +24,8 @@
 
 #include "calibrate/fit.h"
 #include "calibrate/triangle_bvh.h"
-#include "face_folder.h"
-#include "fit_face.h"
+#include "face/face.h"
+#include "face/fit_face.h"
 
 namespace app {
 
@@ -83,15 +83,16 @@ class EditSession {
   ActionResult undo();
   ActionResult redo();
   // Writes input_landmarks.json (the head's marks), edited_cage.obj and the fitted face folder
-  // (writeFittedFaceFolder, as `fit`) into `dir` (empty: the configured out), transactionally:
-  // the folder is staged beside `dir` and swapped in whole (th::StagedFolder), so a failed or
-  // killed save leaves the previous one intact; `dir` must be new, empty or a folder edit
-  // wrote (face.json or the autosave in it). Saving into `out` carries the autosave over.
+  // (face::writeFittedFaceFolder, as `fit`) into `dir` (empty: the configured out),
+  // transactionally: the folder is staged beside `dir` and swapped in whole (th::StagedFolder),
+  // so a failed or killed save leaves the previous one intact; `dir` must be new, empty or a
+  // folder edit wrote (face.json or the autosave in it). Saving into `out` carries the autosave
+  // over.
   ActionResult save(const std::filesystem::path& dir = {});
 
   // ---- state ----
   const th::Mesh& head() const;
-  const Face& generic() const;
+  const face::Face& generic() const;
   const calibrate::GenericBinding& binding() const;
   const calibrate::TriangleBvh& headBvh() const;
   // 56 entries in canonical order (calibrate::requiredLandmarkNames()).

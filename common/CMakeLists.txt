@@ -11,6 +11,8 @@ add_library(th_common STATIC
   src/gltf_writer.cpp
   src/image_file.cpp
   src/mesh_colour.cpp
+  src/point_triangle.cpp
+  src/landmarks_json.cpp
 )
 target_include_directories(th_common PUBLIC include)
 # tinygltf (libtinygltf-dev) header-only in gltf_io.cpp: TINYGLTF_IMPLEMENTATION there, its JSON

@@ -10,12 +10,12 @@ cd "$(dirname "$0")/.."
 seconds="${FUZZ_SECONDS:-15}"
 limit=(-max_total_time="$seconds")
 [ -n "${FUZZ_RUNS:-}" ] && limit=(-runs="$FUZZ_RUNS")
-targets="${FUZZ_TARGETS:-fap fdp obj gltf landmarks binding_cache arkit_capture face_manifest edit_script}"
+targets="${FUZZ_TARGETS:-fap fdp obj gltf landmarks landmarks_json binding_cache arkit_capture face_manifest edit_script}"
 CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTH_FUZZ=ON \
   -DTH_BUILD_TESTS=OFF -DTH_BUILD_BENCH=OFF -DTH_WITH_ENGINE=OFF -DTH_WITH_CONTENT=OFF -DTH_WERROR=ON >/dev/null
 cmake --build build-fuzz --target fuzz_fap_reader fuzz_fdp_reader fuzz_obj_reader \
-  fuzz_gltf_reader fuzz_landmarks_reader fuzz_binding_cache_reader fuzz_arkit_capture_reader fuzz_face_manifest_reader \
-  fuzz_edit_script_reader
+  fuzz_gltf_reader fuzz_landmarks_reader fuzz_landmarks_json_reader fuzz_binding_cache_reader \
+  fuzz_arkit_capture_reader fuzz_face_manifest_reader fuzz_edit_script_reader
 for t in $targets; do
   work="build-fuzz/corpus-$t"
   mkdir -p "$work" "build-fuzz/artifacts-$t"  # a crash's reproducer lands there, not in the tree

@@ -108,3 +108,26 @@ if(TARGET th_default_face)
   add_dependencies(test_arkit_capture th_default_face)
 endif()
 gtest_discover_tests(test_arkit_capture DISCOVERY_TIMEOUT 60 PROPERTIES FIXTURES_SETUP gltf_files)
+
+# The exit-code rule per subcommand (README "Errors and outputs").
+add_executable(test_exit_codes test_exit_codes.cpp)
+target_link_libraries(test_exit_codes PRIVATE th_common th_test_support th_warnings)
+target_compile_definitions(test_exit_codes PRIVATE TH_TALKINGHEAD_EXE="$<TARGET_FILE:talkinghead>"
+  TH_DEFAULT_FACE_DIR="${TH_DEFAULT_FACE_DIR}")
+if(TARGET th_engine)
+  target_compile_definitions(test_exit_codes PRIVATE TH_WITH_ENGINE)
+endif()
+add_dependencies(test_exit_codes talkinghead)
+if(TARGET th_default_face)
+  add_dependencies(test_exit_codes th_default_face)
+endif()
+gtest_discover_tests(test_exit_codes DISCOVERY_TIMEOUT 60)
+
+# The one parser of sizes, frame ranges and cameras.
+add_executable(test_cli_values test_cli_values.cpp)
+target_link_libraries(test_cli_values PRIVATE th_app th_test_support th_warnings)
+if(TARGET th_app_engine)
+  target_link_libraries(test_cli_values PRIVATE th_app_engine)
+  target_compile_definitions(test_cli_values PRIVATE TH_WITH_ENGINE)
+endif()
+gtest_discover_tests(test_cli_values DISCOVERY_TIMEOUT 60)

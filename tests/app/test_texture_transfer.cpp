@@ -13,7 +13,7 @@
 #include "calibrate/triangle_bvh.h"
 #include "common/image_file.h"
 #include "common/obj_io.h"
-#include "face_folder.h"
+#include "face/face.h"
 #include "test_support.h"
 
 namespace {
@@ -32,7 +32,7 @@ CommandResult run(const std::string& args) {
 const fs::path& person() {
   static const fs::path dir = [] {
     const fs::path d = th::test::freshTempDir("texture_person");
-    const CommandResult r = run("warp --model " + shellQuoted(app::defaultFacePath()) + " --out " +
+    const CommandResult r = run("warp --model " + shellQuoted(face::defaultFacePath()) + " --out " +
                                 shellQuoted(d / "person"));
     EXPECT_EQ(r.status, 0) << r.output;
     return d / "person";
@@ -48,28 +48,28 @@ std::string fitArgs(const fs::path& head, const fs::path& out, const std::string
 }
 
 // The warped head with the default face's UVs and texture: head.obj + head.mtl + skin.png.
-fs::path texturedHead(const fs::path& dir, const app::Face& face) {
+fs::path texturedHead(const fs::path& dir, const face::Face& gen) {
   fs::create_directories(dir);
   th::Mesh head = th::readObj(person() / "head.obj");
-  head.UV = face.mesh.UV;
-  head.FUV = face.mesh.FUV;
+  head.UV = gen.mesh.UV;
+  head.FUV = gen.mesh.FUV;
   head.materialLibrary = "head.mtl";
   head.materialName = "skin";
   th::writeObj(dir / "head.obj", head);
   std::ofstream(dir / "head.mtl") << "newmtl skin\nKd 1 1 1\nmap_Kd -s 1 1 1 skin.png\n";
-  fs::copy_file(*face.manifest.texture, dir / "skin.png", fs::copy_options::overwrite_existing);
+  fs::copy_file(*gen.manifest.texture, dir / "skin.png", fs::copy_options::overwrite_existing);
   return dir / "head.obj";
 }
 
 TEST(TextureTransfer, AProjectMadeTexturedHeadGetsItsOwnColourBack) {
-  if (!fs::exists(app::defaultFacePath() / "face.json")) GTEST_SKIP() << "no built-in face";
-  const app::Face face = app::loadFace(app::defaultFacePath());
-  ASSERT_TRUE(face.manifest.texture);
+  if (!fs::exists(face::defaultFacePath() / "face.json")) GTEST_SKIP() << "no built-in face";
+  const face::Face gen = face::loadFace(face::defaultFacePath());
+  ASSERT_TRUE(gen.manifest.texture);
   const fs::path tmp = th::test::freshTempDir("texture_project_head");
   // A recoloured copy of the skin texture, so a fit that kept the generic's would not pass.
-  th::Rgba8Image skin = th::readImageFile(*face.manifest.texture);
+  th::Rgba8Image skin = th::readImageFile(*gen.manifest.texture);
   for (size_t i = 0; i < skin.pixels.size(); i += 4) std::swap(skin.pixels[i], skin.pixels[i + 2]);
-  const fs::path head = texturedHead(tmp / "in", face);
+  const fs::path head = texturedHead(tmp / "in", gen);
   th::writePngFile(tmp / "in" / "skin.png", skin);
   const CommandResult r = run(fitArgs(head, tmp / "out"));
   ASSERT_EQ(r.status, 0) << r.output;
@@ -94,17 +94,17 @@ TEST(TextureTransfer, AProjectMadeTexturedHeadGetsItsOwnColourBack) {
       calibrate::bakeTexture(flatQuad, {true, true}, {&flatQuad, &skin, nullptr}, skin, o).image;
   // Compare over the skin's texels (where the generic's largest component lies in UV space):
   // a bake of white vertex colours onto the skin, black elsewhere, with no blend or dilation.
-  const std::vector<int> label = th::connectedComponents(face.mesh.vertexCount(), face.mesh.F);
-  std::vector<bool> isSkin(static_cast<size_t>(face.mesh.F.rows()));
-  for (Eigen::Index f = 0; f < face.mesh.F.rows(); ++f)
-    isSkin[static_cast<size_t>(f)] = label[static_cast<size_t>(face.mesh.F(f, 0))] == 0;
-  const th::MatX3d white = th::MatX3d::Ones(face.mesh.V.rows(), 3);
+  const std::vector<int> label = th::connectedComponents(gen.mesh.vertexCount(), gen.mesh.F);
+  std::vector<bool> isSkin(static_cast<size_t>(gen.mesh.F.rows()));
+  for (Eigen::Index f = 0; f < gen.mesh.F.rows(); ++f)
+    isSkin[static_cast<size_t>(f)] = label[static_cast<size_t>(gen.mesh.F(f, 0))] == 0;
+  const th::MatX3d white = th::MatX3d::Ones(gen.mesh.V.rows(), 3);
   calibrate::BakeOptions m = o;
   m.dilateTexels = 0;
   m.blendTexels = 1;
   m.maxDistance = 1e30;
   const th::Rgba8Image atlas =
-      calibrate::bakeTexture(face.mesh, isSkin, {&face.mesh, nullptr, &white},
+      calibrate::bakeTexture(gen.mesh, isSkin, {&gen.mesh, nullptr, &white},
                              th::Rgba8Image{1, 1, {0, 0, 0, 255}}, m)
           .image;
   std::vector<std::uint8_t> mask(512 * 512, 0);
@@ -133,8 +133,8 @@ std::string pngHeader(std::uint32_t width, std::uint32_t height) {
 // Issue 16's bad inputs: each is an input error (exit 2) naming the file and what is wrong,
 // before the fit, and no output folder appears.
 TEST(TextureTransfer, BadColourInputsAreClearErrorsAndWriteNothing) {
-  if (!fs::exists(app::defaultFacePath() / "face.json")) GTEST_SKIP() << "no built-in face";
-  const app::Face face = app::loadFace(app::defaultFacePath());
+  if (!fs::exists(face::defaultFacePath() / "face.json")) GTEST_SKIP() << "no built-in face";
+  const face::Face gen = face::loadFace(face::defaultFacePath());
   const fs::path tmp = th::test::freshTempDir("texture_bad");
   struct Case {
     std::string name, says;
@@ -194,7 +194,7 @@ TEST(TextureTransfer, BadColourInputsAreClearErrorsAndWriteNothing) {
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     const fs::path dir = tmp / ("in_" + std::to_string(&c - cases.data()));
-    const fs::path head = texturedHead(dir, face);
+    const fs::path head = texturedHead(dir, gen);
     c.spoil(dir);
     const CommandResult r = run(fitArgs(head, dir / "out"));
     EXPECT_EQ(r.status, 2) << r.output;
@@ -219,7 +219,7 @@ TEST(TextureTransfer, BadColourInputsAreClearErrorsAndWriteNothing) {
 // Per-vertex colours (`v x y z r g b`) are baked like a texture: a head coloured by height
 // gives a texture whose skin is dark at the chin and light at the crown.
 TEST(TextureTransfer, VertexColoursAreBakedAndTheGenericsTextureKeptOnRequest) {
-  if (!fs::exists(app::defaultFacePath() / "face.json")) GTEST_SKIP() << "no built-in face";
+  if (!fs::exists(face::defaultFacePath() / "face.json")) GTEST_SKIP() << "no built-in face";
   const fs::path tmp = th::test::freshTempDir("texture_vertex_colours");
   th::Mesh head = th::readObj(person() / "head.obj");
   const th::Aabb box = th::boundingBox(head.V);
@@ -237,7 +237,7 @@ TEST(TextureTransfer, VertexColoursAreBakedAndTheGenericsTextureKeptOnRequest) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("texture: vertex colours of graded.obj"), std::string::npos) << r.output;
   // The fitted face's vertices: the texel under each skin vertex is its height, as a grey.
-  const app::Face fitted = app::loadFace(tmp / "out");
+  const face::Face fitted = face::loadFace(tmp / "out");
   const th::Rgba8Image tex = th::readImageFile(tmp / "out" / "texture.png");
   const std::vector<int> label = th::connectedComponents(fitted.mesh.vertexCount(), fitted.mesh.F);
   const calibrate::TriangleBvh bvh(head.V, head.F);
@@ -271,7 +271,7 @@ TEST(TextureTransfer, VertexColoursAreBakedAndTheGenericsTextureKeptOnRequest) {
   // --no-texture-transfer keeps the generic's texture, byte for byte.
   r = run(fitArgs(tmp / "graded.obj", tmp / "plain", "--no-texture-transfer"));
   ASSERT_EQ(r.status, 0) << r.output;
-  const app::Face generic = app::loadFace(app::defaultFacePath());
+  const face::Face generic = face::loadFace(face::defaultFacePath());
   std::ifstream a(*generic.manifest.texture, std::ios::binary),
       b(tmp / "plain" / "texture.png", std::ios::binary);
   EXPECT_TRUE(std::string(std::istreambuf_iterator<char>(a), {}) ==

@@ -14,7 +14,7 @@
 #include "engine/pick.h"
 #include "engine_face.h"
 #include "engine_test_support.h"
-#include "face_folder.h"
+#include "face/face.h"
 
 namespace {
 
@@ -75,7 +75,7 @@ TEST(TextureTransfer, FittedFaceLooksLikeTheTexturedScanFromTheSameCameras) {
   const fs::path scan = dir / "lee_perry_smith_textured.obj";
   const fs::path landmarks = th::test::sharedDir() / "data/heads/lee_perry_smith.landmarks.json";
   if (!fs::exists(scan)) GTEST_SKIP() << "no textured scan at " << scan << " (../shared absent)";
-  if (!fs::exists(app::defaultFacePath() / "face.json")) GTEST_SKIP() << "no built-in face";
+  if (!fs::exists(face::defaultFacePath() / "face.json")) GTEST_SKIP() << "no built-in face";
   const fs::path tmp = th::test::freshTempDir("texture_transfer_render");
   auto fitTo = [&](const fs::path& out, const std::string& extra) {
     const auto fit = th::test::runCommand(
@@ -83,15 +83,15 @@ TEST(TextureTransfer, FittedFaceLooksLikeTheTexturedScanFromTheSameCameras) {
         " --landmarks " + th::test::shellQuoted(landmarks) + " --out " +
         th::test::shellQuoted(out) + " --quiet --no-measure " + extra);
     EXPECT_EQ(fit.status, 0) << fit.output;
-    return app::loadFace(out);
+    return face::loadFace(out);
   };
-  const app::Face face = fitTo(tmp / "lps", "");
-  const app::Face plain = fitTo(tmp / "lps_generic_texture", "--no-texture-transfer");
+  const face::Face gen = fitTo(tmp / "lps", "");
+  const face::Face plain = fitTo(tmp / "lps_generic_texture", "--no-texture-transfer");
   th::MeshColour colour;
   const th::Mesh head = th::readMeshWithColour(scan, &colour);
   ASSERT_GT(colour.texture.width, 0);
   const calibrate::Landmarks marks = calibrate::readLandmarks(landmarks, head);
-  const faps::FaceRig rig = app::buildRig(face);
+  const faps::FaceRig rig = face::buildRig(gen);
 
   const int size = 384;
   TH_MAKE_RENDERER(r, size, size);
@@ -102,7 +102,7 @@ TEST(TextureTransfer, FittedFaceLooksLikeTheTexturedScanFromTheSameCameras) {
     box.max[static_cast<size_t>(c)] = static_cast<float>(b.max[c]);
   }
   const engine::DeformableMesh scanGpu = scanMesh(head, colour.texture);
-  const engine::DeformableMesh fittedGpu = app::toDeformableMesh(face, rig);
+  const engine::DeformableMesh fittedGpu = app::toDeformableMesh(gen, rig);
   const engine::DeformableMesh plainGpu = app::toDeformableMesh(plain, rig);
   for (const auto preset : {engine::CameraPreset::Front, engine::CameraPreset::ThreeQuarter}) {
     SCOPED_TRACE(static_cast<int>(preset));

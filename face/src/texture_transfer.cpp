@@ -1,8 +1,8 @@
-#include "texture_transfer.h"
+#include "face/texture_transfer.h"
 
 #include "common/error.h"
 
-namespace app {
+namespace face {
 
 TransferredTexture transferTexture(const Face& generic, const th::MatX3d& fittedV,
                                    const th::Mesh& input, const th::MeshColour& colour,
@@ -29,18 +29,28 @@ TransferredTexture transferTexture(const Face& generic, const th::MatX3d& fitted
   calibrate::BakeResult baked = calibrate::bakeTexture(target, takes, source, fallback, o);
   TransferredTexture out;
   out.image = std::move(baked.image);
-  out.report = {{"source", colour.origin},
-                {"size", size},
-                {"skin_texels", baked.texelsInAtlas},
-                {"covered_fraction", baked.coveredFraction()},
-                {"rule",
-                 "the generic's largest component (its skin) takes the input's colour where its "
-                 "surface lies within " +
-                     std::to_string(kCoverage * 100).substr(0, 3) +
-                     " % of the head height of the input; the rest (eyeballs, teeth, tongue, "
-                     "mouth bag, uncovered neck) keeps the generic's texture, blended over " +
-                     std::to_string(static_cast<int>(o.blendTexels)) + " texels"}};
+  out.report.baked = true;
+  out.report.source = colour.origin;
+  out.report.size = size;
+  out.report.skinTexels = baked.texelsInAtlas;
+  out.report.coveredFraction = baked.coveredFraction();
+  out.report.rule =
+      "the generic's largest component (its skin) takes the input's colour where its surface lies "
+      "within " +
+      std::to_string(kCoverage * 100).substr(0, 3) +
+      " % of the head height of the input; the rest (eyeballs, teeth, tongue, mouth bag, "
+      "uncovered neck) keeps the generic's texture, blended over " +
+      std::to_string(static_cast<int>(o.blendTexels)) + " texels";
   return out;
 }
 
-}  // namespace app
+nlohmann::json TextureTransferReport::toJson() const {
+  if (!baked) return {{"source", "the generic's texture"}, {"why", why}};
+  return {{"source", source},
+          {"size", size},
+          {"skin_texels", skinTexels},
+          {"covered_fraction", coveredFraction},
+          {"rule", rule}};
+}
+
+}  // namespace face

@@ -9,17 +9,28 @@
 
 #include "calibrate/texture_bake.h"
 #include "common/mesh_colour.h"
-#include "face_folder.h"
+#include "face/face.h"
 
-namespace app {
+namespace face {
 
 // A texel is coloured from the input when its point on the fitted surface is within this
 // fraction of the head height of the input surface (the fit's skin is within ~1 % of it).
 constexpr double kCoverage = 0.015;
 
+// report.json "texture": where the fitted face's colour came from.
+struct TextureTransferReport {
+  bool baked = false;       // false: the generic's texture, for `why`
+  std::string source, why;  // e.g. "map_Kd skin.jpg"; "the input carries no colour"
+  int size = 0;             // the baked texture's side
+  int skinTexels = 0;       // texels of the skin's atlas
+  double coveredFraction = 0;  // of those, coloured from the input
+  std::string rule;            // which texels take the input's colour
+  nlohmann::json toJson() const;
+};
+
 struct TransferredTexture {
   th::Rgba8Image image;
-  nlohmann::json report;  // origin, size, covered fraction, the rule
+  TextureTransferReport report;
 };
 
 // Preconditions: generic.mesh.hasUV(); fittedV is #generic V × 3; the colour was checked with
@@ -28,4 +39,4 @@ TransferredTexture transferTexture(const Face& generic, const th::MatX3d& fitted
                                    const th::Mesh& input, const th::MeshColour& colour,
                                    double headHeight, int size);
 
-}  // namespace app
+}  // namespace face
