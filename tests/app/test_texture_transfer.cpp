@@ -130,6 +130,24 @@ std::string pngHeader(std::uint32_t width, std::uint32_t height) {
   return png;
 }
 
+// Replaces the first line of `file` that starts with `prefix` by edit(line).
+void rewriteFirstLine(const fs::path& file, const std::string& prefix,
+                      const std::function<std::string(const std::string&)>& edit) {
+  std::ifstream in(file);
+  std::stringstream out;
+  std::string line;
+  bool done = false;
+  while (std::getline(in, line)) {
+    if (!done && line.rfind(prefix, 0) == 0) {
+      line = edit(line);
+      done = true;
+    }
+    out << line << "\n";
+  }
+  in.close();
+  std::ofstream(file) << out.str();
+}
+
 // Issue 16's bad inputs: each is an input error (exit 2) naming the file and what is wrong,
 // before the fit, and no output folder appears.
 TEST(TextureTransfer, BadColourInputsAreClearErrorsAndWriteNothing) {
@@ -159,36 +177,16 @@ TEST(TextureTransfer, BadColourInputsAreClearErrorsAndWriteNothing) {
        }},
       {"a texture for only some faces", "texture coordinates on only",
        [](const fs::path& d) {
-         std::ifstream in(d / "head.obj");
-         std::stringstream out;
-         std::string line;
-         bool first = true;
-         while (std::getline(in, line)) {
-           if (first && line.rfind("f ", 0) == 0) {
-             std::istringstream corners(line.substr(2));
-             std::string c;
-             line = "f";
-             while (corners >> c) line += " " + c.substr(0, c.find('/'));
-             first = false;
-           }
-           out << line << "\n";
-         }
-         std::ofstream(d / "head.obj") << out.str();
+         rewriteFirstLine(d / "head.obj", "f ", [](const std::string& line) {
+           std::istringstream corners(line.substr(2));
+           std::string c, out = "f";
+           while (corners >> c) out += " " + c.substr(0, c.find('/'));  // drop its vt
+           return out;
+         });
        }},
       {"a UV beyond wrapping", "texture coordinate 1 is",
        [](const fs::path& d) {
-         std::ifstream in(d / "head.obj");
-         std::stringstream out;
-         std::string line;
-         bool first = true;
-         while (std::getline(in, line)) {
-           if (first && line.rfind("vt ", 0) == 0) {
-             line = "vt 1e9 0.5";
-             first = false;
-           }
-           out << line << "\n";
-         }
-         std::ofstream(d / "head.obj") << out.str();
+         rewriteFirstLine(d / "head.obj", "vt ", [](const std::string&) { return "vt 1e9 0.5"; });
        }},
   };
   for (const Case& c : cases) {
