@@ -29,6 +29,7 @@ add_custom_target(th_shaders DEPENDS ${TH_SHADER_HEADERS})
 add_library(th_engine STATIC
   src/vk_context.cpp
   src/gpu_resources.cpp
+  src/mesh_packing.cpp
   src/renderer.cpp
   src/camera.cpp
   src/pick.cpp

@@ -161,12 +161,19 @@ void BarrierBatch::record(VkCommandBuffer cmd) {
   m_images.clear();
 }
 
-VkShaderModule createShader(VkDevice device, const uint32_t* code, size_t bytes) {
+ShaderModule createShader(VkDevice device, const uint32_t* code, size_t bytes) {
   VkShaderModuleCreateInfo ci{
       .sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO, .codeSize = bytes, .pCode = code};
   VkShaderModule m;
   VK_CHECK(vkCreateShaderModule(device, &ci, nullptr, &m));
-  return m;
+  return {device, m};
+}
+
+Fence createFence(VkDevice device) {
+  VkFenceCreateInfo fi{.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  VkFence f;
+  VK_CHECK(vkCreateFence(device, &fi, nullptr, &f));
+  return {device, f};
 }
 
 }  // namespace engine::vk

@@ -1,5 +1,6 @@
 #pragma once
-// Private: owned buffers and images (move-only; destroyed with the device still alive).
+// Private: owned handles, buffers and images (move-only; destroyed with the device still
+// alive).
 // Buffers live in host-visible, coherent memory (device-local too where the device has such
 // a heap, as lavapipe and ReBAR GPUs do), persistently mapped: the data is small and written
 // by the CPU each frame, so no staging copies are needed.
@@ -12,6 +13,52 @@
 #include "vk_context.h"
 
 namespace engine::vk {
+
+// A device child object destroyed with Destroy when it goes (move-only). Holding these as
+// members, declared after the Context, means a throw part-way through building a renderer
+// releases what was built so far, in reverse order, before the device goes.
+template <class T, void (*Destroy)(VkDevice, T, const VkAllocationCallbacks*)>
+class Owned {
+ public:
+  Owned() = default;
+  Owned(VkDevice device, T handle) : m_device(device), m_handle(handle) {}
+  ~Owned() { reset(); }
+  Owned(Owned&& o) noexcept
+      : m_device(o.m_device), m_handle(std::exchange(o.m_handle, VK_NULL_HANDLE)) {}
+  Owned& operator=(Owned&& o) noexcept {
+    if (this != &o) {
+      reset();
+      m_device = o.m_device;
+      m_handle = std::exchange(o.m_handle, VK_NULL_HANDLE);
+    }
+    return *this;
+  }
+  Owned(const Owned&) = delete;
+  Owned& operator=(const Owned&) = delete;
+  void reset() {
+    if (m_handle != VK_NULL_HANDLE) Destroy(m_device, m_handle, nullptr);
+    m_handle = VK_NULL_HANDLE;
+  }
+  T get() const { return m_handle; }
+  operator T() const { return m_handle; }  // NOLINT: passed straight to vkCmd* calls
+  // For the vk*(…, 1, &handle) calls that take an array of one.
+  const T* ptr() const { return &m_handle; }
+
+ private:
+  VkDevice m_device = VK_NULL_HANDLE;
+  T m_handle = VK_NULL_HANDLE;
+};
+
+using Pipeline = Owned<VkPipeline, vkDestroyPipeline>;
+using PipelineLayout = Owned<VkPipelineLayout, vkDestroyPipelineLayout>;
+using DescriptorSetLayout = Owned<VkDescriptorSetLayout, vkDestroyDescriptorSetLayout>;
+using DescriptorPool = Owned<VkDescriptorPool, vkDestroyDescriptorPool>;
+using Sampler = Owned<VkSampler, vkDestroySampler>;
+using Fence = Owned<VkFence, vkDestroyFence>;
+using ShaderModule = Owned<VkShaderModule, vkDestroyShaderModule>;
+
+// An unsignalled fence.
+Fence createFence(VkDevice device);
 
 struct Buffer {
   VkDevice device = VK_NULL_HANDLE;
@@ -77,6 +124,6 @@ class BarrierBatch {
   std::vector<VkImageMemoryBarrier2> m_images;
 };
 
-VkShaderModule createShader(VkDevice device, const uint32_t* code, size_t bytes);
+ShaderModule createShader(VkDevice device, const uint32_t* code, size_t bytes);
 
 }  // namespace engine::vk

@@ -12,6 +12,7 @@
 #include "face_vert.h"
 #include "lines_frag.h"
 #include "lines_vert.h"
+#include "mesh_packing.h"
 #include "normals_comp.h"
 #include "points_frag.h"
 #include "points_vert.h"
@@ -90,15 +91,14 @@ Renderer::Impl::Impl(const RendererOptions& opts) : options(opts) {
   samples = (wanted >= 4 && (supported & VK_SAMPLE_COUNT_4_BIT)) ? VK_SAMPLE_COUNT_4_BIT
                                                                  : VK_SAMPLE_COUNT_1_BIT;
   VkDevice dev = ctx->device;
-  VkFenceCreateInfo fi{.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-  VK_CHECK(vkCreateFence(dev, &fi, nullptr, &frameFence));
+  frameFence = vk::createFence(dev);
   VkCommandBufferAllocateInfo ai{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO,
                                  .commandPool = ctx->commandPool,
                                  .level = VK_COMMAND_BUFFER_LEVEL_PRIMARY,
                                  .commandBufferCount = 1};
   VK_CHECK(vkAllocateCommandBuffers(dev, &ai, &frameCmd));
   for (Slot& slot : slots) {
-    VK_CHECK(vkCreateFence(dev, &fi, nullptr, &slot.fence));
+    slot.fence = vk::createFence(dev);
     VK_CHECK(vkAllocateCommandBuffers(dev, &ai, &slot.cmd));
   }
   VkSamplerCreateInfo si{
@@ -111,7 +111,9 @@ Renderer::Impl::Impl(const RendererOptions& opts) : options(opts) {
       .addressModeV = VK_SAMPLER_ADDRESS_MODE_REPEAT,
       .addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT,
       .maxLod = VK_LOD_CLAMP_NONE};
-  VK_CHECK(vkCreateSampler(dev, &si, nullptr, &sampler));
+  VkSampler rawSampler;
+  VK_CHECK(vkCreateSampler(dev, &si, nullptr, &rawSampler));
+  sampler = vk::Sampler(dev, rawSampler);
   frameParams = Buffer(*ctx, sizeof(gpu::FrameParams),
                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
   std::memset(frameParams.mapped, 0, sizeof(gpu::FrameParams));
@@ -123,35 +125,14 @@ Renderer::Impl::Impl(const RendererOptions& opts) : options(opts) {
 }
 
 Renderer::Impl::~Impl() {
-  if (!ctx || !ctx->device) return;
-  VkDevice dev = ctx->device;
-  vkDeviceWaitIdle(dev);
-  for (VkPipeline p :
-       {deformPipeline, normalsPipeline, facePipeline, pointsPipeline, linesPipeline})
-    if (p) vkDestroyPipeline(dev, p, nullptr);
-  for (VkPipelineLayout l : {deformLayout, normalsLayout, faceLayout, pointsLayout})
-    if (l) vkDestroyPipelineLayout(dev, l, nullptr);
-  for (VkDescriptorSetLayout l :
-       {deformSetLayout, normalsSetLayout, faceSetLayout, pointsSetLayout})
-    if (l) vkDestroyDescriptorSetLayout(dev, l, nullptr);
-  if (descriptorPool) vkDestroyDescriptorPool(dev, descriptorPool, nullptr);
-  if (sampler) vkDestroySampler(dev, sampler, nullptr);
-  if (frameFence) vkDestroyFence(dev, frameFence, nullptr);
-  for (Slot& slot : slots) {
-    if (slot.fence) vkDestroyFence(dev, slot.fence, nullptr);
-    slot.readback.reset();
-  }
-  // Buffers and images release themselves (members) before ctx, which is declared first.
-  for (Buffer* b : {&frameParams, &rest, &basisOffsets, &basisEntries, &calOffsets, &calEntries,
-                    &cage, &skin, &positions, &normals, &adjOffsets, &adjEdges, &corners,
-                    &renderIndices, &lineIndices, &marked})
-    b->reset();
-  for (Image* i : {&texture, &msaaColor, &depth, &resolved, &layerColor, &layerDepth}) i->reset();
+  // The members release themselves (in reverse order, ctx last: it is declared first) once
+  // the device has finished with them.
+  if (ctx && ctx->device) vkDeviceWaitIdle(ctx->device);
 }
 
 namespace {
-VkDescriptorSetLayout storageLayout(VkDevice dev, uint32_t count, VkShaderStageFlags stages,
-                                    bool withSampler = false) {
+vk::DescriptorSetLayout storageLayout(VkDevice dev, uint32_t count, VkShaderStageFlags stages,
+                                      bool withSampler = false) {
   std::vector<VkDescriptorSetLayoutBinding> b;
   for (uint32_t i = 0; i < count; ++i)
     b.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages, nullptr});
@@ -163,11 +144,11 @@ VkDescriptorSetLayout storageLayout(VkDevice dev, uint32_t count, VkShaderStageF
                                      .pBindings = b.data()};
   VkDescriptorSetLayout l;
   VK_CHECK(vkCreateDescriptorSetLayout(dev, &ci, nullptr, &l));
-  return l;
+  return {dev, l};
 }
 
-VkPipelineLayout pipelineLayout(VkDevice dev, VkDescriptorSetLayout set, uint32_t pushBytes,
-                                VkShaderStageFlags pushStages) {
+vk::PipelineLayout pipelineLayout(VkDevice dev, VkDescriptorSetLayout set, uint32_t pushBytes,
+                                  VkShaderStageFlags pushStages) {
   VkPushConstantRange range{pushStages, 0, pushBytes};
   VkPipelineLayoutCreateInfo ci{.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO,
                                 .setLayoutCount = 1,
@@ -176,12 +157,12 @@ VkPipelineLayout pipelineLayout(VkDevice dev, VkDescriptorSetLayout set, uint32_
                                 .pPushConstantRanges = pushBytes ? &range : nullptr};
   VkPipelineLayout l;
   VK_CHECK(vkCreatePipelineLayout(dev, &ci, nullptr, &l));
-  return l;
+  return {dev, l};
 }
 
-VkPipeline computePipeline(VkDevice dev, VkPipelineLayout layout, const uint32_t* code,
-                           size_t bytes) {
-  VkShaderModule m = vk::createShader(dev, code, bytes);
+vk::Pipeline computePipeline(VkDevice dev, VkPipelineLayout layout, const uint32_t* code,
+                             size_t bytes) {
+  const vk::ShaderModule m = vk::createShader(dev, code, bytes);
   VkComputePipelineCreateInfo ci{
       .sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO,
       .stage = {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
@@ -191,9 +172,8 @@ VkPipeline computePipeline(VkDevice dev, VkPipelineLayout layout, const uint32_t
       .layout = layout};
   VkPipeline p;
   VkResult r = vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &p);
-  vkDestroyShaderModule(dev, m, nullptr);
   if (r != VK_SUCCESS) vk::fail(r, "vkCreateComputePipelines", __FILE__, __LINE__);
-  return p;
+  return {dev, p};
 }
 
 struct GraphicsDesc {
@@ -205,10 +185,11 @@ struct GraphicsDesc {
   bool depthTest;
 };
 
-VkPipeline graphicsPipeline(VkDevice dev, VkPipelineLayout layout, const GraphicsDesc& d,
-                            VkSampleCountFlagBits samples, VkFormat color, VkFormat depth) {
-  VkShaderModule vs = vk::createShader(dev, d.vert, d.vertBytes);
-  VkShaderModule fs = vk::createShader(dev, d.frag, d.fragBytes);
+vk::Pipeline graphicsPipeline(VkDevice dev, VkPipelineLayout layout, const GraphicsDesc& d,
+                              VkSampleCountFlagBits samples, VkFormat color, VkFormat depth) {
+  // Owned: a throw creating the second module or the pipeline releases the first.
+  const vk::ShaderModule vs = vk::createShader(dev, d.vert, d.vertBytes);
+  const vk::ShaderModule fs = vk::createShader(dev, d.frag, d.fragBytes);
   VkPipelineShaderStageCreateInfo stages[2] = {
       {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
        .stage = VK_SHADER_STAGE_VERTEX_BIT,
@@ -273,10 +254,8 @@ VkPipeline graphicsPipeline(VkDevice dev, VkPipelineLayout layout, const Graphic
                                   .layout = layout};
   VkPipeline p;
   VkResult r = vkCreateGraphicsPipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &p);
-  vkDestroyShaderModule(dev, vs, nullptr);
-  vkDestroyShaderModule(dev, fs, nullptr);
   if (r != VK_SUCCESS) vk::fail(r, "vkCreateGraphicsPipelines", __FILE__, __LINE__);
-  return p;
+  return {dev, p};
 }
 }  // namespace
 
@@ -314,7 +293,9 @@ void Renderer::Impl::createPipelines() {
                                  .maxSets = 4,
                                  .poolSizeCount = 2,
                                  .pPoolSizes = sizes};
-  VK_CHECK(vkCreateDescriptorPool(dev, &pci, nullptr, &descriptorPool));
+  VkDescriptorPool pool;
+  VK_CHECK(vkCreateDescriptorPool(dev, &pci, nullptr, &pool));
+  descriptorPool = vk::DescriptorPool(dev, pool);
   VkDescriptorSetLayout layouts[4] = {deformSetLayout, normalsSetLayout, faceSetLayout,
                                       pointsSetLayout};
   VkDescriptorSet sets[4];
@@ -700,7 +681,7 @@ VkCommandBuffer Renderer::Impl::beginFrame() {
 void Renderer::Impl::submitFrame(VkCommandBuffer cmd, const VkSemaphoreSubmitInfo* wait,
                                  const VkSemaphoreSubmitInfo* signal) {
   VK_CHECK(vkEndCommandBuffer(cmd));
-  VK_CHECK(vkResetFences(ctx->device, 1, &frameFence));
+  VK_CHECK(vkResetFences(ctx->device, 1, frameFence.ptr()));
   VkCommandBufferSubmitInfo cbi{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO,
                                 .commandBuffer = cmd};
   VkSubmitInfo2 si{.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO_2,
@@ -746,7 +727,6 @@ void Renderer::setMesh(const DeformableMesh& mesh) {
   s.discardInFlight();
   const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
   const auto V = static_cast<uint32_t>(mesh.vertexCount());
-  const auto F = static_cast<uint32_t>(mesh.triangleCount());
   const auto K = static_cast<uint32_t>(mesh.coefficientCount);
 
   std::vector<float> rest4(4 * size_t{V});
@@ -758,21 +738,9 @@ void Renderer::setMesh(const DeformableMesh& mesh) {
   s.rest = uploadArray(ctx, rest4, storage);
 
   // Basis: per vertex, the coefficients that move it (exact; zero columns dropped).
-  std::vector<uint32_t> offsets(V + 1, 0);
-  std::vector<float> entries;
-  for (uint32_t i = 0; i < V; ++i) {
-    offsets[i] = static_cast<uint32_t>(entries.size() / 4);
-    for (uint32_t k = 0; k < K; ++k) {
-      const float* d = &mesh.basis[(size_t{k} * V + i) * 3];
-      if (d[0] == 0.0f && d[1] == 0.0f && d[2] == 0.0f) continue;
-      float kBits;
-      std::memcpy(&kBits, &k, 4);
-      entries.insert(entries.end(), {d[0], d[1], d[2], kBits});
-    }
-  }
-  offsets[V] = static_cast<uint32_t>(entries.size() / 4);
-  s.basisOffsets = uploadArray(ctx, offsets, storage);
-  s.basisEntries = uploadArray(ctx, entries, storage);
+  const pack::BasisRows basis = pack::basisRows(mesh.basis, V, K);
+  s.basisOffsets = uploadArray(ctx, basis.offsets, storage);
+  s.basisEntries = uploadArray(ctx, basis.entries, storage);
 
   // Calibration map.
   s.cageCount = mesh.calibration.offsets.empty() ? 0u : static_cast<uint32_t>(mesh.cageCount);
@@ -804,50 +772,15 @@ void Renderer::setMesh(const DeformableMesh& mesh) {
   s.positions = Buffer(ctx, size_t{V} * 16, storage);
   s.normals = Buffer(ctx, size_t{V} * 16, storage);
 
-  // Normals: for each vertex, the edge opposite it in every face around it, in winding order.
-  std::vector<uint32_t> adjOffsets(V + 1, 0), adjEdges(6 * size_t{F});
-  for (uint32_t t : mesh.triangles) ++adjOffsets[t + 1];
-  for (uint32_t i = 0; i < V; ++i) adjOffsets[i + 1] += adjOffsets[i];
-  std::vector<uint32_t> fill(adjOffsets.begin(), adjOffsets.end() - 1);
-  for (uint32_t f = 0; f < F; ++f)
-    for (uint32_t c = 0; c < 3; ++c) {
-      const uint32_t at = fill[mesh.triangles[3 * f + c]]++;
-      adjEdges[2 * size_t{at}] = mesh.triangles[3 * f + (c + 1) % 3];
-      adjEdges[2 * size_t{at} + 1] = mesh.triangles[3 * f + (c + 2) % 3];
-    }
-  s.adjOffsets = uploadArray(ctx, adjOffsets, storage);
-  s.adjEdges = uploadArray(ctx, adjEdges, storage);
+  const pack::NormalAdjacency adjacency = pack::normalAdjacency(mesh.triangles, V);
+  s.adjOffsets = uploadArray(ctx, adjacency.offsets, storage);
+  s.adjEdges = uploadArray(ctx, adjacency.edges, storage);
 
-  // Render corners: one render vertex per distinct (vertex, uv) pair.
-  std::vector<gpu::RenderVertex> corners;
-  std::vector<uint32_t> indices(3 * size_t{F});
-  auto materialOf = [&](uint32_t v) { return mesh.material.empty() ? 0u : mesh.material[v]; };
-  if (mesh.cornerUv.empty()) {
-    corners.resize(V);
-    for (uint32_t i = 0; i < V; ++i) corners[i] = {i, materialOf(i), {0.0f, 0.0f}};
-    indices = mesh.triangles;
-  } else {
-    // Each vertex chains its render corners (most have one or two): no map, first-seen order.
-    constexpr uint32_t kNone = ~0u;
-    std::vector<uint32_t> firstOf(V, kNone), nextOf;
-    for (size_t c = 0; c < indices.size(); ++c) {
-      const uint32_t v = mesh.triangles[c];
-      // OBJ's v runs up; Vulkan samples with rows top to bottom.
-      const float u = mesh.cornerUv[2 * c], t = 1.0f - mesh.cornerUv[2 * c + 1];
-      uint32_t at = firstOf[v];
-      while (at != kNone && !(corners[at].uv[0] == u && corners[at].uv[1] == t)) at = nextOf[at];
-      if (at == kNone) {
-        at = static_cast<uint32_t>(corners.size());
-        corners.push_back({v, materialOf(v), {u, t}});
-        nextOf.push_back(firstOf[v]);
-        firstOf[v] = at;
-      }
-      indices[c] = at;
-    }
-  }
-  s.corners = uploadArray(ctx, corners, storage);
-  s.renderIndices = uploadArray(ctx, indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
-  s.renderIndexCount = static_cast<uint32_t>(indices.size());
+  const pack::RenderCorners render =
+      pack::renderCorners(mesh.triangles, mesh.cornerUv, mesh.material, V);
+  s.corners = uploadArray(ctx, render.corners, storage);
+  s.renderIndices = uploadArray(ctx, render.indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+  s.renderIndexCount = static_cast<uint32_t>(render.indices.size());
   s.partRanges.clear();
   if (mesh.parts.empty())
     s.partRanges.push_back({0u, s.renderIndexCount, 0u, static_cast<uint32_t>(mesh.lines.size())});
@@ -960,7 +893,7 @@ void Renderer::submit(const FrameInput& frame, const Camera& camera) {
   vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                     VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
   VK_CHECK(vkEndCommandBuffer(cmd));
-  VK_CHECK(vkResetFences(s.ctx->device, 1, &slot.fence));
+  VK_CHECK(vkResetFences(s.ctx->device, 1, slot.fence.ptr()));
   VkCommandBufferSubmitInfo cbi{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO,
                                 .commandBuffer = cmd};
   VkSubmitInfo2 si{.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO_2,

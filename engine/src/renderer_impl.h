@@ -20,18 +20,14 @@ struct Renderer::Impl {
   static constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_UNORM;
   VkFormat depthFormat = VK_FORMAT_D32_SFLOAT;
 
-  // Pipelines.
-  VkDescriptorSetLayout deformSetLayout = VK_NULL_HANDLE, normalsSetLayout = VK_NULL_HANDLE,
-                        faceSetLayout = VK_NULL_HANDLE, pointsSetLayout = VK_NULL_HANDLE;
-  VkPipelineLayout deformLayout = VK_NULL_HANDLE, normalsLayout = VK_NULL_HANDLE,
-                   faceLayout = VK_NULL_HANDLE, pointsLayout = VK_NULL_HANDLE;
-  VkPipeline deformPipeline = VK_NULL_HANDLE, normalsPipeline = VK_NULL_HANDLE,
-             facePipeline = VK_NULL_HANDLE, pointsPipeline = VK_NULL_HANDLE,
-             linesPipeline = VK_NULL_HANDLE;
-  VkDescriptorPool descriptorPool = VK_NULL_HANDLE;
+  // Pipelines (owned: released before ctx, also when the constructor throws part-way).
+  vk::DescriptorSetLayout deformSetLayout, normalsSetLayout, faceSetLayout, pointsSetLayout;
+  vk::PipelineLayout deformLayout, normalsLayout, faceLayout, pointsLayout;
+  vk::Pipeline deformPipeline, normalsPipeline, facePipeline, pointsPipeline, linesPipeline;
+  vk::DescriptorPool descriptorPool;  // frees the sets with it
   VkDescriptorSet deformSet = VK_NULL_HANDLE, normalsSet = VK_NULL_HANDLE, faceSet = VK_NULL_HANDLE,
                   pointsSet = VK_NULL_HANDLE;
-  VkSampler sampler = VK_NULL_HANDLE;
+  vk::Sampler sampler;
 
   // Mesh data.
   bool hasMesh = false;
@@ -67,13 +63,13 @@ struct Renderer::Impl {
   RgbaImage image;
 
   VkCommandBuffer frameCmd = VK_NULL_HANDLE;  // render(), deform(), the window path
-  VkFence frameFence = VK_NULL_HANDLE;
+  vk::Fence frameFence;
 
   // Pipelined offscreen frames (Renderer::submit/collect): each slot has its own command
   // buffer, fence and readback buffer; frame parameters travel inside the command buffer.
   struct Slot {
     VkCommandBuffer cmd = VK_NULL_HANDLE;
-    VkFence fence = VK_NULL_HANDLE;
+    vk::Fence fence;
     vk::Buffer readback;
   };
   std::array<Slot, 2> slots;

@@ -10,8 +10,12 @@ add_executable(test_engine
   test_frame_writer.cpp
   test_render_command.cpp
   test_play_command.cpp
+  test_mesh_packing.cpp
+  test_owned_handles.cpp
 )
 target_link_libraries(test_engine PRIVATE th_engine th_app_engine th_test_support th_warnings)
+# The packing and handle tests reach the engine's private headers (no device needed).
+target_include_directories(test_engine PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 target_compile_definitions(test_engine PRIVATE TH_TALKINGHEAD_EXE="$<TARGET_FILE:talkinghead>")
 add_dependencies(test_engine talkinghead)
 if(TARGET th_default_face)
