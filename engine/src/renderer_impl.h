@@ -102,4 +102,9 @@ struct Renderer::Impl {
                    const VkSemaphoreSubmitInfo* signal = nullptr);
 };
 
+// The window path's way in: it draws with the same passes, then blits `resolved`.
+struct RendererAccess {
+  static Renderer::Impl& passes(Renderer& renderer) { return *renderer.m_impl; }
+};
+
 }  // namespace engine

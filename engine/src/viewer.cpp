@@ -52,7 +52,7 @@ struct Viewer::Impl {
     lastY = y;
   }
 
-  vk::Context& ctx() { return *renderer->impl().ctx; }
+  vk::Context& ctx() { return *RendererAccess::passes(*renderer).ctx; }
   void createSwapchain();
   void destroySwapchain();
 };
@@ -370,7 +370,7 @@ void Viewer::present(const FrameInput& frame, const Camera& camera) {
   if (r != VK_SUCCESS && r != VK_SUBOPTIMAL_KHR)
     vk::fail(r, "vkAcquireNextImageKHR", __FILE__, __LINE__);
 
-  Renderer::Impl& ri = s.renderer->impl();
+  auto& ri = RendererAccess::passes(*s.renderer);
   VkCommandBuffer cmd = ri.beginFrame();
   if (ri.hasMesh) {
     ri.writeFrame(frame);

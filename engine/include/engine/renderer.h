@@ -83,10 +83,11 @@ class Renderer {
   int width() const;
   int height() const;
 
-  struct Impl;
-  Impl& impl() { return *m_impl; }  // for the window path in the same library
-
  private:
+  // The renderer's state and passes (engine/src/renderer_impl.h); the window path reaches
+  // them through RendererAccess, which is defined there too.
+  struct Impl;
+  friend struct RendererAccess;
   std::unique_ptr<Impl> m_impl;
 };
 
