@@ -70,7 +70,7 @@ void upload(engine::Renderer& r, const EditScene& scene, const EditSession& sess
   r.setVisibleParts(EditScene::visibleParts(view.scene));
   r.setFrozenParts(EditScene::kStaticParts);
   r.setMarkedVertices(scene.markedVertices(session, view.scene));
-  r.setCagePositions(scene.cagePositions(session, view.scene, preview));
+  r.setControlPoints(scene.cagePositions(session, view.scene, preview));
 }
 
 int runScript(EditSession& session, const EditArgs& a, const std::vector<nlohmann::json>& actions) {

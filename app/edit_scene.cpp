@@ -81,8 +81,8 @@ engine::DeformableMesh EditScene::mesh(const EditSession& session, const SceneVi
   const int L = calibrate::kLandmarkCount;
   const int total = G + C + Hn + L;
   m.rest.assign(3 * static_cast<size_t>(total), 0.0f);
-  m.cageCount = columnCount();
-  engine::SparseRows& cal = m.calibration;
+  m.controlPointCount = columnCount();
+  engine::SparseRows& cal = m.controlMap;
   cal.offsets.reserve(static_cast<size_t>(total) + 1);
   auto single = [&](int column) {
     cal.offsets.push_back(static_cast<uint32_t>(cal.columns.size()));

@@ -1,6 +1,6 @@
 #pragma once
 // What `talkinghead edit` draws, as ONE engine::DeformableMesh whose calibration map carries
-// every part, so a drag is one setCagePositions() and the next frame shows it:
+// every part, so a drag is one setControlPoints() and the next frame shows it:
 //
 //   part            vertices              row of the map (columns of the "cage" vector)
 //   fitted generic  #G                    e(2C + i) + H_k(i, ·) on columns [0, C)

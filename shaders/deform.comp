@@ -1,6 +1,6 @@
 #version 460
 // Per-vertex deformation, one invocation per vertex:
-//   base_i = Σ_j H_ij·C'_j   (calibration, sparse rows)  or the rest position
+//   base_i = Σ_j H_ij·C'_j   (control map, sparse rows)  or the rest position
 //   p_i    = base_i + Σ_k c_k·D_k,i                      (linear basis, sparse per vertex)
 //   p_i   += w_s·(R_s·p_i + t_s − p_i)  for each rigid slot s, in slot order
 // This is the same math, in the same order, as the CPU reference (faps::FaceRig::deform).
@@ -14,10 +14,10 @@ layout(std430, set = 0, binding = 1) readonly buffer Rest { vec4 rest[]; };
 layout(std430, set = 0, binding = 2) readonly buffer BasisOffsets { uint basisOffsets[]; };
 // xyz: displacement per unit coefficient; w: the coefficient index (uint bits).
 layout(std430, set = 0, binding = 3) readonly buffer BasisEntries { vec4 basisEntries[]; };
-layout(std430, set = 0, binding = 4) readonly buffer CalOffsets { uint calOffsets[]; };
-// x: cage index, y: weight (float bits).
-layout(std430, set = 0, binding = 5) readonly buffer CalEntries { uvec2 calEntries[]; };
-layout(std430, set = 0, binding = 6) readonly buffer Cage { vec4 cage[]; };
+layout(std430, set = 0, binding = 4) readonly buffer MapOffsets { uint mapOffsets[]; };
+// x: control point index, y: weight (float bits).
+layout(std430, set = 0, binding = 5) readonly buffer MapEntries { uvec2 mapEntries[]; };
+layout(std430, set = 0, binding = 6) readonly buffer ControlPoints { vec4 controlPoints[]; };
 layout(std430, set = 0, binding = 7) readonly buffer Skin { SkinSlots skin[]; };
 layout(std430, set = 0, binding = 8) writeonly buffer Out { vec4 positions[]; };
 
@@ -26,11 +26,11 @@ void main() {
   if (i >= frame.vertexCount) return;
 
   vec3 p;
-  if (frame.cageCount > 0u) {
+  if (frame.controlPointCount > 0u) {
     p = vec3(0.0);
-    for (uint e = calOffsets[i]; e < calOffsets[i + 1u]; ++e) {
-      uvec2 entry = calEntries[e];
-      p += uintBitsToFloat(entry.y) * cage[entry.x].xyz;
+    for (uint e = mapOffsets[i]; e < mapOffsets[i + 1u]; ++e) {
+      uvec2 entry = mapEntries[e];
+      p += uintBitsToFloat(entry.y) * controlPoints[entry.x].xyz;
     }
   } else {
     p = rest[i].xyz;

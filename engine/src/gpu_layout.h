@@ -10,7 +10,7 @@ namespace engine::gpu {
 struct FrameParams {
   uint32_t vertexCount;
   uint32_t coefficientCount;
-  uint32_t cageCount;
+  uint32_t controlPointCount;
   uint32_t boneCount;
   float bones[3 * kMaxBones][4];
   float coefficients[kMaxCoefficients];

@@ -44,13 +44,13 @@ void DeformableMesh::validate() const {
     for (int32_t b : skinBone)
       if (b >= boneCount) bad("skin bone index out of range");
   }
-  if (!calibration.offsets.empty()) {
-    if (calibration.offsets.size() != V + 1) bad("calibration must have #V rows");
-    if (calibration.offsets.back() != calibration.columns.size() ||
-        calibration.columns.size() != calibration.values.size())
-      bad("calibration CSR arrays disagree");
-    for (uint32_t c : calibration.columns)
-      if (c >= static_cast<uint32_t>(cageCount)) bad("calibration column out of range");
+  if (!controlMap.offsets.empty()) {
+    if (controlMap.offsets.size() != V + 1) bad("controlMap must have #V rows");
+    if (controlMap.offsets.back() != controlMap.columns.size() ||
+        controlMap.columns.size() != controlMap.values.size())
+      bad("controlMap CSR arrays disagree");
+    for (uint32_t c : controlMap.columns)
+      if (c >= static_cast<uint32_t>(controlPointCount)) bad("controlMap column out of range");
   }
   if (lines.size() % 2) bad("lines must be #L×2");
   for (uint32_t l : lines)
@@ -403,8 +403,9 @@ void Renderer::Impl::updateDescriptors() {
                       .descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                       .pBufferInfo = &infos.back()});
   };
-  const Buffer* deformBuffers[9] = {&frameParams, &rest, &basisOffsets, &basisEntries, &calOffsets,
-                                    &calEntries,  &cage, &skin,         &positions};
+  const Buffer* deformBuffers[9] = {&frameParams,   &rest,       &basisOffsets,
+                                    &basisEntries,  &mapOffsets, &mapEntries,
+                                    &controlPoints, &skin,       &positions};
   for (uint32_t i = 0; i < 9; ++i) add(deformSet, i, *deformBuffers[i]);
   const Buffer* normalBuffers[4] = {&positions, &adjOffsets, &adjEdges, &normals};
   for (uint32_t i = 0; i < 4; ++i) add(normalsSet, i, *normalBuffers[i]);
@@ -436,7 +437,7 @@ Buffer uploadArray(vk::Context& ctx, const std::vector<T>& data, VkBufferUsageFl
 void Renderer::Impl::fillFrameParams(const FrameInput& frame, gpu::FrameParams& p) const {
   p.vertexCount = vertexCount;
   p.coefficientCount = coefficientCount;
-  p.cageCount = cageCount;
+  p.controlPointCount = controlPointCount;
   p.boneCount = boneCount;
   for (uint32_t k = 0; k < coefficientCount; ++k)
     p.coefficients[k] = k < frame.coefficients.size() ? frame.coefficients[k] : 0.0f;
@@ -742,22 +743,23 @@ void Renderer::setMesh(const DeformableMesh& mesh) {
   s.basisOffsets = uploadArray(ctx, basis.offsets, storage);
   s.basisEntries = uploadArray(ctx, basis.entries, storage);
 
-  // Calibration map.
-  s.cageCount = mesh.calibration.offsets.empty() ? 0u : static_cast<uint32_t>(mesh.cageCount);
-  if (s.cageCount > 0) {
-    std::vector<uint32_t> cal(2 * mesh.calibration.columns.size());
-    for (size_t e = 0; e < mesh.calibration.columns.size(); ++e) {
-      cal[2 * e] = mesh.calibration.columns[e];
-      std::memcpy(&cal[2 * e + 1], &mesh.calibration.values[e], 4);
+  // Control map.
+  s.controlPointCount =
+      mesh.controlMap.offsets.empty() ? 0u : static_cast<uint32_t>(mesh.controlPointCount);
+  if (s.controlPointCount > 0) {
+    std::vector<uint32_t> cal(2 * mesh.controlMap.columns.size());
+    for (size_t e = 0; e < mesh.controlMap.columns.size(); ++e) {
+      cal[2 * e] = mesh.controlMap.columns[e];
+      std::memcpy(&cal[2 * e + 1], &mesh.controlMap.values[e], 4);
     }
-    s.calOffsets = uploadArray(ctx, mesh.calibration.offsets, storage);
-    s.calEntries = uploadArray(ctx, cal, storage);
-    s.cage = Buffer(ctx, size_t{s.cageCount} * 16, storage);
-    std::memset(s.cage.mapped, 0, size_t{s.cageCount} * 16);
+    s.mapOffsets = uploadArray(ctx, mesh.controlMap.offsets, storage);
+    s.mapEntries = uploadArray(ctx, cal, storage);
+    s.controlPoints = Buffer(ctx, size_t{s.controlPointCount} * 16, storage);
+    std::memset(s.controlPoints.mapped, 0, size_t{s.controlPointCount} * 16);
   } else {
-    s.calOffsets = Buffer(ctx, 16, storage);
-    s.calEntries = Buffer(ctx, 16, storage);
-    s.cage = Buffer(ctx, 16, storage);
+    s.mapOffsets = Buffer(ctx, 16, storage);
+    s.mapEntries = Buffer(ctx, 16, storage);
+    s.controlPoints = Buffer(ctx, 16, storage);
   }
 
   // Rigid slots.
@@ -812,17 +814,17 @@ void Renderer::setMesh(const DeformableMesh& mesh) {
   s.updateDescriptors();
 }
 
-void Renderer::setCagePositions(const std::vector<float>& cagePositions) {
+void Renderer::setControlPoints(const std::vector<float>& points) {
   Impl& s = *m_impl;
-  if (cagePositions.size() != 3 * size_t{s.cageCount})
+  if (points.size() != 3 * size_t{s.controlPointCount})
     throw std::invalid_argument(
-        "setCagePositions: expected #C×3 = " + std::to_string(3 * s.cageCount) + " floats, got " +
-        std::to_string(cagePositions.size()));
-  vkDeviceWaitIdle(s.ctx->device);  // the previous frame may still read the cage
-  auto* dst = static_cast<float*>(s.cage.mapped);
-  for (uint32_t j = 0; j < s.cageCount; ++j) {
+        "setControlPoints: expected #C×3 = " + std::to_string(3 * s.controlPointCount) +
+        " floats, got " + std::to_string(points.size()));
+  vkDeviceWaitIdle(s.ctx->device);  // the previous frame may still read them
+  auto* dst = static_cast<float*>(s.controlPoints.mapped);
+  for (uint32_t j = 0; j < s.controlPointCount; ++j) {
     for (int c = 0; c < 3; ++c)
-      dst[4 * j + static_cast<uint32_t>(c)] = cagePositions[3 * j + static_cast<uint32_t>(c)];
+      dst[4 * j + static_cast<uint32_t>(c)] = points[3 * j + static_cast<uint32_t>(c)];
     dst[4 * j + 3] = 1.0f;
   }
 }

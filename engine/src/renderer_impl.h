@@ -32,10 +32,10 @@ struct Renderer::Impl {
   // Mesh data.
   bool hasMesh = false;
   bool hasTexture = false;
-  uint32_t vertexCount = 0, renderIndexCount = 0, markedCount = 0, cageCount = 0;
+  uint32_t vertexCount = 0, renderIndexCount = 0, markedCount = 0, controlPointCount = 0;
   uint32_t coefficientCount = 0, boneCount = 0;
-  vk::Buffer frameParams, rest, basisOffsets, basisEntries, calOffsets, calEntries, cage, skin,
-      positions, normals, adjOffsets, adjEdges, corners, renderIndices, marked;
+  vk::Buffer frameParams, rest, basisOffsets, basisEntries, mapOffsets, mapEntries, controlPoints,
+      skin, positions, normals, adjOffsets, adjEdges, corners, renderIndices, marked;
   vk::Image texture;
 
   // Parts: index ranges into renderIndices and lineIndices; which are drawn, and which come

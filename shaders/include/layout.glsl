@@ -10,7 +10,7 @@ const uint kMaxCoefficients = 256u;
 struct FrameParams {
   uint vertexCount;
   uint coefficientCount;
-  uint cageCount;   // 0: the base is the rest positions, else H·C'
+  uint controlPointCount;  // 0: the base is the rest positions, else H·C'
   uint boneCount;
   vec4 bones[3 * kMaxBones];  // 3×4 row-major: rows r0,r1,r2; p' = (r·(p,1))
   float coefficients[kMaxCoefficients];

@@ -51,7 +51,7 @@ const engine::RgbaImage& draw(engine::Renderer& r, const app::EditScene& scene,
                               const app::DragPreview& preview = {}) {
   r.setMesh(scene.mesh(s, v.scene));
   r.setMarkedVertices(scene.markedVertices(s, v.scene));
-  r.setCagePositions(scene.cagePositions(s, v.scene, preview));
+  r.setControlPoints(scene.cagePositions(s, v.scene, preview));
   return r.render(engine::FrameInput{}, app::editCamera(scene, s, v));
 }
 

@@ -3,7 +3,7 @@
 // --show: the parts drawn (default: fitted,cage — the head hidden, as while judging a drag).
 // --no-freeze: redraw the head every frame instead of reusing its layer (Renderer::setFrozenParts).
 // Each frame = the drag's new cage columns (EditScene::cagePositions with a DragPreview, the
-// CPU side of a mouse move) + setCagePositions + a full headless frame (deformation, normals,
+// CPU side of a mouse move) + setControlPoints + a full headless frame (deformation, normals,
 // MSAA render, resolve, readback). The window path blits instead of reading back.
 // Latency: frames between a drag event and a frame whose GPU positions show it (0: the very
 // frame rendered after the event).
@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
   renderer.setMesh(sceneMesh);
   renderer.setVisibleParts(app::EditScene::visibleParts(view.scene));
   if (freeze) renderer.setFrozenParts(app::EditScene::kStaticParts);
-  renderer.setCagePositions(scene.cagePositions(session, view.scene));
+  renderer.setControlPoints(scene.cagePositions(session, view.scene));
   const double uploadMs = ms(t, Clock::now());
   std::printf(
       "device %s (%s), %dx%d, MSAA %d, showing %s; colour refresh after a commit %.1f ms (building "
@@ -118,7 +118,7 @@ int main(int argc, char** argv) {
     const auto a = Clock::now();
     const std::vector<float> columns = scene.cagePositions(session, view.scene, drag);
     const auto b = Clock::now();
-    renderer.setCagePositions(columns);
+    renderer.setControlPoints(columns);
     renderer.render(frame, camera);
     const auto e = Clock::now();
     if (f >= 5) {  // warm-up
@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
   const std::vector<float> still = renderer.deform(frame);
   const app::DragPreview drag{static_cast<int>(j),
                               Eigen::Vector3d(0, 0, 0.05 * session.headHeight()), false};
-  renderer.setCagePositions(scene.cagePositions(session, view.scene, drag));
+  renderer.setControlPoints(scene.cagePositions(session, view.scene, drag));
   const std::vector<float> next = renderer.deform(frame);
   double moved = 0;
   for (size_t i = 0; i < 3 * static_cast<size_t>(session.generic().mesh.V.rows()); ++i)

@@ -98,11 +98,11 @@ inline std::vector<double> cpuDeform(const engine::DeformableMesh& m, const engi
   std::vector<double> p(3 * static_cast<size_t>(V));
   for (int i = 0; i < V; ++i) {
     double q[3] = {m.rest[3 * i], m.rest[3 * i + 1], m.rest[3 * i + 2]};
-    if (!m.calibration.offsets.empty() && cage) {
+    if (!m.controlMap.offsets.empty() && cage) {
       q[0] = q[1] = q[2] = 0;
-      for (uint32_t e = m.calibration.offsets[i]; e < m.calibration.offsets[i + 1]; ++e)
+      for (uint32_t e = m.controlMap.offsets[i]; e < m.controlMap.offsets[i + 1]; ++e)
         for (int c = 0; c < 3; ++c)
-          q[c] += double(m.calibration.values[e]) * (*cage)[3 * m.calibration.columns[e] + c];
+          q[c] += double(m.controlMap.values[e]) * (*cage)[3 * m.controlMap.columns[e] + c];
     }
     for (int k = 0; k < m.coefficientCount; ++k) {
       const double ck = k < static_cast<int>(in.coefficients.size()) ? in.coefficients[k] : 0.0;

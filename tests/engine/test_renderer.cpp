@@ -45,15 +45,15 @@ TEST(EngineRenderer, GpuDeformationMatchesTheContract) {
   EXPECT_EQ(r->validationMessageCount(), 0);
 }
 
-TEST(EngineRenderer, CalibrationMapReproducesRestAndFollowsTheCage) {
+TEST(EngineRenderer, ControlMapReproducesRestAndFollowsTheControlPoints) {
   TH_MAKE_RENDERER(r);
   engine::DeformableMesh mesh = syntheticMesh(8, 12);
-  // Cage: the 8 corners of [-1,1]^3 with trilinear weights (linear precision).
+  // Control points: the 8 corners of [-1,1]^3 with trilinear weights (linear precision).
   std::vector<float> cage;
   for (int c = 0; c < 8; ++c)
     cage.insert(cage.end(), {c & 1 ? 1.f : -1.f, c & 2 ? 1.f : -1.f, c & 4 ? 1.f : -1.f});
-  mesh.cageCount = 8;
-  mesh.calibration.offsets.push_back(0);
+  mesh.controlPointCount = 8;
+  mesh.controlMap.offsets.push_back(0);
   for (int i = 0; i < mesh.vertexCount(); ++i) {
     const float t[3] = {(mesh.rest[3 * i] + 1) / 2, (mesh.rest[3 * i + 1] + 1) / 2,
                         (mesh.rest[3 * i + 2] + 1) / 2};
@@ -61,23 +61,23 @@ TEST(EngineRenderer, CalibrationMapReproducesRestAndFollowsTheCage) {
       const float w =
           (c & 1 ? t[0] : 1 - t[0]) * (c & 2 ? t[1] : 1 - t[1]) * (c & 4 ? t[2] : 1 - t[2]);
       if (w == 0.0f) continue;
-      mesh.calibration.columns.push_back(c);
-      mesh.calibration.values.push_back(w);
+      mesh.controlMap.columns.push_back(c);
+      mesh.controlMap.values.push_back(w);
     }
-    mesh.calibration.offsets.push_back(static_cast<uint32_t>(mesh.calibration.columns.size()));
+    mesh.controlMap.offsets.push_back(static_cast<uint32_t>(mesh.controlMap.columns.size()));
   }
   r->setMesh(mesh);
-  r->setCagePositions(cage);
+  r->setControlPoints(cage);
   const engine::FrameInput neutral;
   std::vector<double> rest(mesh.rest.begin(), mesh.rest.end());
   EXPECT_LT(maxError(r->deform(neutral), rest), 1e-5);
   std::vector<float> moved = cage;
   moved[0] -= 0.5f;
   moved[7 * 3 + 1] += 0.7f;
-  r->setCagePositions(moved);
+  r->setControlPoints(moved);
   EXPECT_LT(maxError(r->deform(syntheticFrame(2)), cpuDeform(mesh, syntheticFrame(2), &moved)),
             2e-5);
-  EXPECT_THROW(r->setCagePositions({1.0f, 2.0f}), std::invalid_argument);
+  EXPECT_THROW(r->setControlPoints({1.0f, 2.0f}), std::invalid_argument);
   EXPECT_EQ(r->validationMessageCount(), 0);
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 // What the engine draws: a triangle mesh whose vertex positions are, every frame,
 //
-//   base  = H·C'                  (optional calibration map, H sparse #V×#C, C' #C×3, live)
-//         | rest                  (when there is no calibration map)
+//   base  = H·C'                  (optional control map, H sparse #V×#C, control points C'
+//                                  #C×3, live)
+//         | rest                  (when there is no control map)
 //   p     = base + B·c            (linear basis B: 3·#V × K, coefficients c: K per frame)
 //   p    += w_s·(R_s·p + t_s − p) for each rigid slot s of the vertex, in slot order
 //
@@ -56,9 +57,10 @@ struct DeformableMesh {
   std::vector<float> skinWeight;
   int boneCount = 0;
 
-  // Optional calibration map H (#V rows, cageCount columns); empty offsets: no map.
-  SparseRows calibration;
-  int cageCount = 0;
+  // Optional linear map H from control points to base positions (#V rows, controlPointCount
+  // columns; e.g. harmonic coordinates of a cage); empty offsets: no map.
+  SparseRows controlMap;
+  int controlPointCount = 0;
 
   // Optional RGBA8 texture, rows top to bottom.
   int textureWidth = 0, textureHeight = 0;

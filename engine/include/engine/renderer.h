@@ -49,8 +49,8 @@ class Renderer {
 
   // Uploads a mesh (replacing any previous one). Throws std::invalid_argument on bad shapes.
   void setMesh(const DeformableMesh& mesh);
-  // Live update of the calibration cage positions C' (#C×3).
-  void setCagePositions(const std::vector<float>& cage);
+  // Live update of the control points C' (#C×3) the control map H carries to the base.
+  void setControlPoints(const std::vector<float>& points);
   // Vertices whose deformed positions the overlay marks (empty: no overlay).
   void setMarkedVertices(const std::vector<uint32_t>& vertices);
 
