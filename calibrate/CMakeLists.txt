@@ -11,19 +11,24 @@ add_library(th_calibrate STATIC
   src/binding_cache.cpp
   src/boundary_harmonic.cpp
   src/cage.cpp
+  src/cage_icp.cpp
   src/cholmod_factor.cpp
   src/fit.cpp
+  src/fold_repair.cpp
   src/fold_untangle.cpp
   src/harmonic.cpp
   src/hole_caps.cpp
-  src/cage_refine.cpp
   src/landmark_slide.cpp
   src/landmarks.cpp
   src/layer_potentials.cpp
   src/mean_value.cpp
   src/measure.cpp
   src/point_triangle.cpp
+  src/rigid_parts.cpp
+  src/surface_projection.cpp
+  src/surface_tightening.cpp
   src/triangle_bvh.cpp
+  src/weight_truncation.cpp
   src/winding_number.cpp
 )
 target_include_directories(th_calibrate PUBLIC include)

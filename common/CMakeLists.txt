@@ -5,6 +5,7 @@ add_library(th_common STATIC
   src/text_lines.cpp
   src/obj_io.cpp
   src/mesh.cpp
+  src/mesh_graph.cpp
   src/json_file.cpp
   src/gltf_io.cpp
   src/staged_folder.cpp

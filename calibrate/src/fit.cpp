@@ -184,7 +184,7 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
       out.foldRepair.V.resize(0, 3);
     }
     stage("repair");
-    // Tightening rounds on the skin (cage_refine.h: tightenToSurface); rounds = 0: none.
+    // Tightening rounds on the skin (surface_tightening.h); rounds = 0: none.
     const auto tighten = [&](const TightenOptions& o, TightenResult* result, const char* name) {
       if (o.rounds > 0)
         out.V = tightenToSurface(out.V, generic.F, generic.V, skin, bvh, inputNormals, heldSkin, o,

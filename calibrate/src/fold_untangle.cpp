@@ -1,5 +1,7 @@
 #include "calibrate/fold_untangle.h"
 
+#include "common/mesh_graph.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
@@ -13,20 +15,13 @@ UntangleResult untangleFolds(th::MatX3d& V, const th::MatX3d& rest, const th::Ma
   assert(static_cast<Eigen::Index>(movable.size()) == V.rows());
   const Eigen::Index n = V.rows();
   std::vector<Eigen::Vector3d> restNormal(static_cast<size_t>(F.rows()));
-  std::vector<std::vector<int>> star(static_cast<size_t>(n)), ring(static_cast<size_t>(n));
+  std::vector<std::vector<int>> star(static_cast<size_t>(n));
+  const std::vector<std::vector<int>> ring = th::vertexNeighbours(F, n);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Eigen::Vector3d a = rest.row(F(f, 0)), b = rest.row(F(f, 1)), c = rest.row(F(f, 2));
     const Eigen::Vector3d nr = (b - a).cross(c - a);
     restNormal[static_cast<size_t>(f)] = nr.norm() > 0 ? Eigen::Vector3d(nr.normalized()) : nr;
-    for (int k = 0; k < 3; ++k) {
-      star[static_cast<size_t>(F(f, k))].push_back(static_cast<int>(f));
-      ring[static_cast<size_t>(F(f, k))].push_back(F(f, (k + 1) % 3));
-      ring[static_cast<size_t>(F(f, k))].push_back(F(f, (k + 2) % 3));
-    }
-  }
-  for (auto& r : ring) {
-    std::sort(r.begin(), r.end());
-    r.erase(std::unique(r.begin(), r.end()), r.end());
+    for (int k = 0; k < 3; ++k) star[static_cast<size_t>(F(f, k))].push_back(static_cast<int>(f));
   }
   // Twice the signed area along the rest normal: < 0 ⇔ inverted.
   const auto signedArea = [&](int f) {

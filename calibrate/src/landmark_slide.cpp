@@ -1,5 +1,6 @@
 #include "calibrate/landmark_slide.h"
 
+#include "calibrate/fold_repair.h"
 #include "calibrate/fold_untangle.h"
 #include "common/stopwatch.h"
 

@@ -80,7 +80,7 @@ TEST(FitRefined, BeatsThePaperOnASharedHead) {
 #include <algorithm>
 #include <map>
 
-#include "calibrate/cage_refine.h"
+#include "calibrate/fold_repair.h"
 #include "common/obj_io.h"
 #include "face_folder.h"
 #include "faps/fap_table.h"

@@ -6,8 +6,9 @@
 
 #include <algorithm>
 
-#include "calibrate/cage_refine.h"
+#include "calibrate/fold_repair.h"
 #include "calibrate/fold_untangle.h"
+#include "calibrate/surface_tightening.h"
 #include "calibrate/triangle_bvh.h"
 #include "grid_mesh.h"
 #include "synthetic_cage.h"

@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "calibrate/fold_repair.h"
 #include "calibrate/landmark_slide.h"
+#include "calibrate/rigid_parts.h"
 #include "grid_mesh.h"
 
 namespace {

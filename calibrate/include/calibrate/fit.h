@@ -12,11 +12,15 @@
 
 #include "calibrate/binding_cache.h"
 #include "calibrate/cage.h"
-#include "calibrate/cage_refine.h"
+#include "calibrate/cage_icp.h"
+#include "calibrate/fold_repair.h"
 #include "calibrate/fold_untangle.h"
 #include "calibrate/harmonic.h"
 #include "calibrate/landmark_slide.h"
 #include "calibrate/landmarks.h"
+#include "calibrate/rigid_parts.h"
+#include "calibrate/surface_projection.h"
+#include "calibrate/surface_tightening.h"
 #include "common/mesh.h"
 
 namespace calibrate {
@@ -29,7 +33,7 @@ enum class Rescale {
 
 enum class FitMethod {
   Paper,  // the paper: input cage by ray-cast distance reduction, p' = H·C', bounding-box rescale
-  Refined,  // the paper's cage, then optimised so the face hugs the input (cage_refine.h)
+  Refined,  // the paper's cage, then optimised so the face hugs the input (cage_icp.h)
 };
 
 struct FitOptions {
@@ -42,7 +46,8 @@ struct FitOptions {
   // Refined: H truncated to this many weights per vertex (renormalised) for the optimisation
   // and for the refined face itself; the truncation's row mass is reported.
   int refineWeightsPerVertex = 32;
-  bool projectToSurface = true;  // refined: the last, small surface projection (cage_refine.h)
+  bool projectToSurface =
+      true;  // refined: the last, small surface projection (surface_projection.h)
   ProjectOptions project;
   // refined: pull the face back toward a reference (the refined cage's face, else the
   // paper's H·C') wherever it folds a triangle the paper's fit does not (repairFolds), so
@@ -56,7 +61,7 @@ struct FitOptions {
   // repairFolds, which would otherwise pull their whole neighbourhood back.
   bool untangleFolds = true;
   // refined: project → untangle → repair rounds, each toward the previous fold-free result
-  // (cage_refine.h: tightenToSurface); rounds = 0 turns it off. One round before the landmark
+  // (surface_tightening.h); rounds = 0 turns it off. One round before the landmark
   // slide, then three held (slideTighten) and four sampled rounds (sampleTighten) after it; five
   // before and three after left ear lobes 1 % off their landmarks (calibrate/README.md).
   TightenOptions tighten = [] {

@@ -3,7 +3,7 @@
 // vertices a short way, before any repair pulls whole neighbourhoods back toward a far reference.
 //
 // Why: the surface projection leaves a few inverted triangles on the ears, eyelids and mouth
-// corners (tens on the shared heads). repairFolds (cage_refine.h) blends the corners of each fold
+// corners (tens on the shared heads). repairFolds (fold_repair.h) blends the corners of each fold
 // and their rings back toward the paper's fit; one fold on an ear rim cascades there over
 // hundreds of vertices (ict_identity_s7: 991 vertices, the fit→input max from 1.97 % to 4.51 %
 // of the head height). Almost every such fold is a sliver flipped by the closest-point pull,

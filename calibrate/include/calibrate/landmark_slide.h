@@ -26,7 +26,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "calibrate/cage_refine.h"
+#include "calibrate/landmark_constraint.h"
 #include "calibrate/triangle_bvh.h"
 #include "common/mesh.h"
 
