@@ -24,6 +24,7 @@ add_library(th_calibrate STATIC
   src/mean_value.cpp
   src/measure.cpp
   src/point_triangle.cpp
+  src/refined_fit.cpp
   src/rigid_parts.cpp
   src/surface_projection.cpp
   src/surface_tightening.cpp

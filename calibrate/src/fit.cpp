@@ -1,7 +1,8 @@
 #include "calibrate/fit.h"
 
 #include <algorithm>
-#include <chrono>
+
+#include "calibrate/refined_fit.h"
 
 #include "common/error.h"
 #include "common/stopwatch.h"
@@ -92,121 +93,8 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
               .transpose();
   }
   out.deformSeconds = th::secondsSince(t0);
-  if (options.method == FitMethod::Refined) {
-    t0 = Clock::now();
-    out.paperV = out.V;
-    const SparseWeights Hs =
-        truncateWeights(binding.H, options.refineWeightsPerVertex, 0.0, &out.truncatedMass);
-    // The skin hugs the input; separate parts (eyeballs, teeth, tongue) follow the cage.
-    int components = 0;
-    const std::vector<int> label =
-        th::connectedComponents(generic.vertexCount(), generic.F, &components);
-    std::vector<bool> skin(label.size());
-    for (size_t i = 0; i < label.size(); ++i) skin[i] = label[i] == 0;
-    std::vector<LandmarkConstraint> held;
-    for (const Landmark& g : genericLandmarks.points) {
-      const Landmark* target = inputLandmarks.find(g.name);
-      if (g.vertex >= 0 && target) held.push_back({g.vertex, target->position});
-    }
-    const TriangleBvh bvh(input.V, input.F);
-    const th::MatX3d inputNormals = th::vertexNormals(input.V, input.F);
-    RefineResult refined = refineCage(out.deformed, Hs, out.inputCage.V, out.inputCage.F, generic.F,
-                                      skin, bvh, inputNormals, held, options.refine);
-    Clock::time_point lap = t0;
-    const auto stage = [&](const char* name) {
-      const Clock::time_point now = Clock::now();
-      out.refineStages.emplace_back(name, std::chrono::duration<double>(now - lap).count());
-      lap = now;
-    };
-    stage("cage");
-    out.refineIterations = refined.iterations;
-    out.inputCage.V = refined.cage;
-    out.V = refined.V;
-    out.rigidParts = followCageRigidly(out.V, generic.V, label);
-    const th::MatX3d cageV = out.V;
-    // Landmarks on parts (the pupils on eyeballs) moved their part through the cage; the
-    // projection moves skin only.
-    std::vector<LandmarkConstraint> heldSkin;
-    for (const LandmarkConstraint& l : held)
-      if (skin[static_cast<size_t>(l.vertex)]) heldSkin.push_back(l);
-    if (options.projectToSurface)
-      out.V = projectToSurface(out.V, generic.F, skin, bvh, inputNormals, heldSkin, options.project,
-                               &generic.V);
-    stage("project");
-    if (options.untangleFolds)
-      out.untangle = untangleFolds(out.V, generic.V, out.deformed, generic.F, skin);
-    if (options.repairFolds) {
-      const std::vector<bool>& movable = skin;
-      // Two candidates, both folding nothing the paper's fit does not:
-      //  A. toward the refined cage's face (nearer the input and the landmarks than the
-      //     paper's), with the feature points held or not; it may itself fold a few triangles
-      //     that untangling leaves, which then go toward the paper's fit, first with the
-      //     feature points held, else without;
-      //  B. toward the paper's fit.
-      // The one with fewer inversions wins, then the one nearer the landmarks.
-      const auto landmarkMax = [&](const th::MatX3d& X) {
-        double worst = 0;
-        for (const LandmarkConstraint& l : held)
-          worst = std::max(worst, (X.row(l.vertex).transpose() - l.target).norm());
-        return worst;
-      };
-      const auto towardPaper = [&](const th::MatX3d& X, const std::vector<bool>& mask) {
-        return repairFolds(X, out.deformed, generic.V, generic.F, mask);
-      };
-      const th::MatX3d projected = out.V;
-      out.foldRepair = towardPaper(projected, movable);
-      out.V = out.foldRepair.V;
-      if (options.repairTowardCage) {
-        std::vector<bool> aroundLandmarks = movable;
-        for (const LandmarkConstraint& l : heldSkin)
-          aroundLandmarks[static_cast<size_t>(l.vertex)] = false;
-        const std::initializer_list<const std::vector<bool>*> masks = {&aroundLandmarks, &movable};
-        for (const std::vector<bool>* first : masks) {
-          FoldRepairResult a = repairFolds(projected, cageV, generic.V, generic.F, *first);
-          for (const std::vector<bool>* mask : masks) {
-            if (a.inverted == 0) break;
-            FoldRepairResult next = towardPaper(a.V, *mask);
-            if (next.inverted >= a.inverted && mask == &aroundLandmarks) continue;
-            next.newInversions = a.newInversions;
-            next.verticesPulled += a.verticesPulled;
-            next.rounds += a.rounds;
-            next.untangleRounds += a.untangleRounds;
-            a = std::move(next);
-          }
-          if (a.inverted < out.foldRepair.inverted ||
-              (a.inverted == out.foldRepair.inverted && landmarkMax(a.V) < landmarkMax(out.V))) {
-            out.foldRepair = std::move(a);
-            out.V = out.foldRepair.V;
-            out.repairedTowardCage = true;
-          }
-        }
-      }
-      out.foldRepair.V.resize(0, 3);
-    }
-    stage("repair");
-    // Tightening rounds on the skin (surface_tightening.h); rounds = 0: none.
-    const auto tighten = [&](const TightenOptions& o, TightenResult* result, const char* name) {
-      if (o.rounds > 0)
-        out.V = tightenToSurface(out.V, generic.F, generic.V, skin, bvh, inputNormals, heldSkin, o,
-                                 result);
-      stage(name);
-    };
-    tighten(options.tighten, &out.tighten, "tighten");
-    if (options.slideToLandmarks) {
-      out.slide = slideToLandmarks(out.V, generic.F, generic.V, skin, heldSkin, bvh, options.slide);
-      out.V = out.slide.V;
-      out.slide.V.resize(0, 3);
-      stage("slide");
-      // The slide leaves the skin where its faded re-projection could put it: tighten it
-      // again, the feature points now held firmly on their landmarks.
-      tighten(options.slideTighten, &out.slideTighten, "slide_tighten");
-    }
-    tighten(options.sampleTighten, &out.sampleTighten, "sample_tighten");
-    if (options.slideToLandmarks) out.partsPlaced = placePartsOnLandmarks(out.V, label, held);
-    out.deformed = out.V;
-    out.rescaleFactor = Eigen::Vector3d::Ones();
-    out.refineSeconds = th::secondsSince(t0);
-  }
+  if (options.method == FitMethod::Refined)
+    runRefinedFit(binding, generic, genericLandmarks, input, inputLandmarks, options, out);
   return out;
 }
 

@@ -7,6 +7,7 @@ add_executable(test_calibrate
   test_harmonic.cpp
   test_landmark_slide.cpp
   test_measure.cpp
+  test_refined_fit.cpp
   test_rigid_parts.cpp
   test_surface_projection.cpp
   test_triangle_bvh.cpp
