@@ -33,7 +33,7 @@ enum class Rescale {
 
 enum class FitMethod {
   Paper,  // the paper: input cage by ray-cast distance reduction, p' = H·C', bounding-box rescale
-  Refined,  // the paper's cage, then optimised so the face hugs the input (cage_icp.h)
+  Refined,  // the paper's cage, then optimised so the face hugs the input (refined_fit.h)
 };
 
 struct FitOptions {
@@ -62,8 +62,8 @@ struct FitOptions {
   bool untangleFolds = true;
   // refined: project → untangle → repair rounds, each toward the previous fold-free result
   // (surface_tightening.h); rounds = 0 turns it off. One round before the landmark
-  // slide, then three held (slideTighten) and four sampled rounds (sampleTighten) after it; five
-  // before and three after left ear lobes 1 % off their landmarks (calibrate/README.md).
+  // slide, then three held (slideTighten) and four sampled rounds (sampleTighten) after it
+  // (docs/refined-fit.md).
   TightenOptions tighten = [] {
     TightenOptions o;
     o.rounds = 1;
@@ -91,9 +91,8 @@ struct FitOptions {
   // (ProjectOptions::faceSampleWeight), which pulls triangle interiors onto curved and creased
   // skin where vertex-only rounds leave chords (the fit→input max), with the feature points
   // held: not moved by the untangling, so the rounds keep every landmark where the slide and
-  // the rounds before put it (rounds = 0: off). Four rounds at weight 12 (calibrate/README.md,
-  // "Face samples", "Corner-only repair"): fit→input max ≤ 1.78 % on the six shared heads and
-  // six unseen warps at MeshLab's default sampling.
+  // the rounds before put it (rounds = 0: off). Four rounds at weight 12 (docs/refined-fit.md,
+  // "Face samples", "Corner-only repair").
   TightenOptions sampleTighten = [] {
     TightenOptions o;
     o.rounds = 4;

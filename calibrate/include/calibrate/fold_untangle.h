@@ -1,12 +1,12 @@
 #pragma once
-// Local fold untangling for the refined fit (issue 7): removes inverted triangles by moving single
-// vertices a short way, before any repair pulls whole neighbourhoods back toward a far reference.
+// Local fold untangling for the refined fit (refined_fit.h, stage "repair"): removes inverted
+// triangles by moving single vertices a short way, before any repair pulls whole neighbourhoods
+// back toward a far reference.
 //
 // Why: the surface projection leaves a few inverted triangles on the ears, eyelids and mouth
-// corners (tens on the shared heads). repairFolds (fold_repair.h) blends the corners of each fold
-// and their rings back toward the paper's fit; one fold on an ear rim cascades there over
-// hundreds of vertices (ict_identity_s7: 991 vertices, the fit→input max from 1.97 % to 4.51 %
-// of the head height). Almost every such fold is a sliver flipped by the closest-point pull,
+// corners. repairFolds (fold_repair.h) blends the corners of each fold and their rings back
+// toward the paper's fit, and one fold on an ear rim cascades there over hundreds of vertices
+// (docs/refined-fit.md). Almost every such fold is a sliver flipped by the closest-point pull,
 // which moving one of its corners within its own 1-ring undoes.
 //
 // A triangle is inverted as in invertedTriangles: its normal in V against its normal in `rest`.
@@ -15,10 +15,9 @@
 // m plus the vertex's uniform differential coordinate in `reference` (δ = r_v − mean of r's
 // ring), which restores the reference's local shape where the umbrella would flatten a curl
 // (ear rims); and the mirror image 2m − x, which flips back a corner pulled through its ring
-// (the large folds under the ICT heads' ears, 10× their rest area: ict_identity_s1 f1622). The
+// (large folds, many times their rest area). The
 // best candidate is kept when the vertex's star then inverts fewer triangles, or as many with
-// less than 90 % of the inverted area; sweeps repeat while something moves. (Moving a corner
-// together with its 1-ring when no single corner helps was tried: no fold fewer on any head.)
+// less than 90 % of the inverted area; sweeps repeat while something moves.
 // Vertex order and F unchanged; only `movable` vertices move.
 #include <vector>
 

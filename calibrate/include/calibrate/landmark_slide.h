@@ -1,7 +1,7 @@
 #pragma once
-// Landmark slide: a late step of the refined fit (fit.cpp; tightening rounds follow it), which
-// puts the feature points of the fitted face exactly on the input's landmarks (issue 7: ≤ 0.5 %
-// of the head height) without folding the skin around them.
+// Landmark slide: a late stage of the refined fit (refined_fit.h, stage "slide"; tightening
+// rounds follow it), which puts the feature points of the fitted face on the input's landmarks
+// without folding the skin around them (docs/refined-fit.md has what it measured).
 //
 // The earlier stages hold the landmarks only moderately, because an exact hold inside the cage
 // or projection solves folds the skin wherever the generic's and the input's features disagree

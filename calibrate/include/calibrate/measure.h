@@ -31,8 +31,8 @@ OneSidedDistance oneSidedDistance(const th::Mesh& A, const th::Mesh& B,
 HausdorffDistance hausdorffDistance(const th::Mesh& A, const th::Mesh& B,
                                     const SamplingOptions& options = {});
 
-// A→B split by where each sample's closest point on B lies (issue 7: how much of input→fit is
-// input geometry the fitted generic has no counterpart for). The same samples as
+// A→B split by where each sample's closest point on B lies (how much of input→fit is input
+// geometry the fitted generic has no counterpart for). The same samples as
 // oneSidedDistance (same options), so `all` is its result and the three parts partition it:
 //  - beyondBorder: the closest point is on an open border of B (an edge with one face, or a
 //    vertex on one): the sample lies past where B ends (a neck longer than the generic's, the

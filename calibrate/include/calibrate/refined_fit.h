@@ -1,7 +1,7 @@
 #pragma once
 // The refined fit (FitMethod::Refined) as named stages, in the order fitGeneric runs them on
-// the paper's fit (Tóth & Kunkli §4.6–4.7, fit.h); docs/refined-fit.md has why each stage is
-// there and what it measured on the shared heads.
+// the paper's fit (Tóth & Kunkli §4.6–4.7, fit.h); why each stage is there and what it
+// measured: docs/refined-fit.md.
 //   cage      truncateWeights → refineCage → followCageRigidly  (weight_truncation.h,
 //             cage_icp.h, rigid_parts.h)
 //   project   projectToSurface on the skin, fold-guarded        (surface_projection.h)
