@@ -7,6 +7,7 @@
 
 #include "calibrate/parallel.h"
 #include "common/mesh_graph.h"
+#include "surface_pair.h"
 
 namespace calibrate {
 namespace {
@@ -105,15 +106,11 @@ RefineResult refineCage(const th::MatX3d& P0, const SparseWeights& H, const th::
     parallelFor(nv, [&](long long i) {
       if (!dataMask[static_cast<size_t>(i)]) return;
       const Eigen::Vector3d p = P.row(i).transpose();
-      const SurfacePoint sp = input.closest(p, hint[static_cast<size_t>(i)]);
-      hint[static_cast<size_t>(i)] = sp.face;
-      if (sp.face < 0 || sp.distance > maxDistance) return;
-      Eigen::Vector3d n = Eigen::Vector3d::Zero();
-      for (int k = 0; k < 3; ++k)
-        n += sp.barycentric[k] * inputNormals.row(input.faces()(sp.face, k)).transpose();
-      if (n.norm() == 0) return;
-      n.normalize();
-      if (fittedNormals.row(i).dot(n) < options.minNormalDot) return;
+      const auto pair = closestPair(input, inputNormals, p, hint[static_cast<size_t>(i)],
+                                    maxDistance, fittedNormals.row(i), options.minNormalDot);
+      if (!pair) return;
+      const SurfacePoint& sp = pair->point;
+      const Eigen::Vector3d& n = pair->normal;
       const Eigen::Vector3d d = sp.point - p;
       const double sigma = 0.5 * maxDistance;
       w(i) = std::exp(-(sp.distance * sp.distance) / (sigma * sigma));  // robust (Welsch) weight

@@ -7,6 +7,7 @@
 #include "calibrate/fold_repair.h"
 #include "calibrate/parallel.h"
 #include "common/mesh_graph.h"
+#include "surface_pair.h"
 
 namespace calibrate {
 namespace {
@@ -61,12 +62,6 @@ th::MatX3d ProjectionSystem::project(const th::MatX3d& V, const std::vector<bool
       if (take) sampled.push_back(static_cast<int>(f));
     }
   }
-  const auto interpolatedNormal = [&](const SurfacePoint& sp) {
-    Eigen::Vector3d nin = Eigen::Vector3d::Zero();
-    for (int k = 0; k < 3; ++k)
-      nin += sp.barycentric[k] * inputNormals.row(input.faces()(sp.face, k)).transpose();
-    return nin;
-  };
   std::vector<int> hint(static_cast<size_t>(n), -1), sampleHint(sampled.size(), -1);
   for (int pass = 0; pass < options.passes; ++pass) {
     const th::MatX3d normals = th::vertexNormals(P, F);
@@ -76,13 +71,11 @@ th::MatX3d ProjectionSystem::project(const th::MatX3d& V, const std::vector<bool
     parallelFor(n, [&](long long i) {
       if (!dataMask[static_cast<size_t>(i)]) return;
       const Eigen::Vector3d p = P.row(i).transpose();
-      const SurfacePoint sp = input.closest(p, hint[static_cast<size_t>(i)]);
-      hint[static_cast<size_t>(i)] = sp.face;
-      if (sp.face < 0 || sp.distance > maxDistance) return;
-      const Eigen::Vector3d nin = interpolatedNormal(sp);
-      if (nin.norm() == 0 || normals.row(i).dot(nin.normalized()) < options.minNormalDot) return;
+      const auto pair = closestPair(input, inputNormals, p, hint[static_cast<size_t>(i)],
+                                    maxDistance, normals.row(i), options.minNormalDot);
+      if (!pair) return;
       w(i) = 1.0;
-      residual.row(i) = (sp.point - p).transpose();
+      residual.row(i) = (pair->point.point - p).transpose();
     });
     // Per face sample: weight (0: rejected) and residual.
     const long long nSamples = static_cast<long long>(sampled.size());
@@ -94,13 +87,12 @@ th::MatX3d ProjectionSystem::project(const th::MatX3d& V, const std::vector<bool
       const Eigen::Vector3d nf = (b - a).cross(c - a);
       if (nf.norm() == 0) return;
       const Eigen::Vector3d centroid = (a + b + c) / 3;
-      const SurfacePoint sp = input.closest(centroid, sampleHint[static_cast<size_t>(s)]);
-      sampleHint[static_cast<size_t>(s)] = sp.face;
-      if (sp.face < 0 || sp.distance > maxDistance) return;
-      const Eigen::Vector3d nin = interpolatedNormal(sp);
-      if (nin.norm() == 0 || nf.normalized().dot(nin.normalized()) < options.minNormalDot) return;
+      const auto pair =
+          closestPair(input, inputNormals, centroid, sampleHint[static_cast<size_t>(s)],
+                      maxDistance, nf.normalized(), options.minNormalDot);
+      if (!pair) return;
       sampleW(s) = options.faceSampleWeight;
-      sampleResidual.row(s) = (sp.point - centroid).transpose();
+      sampleResidual.row(s) = (pair->point.point - centroid).transpose();
     });
     // The samples' rows as normal-matrix blocks (inside LᵀL's pattern: a face's corners are
     // neighbours) and right-hand sides. A sample on a face with a frozen corner would pull that
