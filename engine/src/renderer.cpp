@@ -12,6 +12,7 @@
 #include "face_vert.h"
 #include "lines_frag.h"
 #include "lines_vert.h"
+#include "mesh_packing.h"
 #include "normals_comp.h"
 #include "points_frag.h"
 #include "points_vert.h"
@@ -43,13 +44,13 @@ void DeformableMesh::validate() const {
     for (int32_t b : skinBone)
       if (b >= boneCount) bad("skin bone index out of range");
   }
-  if (!calibration.offsets.empty()) {
-    if (calibration.offsets.size() != V + 1) bad("calibration must have #V rows");
-    if (calibration.offsets.back() != calibration.columns.size() ||
-        calibration.columns.size() != calibration.values.size())
-      bad("calibration CSR arrays disagree");
-    for (uint32_t c : calibration.columns)
-      if (c >= static_cast<uint32_t>(cageCount)) bad("calibration column out of range");
+  if (!controlMap.offsets.empty()) {
+    if (controlMap.offsets.size() != V + 1) bad("controlMap must have #V rows");
+    if (controlMap.offsets.back() != controlMap.columns.size() ||
+        controlMap.columns.size() != controlMap.values.size())
+      bad("controlMap CSR arrays disagree");
+    for (uint32_t c : controlMap.columns)
+      if (c >= static_cast<uint32_t>(controlPointCount)) bad("controlMap column out of range");
   }
   if (lines.size() % 2) bad("lines must be #L×2");
   for (uint32_t l : lines)
@@ -90,15 +91,14 @@ Renderer::Impl::Impl(const RendererOptions& opts) : options(opts) {
   samples = (wanted >= 4 && (supported & VK_SAMPLE_COUNT_4_BIT)) ? VK_SAMPLE_COUNT_4_BIT
                                                                  : VK_SAMPLE_COUNT_1_BIT;
   VkDevice dev = ctx->device;
-  VkFenceCreateInfo fi{.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-  VK_CHECK(vkCreateFence(dev, &fi, nullptr, &frameFence));
+  frameFence = vk::createFence(dev);
   VkCommandBufferAllocateInfo ai{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO,
                                  .commandPool = ctx->commandPool,
                                  .level = VK_COMMAND_BUFFER_LEVEL_PRIMARY,
                                  .commandBufferCount = 1};
   VK_CHECK(vkAllocateCommandBuffers(dev, &ai, &frameCmd));
   for (Slot& slot : slots) {
-    VK_CHECK(vkCreateFence(dev, &fi, nullptr, &slot.fence));
+    slot.fence = vk::createFence(dev);
     VK_CHECK(vkAllocateCommandBuffers(dev, &ai, &slot.cmd));
   }
   VkSamplerCreateInfo si{
@@ -111,7 +111,9 @@ Renderer::Impl::Impl(const RendererOptions& opts) : options(opts) {
       .addressModeV = VK_SAMPLER_ADDRESS_MODE_REPEAT,
       .addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT,
       .maxLod = VK_LOD_CLAMP_NONE};
-  VK_CHECK(vkCreateSampler(dev, &si, nullptr, &sampler));
+  VkSampler rawSampler;
+  VK_CHECK(vkCreateSampler(dev, &si, nullptr, &rawSampler));
+  sampler = vk::Sampler(dev, rawSampler);
   frameParams = Buffer(*ctx, sizeof(gpu::FrameParams),
                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT);
   std::memset(frameParams.mapped, 0, sizeof(gpu::FrameParams));
@@ -123,35 +125,14 @@ Renderer::Impl::Impl(const RendererOptions& opts) : options(opts) {
 }
 
 Renderer::Impl::~Impl() {
-  if (!ctx || !ctx->device) return;
-  VkDevice dev = ctx->device;
-  vkDeviceWaitIdle(dev);
-  for (VkPipeline p :
-       {deformPipeline, normalsPipeline, facePipeline, pointsPipeline, linesPipeline})
-    if (p) vkDestroyPipeline(dev, p, nullptr);
-  for (VkPipelineLayout l : {deformLayout, normalsLayout, faceLayout, pointsLayout})
-    if (l) vkDestroyPipelineLayout(dev, l, nullptr);
-  for (VkDescriptorSetLayout l :
-       {deformSetLayout, normalsSetLayout, faceSetLayout, pointsSetLayout})
-    if (l) vkDestroyDescriptorSetLayout(dev, l, nullptr);
-  if (descriptorPool) vkDestroyDescriptorPool(dev, descriptorPool, nullptr);
-  if (sampler) vkDestroySampler(dev, sampler, nullptr);
-  if (frameFence) vkDestroyFence(dev, frameFence, nullptr);
-  for (Slot& slot : slots) {
-    if (slot.fence) vkDestroyFence(dev, slot.fence, nullptr);
-    slot.readback.reset();
-  }
-  // Buffers and images release themselves (members) before ctx, which is declared first.
-  for (Buffer* b : {&frameParams, &rest, &basisOffsets, &basisEntries, &calOffsets, &calEntries,
-                    &cage, &skin, &positions, &normals, &adjOffsets, &adjEdges, &corners,
-                    &renderIndices, &lineIndices, &marked})
-    b->reset();
-  for (Image* i : {&texture, &msaaColor, &depth, &resolved, &layerColor, &layerDepth}) i->reset();
+  // The members release themselves (in reverse order, ctx last: it is declared first) once
+  // the device has finished with them.
+  if (ctx && ctx->device) vkDeviceWaitIdle(ctx->device);
 }
 
 namespace {
-VkDescriptorSetLayout storageLayout(VkDevice dev, uint32_t count, VkShaderStageFlags stages,
-                                    bool withSampler = false) {
+vk::DescriptorSetLayout storageLayout(VkDevice dev, uint32_t count, VkShaderStageFlags stages,
+                                      bool withSampler = false) {
   std::vector<VkDescriptorSetLayoutBinding> b;
   for (uint32_t i = 0; i < count; ++i)
     b.push_back({i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, stages, nullptr});
@@ -163,11 +144,11 @@ VkDescriptorSetLayout storageLayout(VkDevice dev, uint32_t count, VkShaderStageF
                                      .pBindings = b.data()};
   VkDescriptorSetLayout l;
   VK_CHECK(vkCreateDescriptorSetLayout(dev, &ci, nullptr, &l));
-  return l;
+  return {dev, l};
 }
 
-VkPipelineLayout pipelineLayout(VkDevice dev, VkDescriptorSetLayout set, uint32_t pushBytes,
-                                VkShaderStageFlags pushStages) {
+vk::PipelineLayout pipelineLayout(VkDevice dev, VkDescriptorSetLayout set, uint32_t pushBytes,
+                                  VkShaderStageFlags pushStages) {
   VkPushConstantRange range{pushStages, 0, pushBytes};
   VkPipelineLayoutCreateInfo ci{.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO,
                                 .setLayoutCount = 1,
@@ -176,12 +157,12 @@ VkPipelineLayout pipelineLayout(VkDevice dev, VkDescriptorSetLayout set, uint32_
                                 .pPushConstantRanges = pushBytes ? &range : nullptr};
   VkPipelineLayout l;
   VK_CHECK(vkCreatePipelineLayout(dev, &ci, nullptr, &l));
-  return l;
+  return {dev, l};
 }
 
-VkPipeline computePipeline(VkDevice dev, VkPipelineLayout layout, const uint32_t* code,
-                           size_t bytes) {
-  VkShaderModule m = vk::createShader(dev, code, bytes);
+vk::Pipeline computePipeline(VkDevice dev, VkPipelineLayout layout, const uint32_t* code,
+                             size_t bytes) {
+  const vk::ShaderModule m = vk::createShader(dev, code, bytes);
   VkComputePipelineCreateInfo ci{
       .sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO,
       .stage = {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
@@ -191,9 +172,8 @@ VkPipeline computePipeline(VkDevice dev, VkPipelineLayout layout, const uint32_t
       .layout = layout};
   VkPipeline p;
   VkResult r = vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &p);
-  vkDestroyShaderModule(dev, m, nullptr);
   if (r != VK_SUCCESS) vk::fail(r, "vkCreateComputePipelines", __FILE__, __LINE__);
-  return p;
+  return {dev, p};
 }
 
 struct GraphicsDesc {
@@ -205,10 +185,11 @@ struct GraphicsDesc {
   bool depthTest;
 };
 
-VkPipeline graphicsPipeline(VkDevice dev, VkPipelineLayout layout, const GraphicsDesc& d,
-                            VkSampleCountFlagBits samples, VkFormat color, VkFormat depth) {
-  VkShaderModule vs = vk::createShader(dev, d.vert, d.vertBytes);
-  VkShaderModule fs = vk::createShader(dev, d.frag, d.fragBytes);
+vk::Pipeline graphicsPipeline(VkDevice dev, VkPipelineLayout layout, const GraphicsDesc& d,
+                              VkSampleCountFlagBits samples, VkFormat color, VkFormat depth) {
+  // Owned: a throw creating the second module or the pipeline releases the first.
+  const vk::ShaderModule vs = vk::createShader(dev, d.vert, d.vertBytes);
+  const vk::ShaderModule fs = vk::createShader(dev, d.frag, d.fragBytes);
   VkPipelineShaderStageCreateInfo stages[2] = {
       {.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
        .stage = VK_SHADER_STAGE_VERTEX_BIT,
@@ -273,10 +254,8 @@ VkPipeline graphicsPipeline(VkDevice dev, VkPipelineLayout layout, const Graphic
                                   .layout = layout};
   VkPipeline p;
   VkResult r = vkCreateGraphicsPipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &p);
-  vkDestroyShaderModule(dev, vs, nullptr);
-  vkDestroyShaderModule(dev, fs, nullptr);
   if (r != VK_SUCCESS) vk::fail(r, "vkCreateGraphicsPipelines", __FILE__, __LINE__);
-  return p;
+  return {dev, p};
 }
 }  // namespace
 
@@ -314,7 +293,9 @@ void Renderer::Impl::createPipelines() {
                                  .maxSets = 4,
                                  .poolSizeCount = 2,
                                  .pPoolSizes = sizes};
-  VK_CHECK(vkCreateDescriptorPool(dev, &pci, nullptr, &descriptorPool));
+  VkDescriptorPool pool;
+  VK_CHECK(vkCreateDescriptorPool(dev, &pci, nullptr, &pool));
+  descriptorPool = vk::DescriptorPool(dev, pool);
   VkDescriptorSetLayout layouts[4] = {deformSetLayout, normalsSetLayout, faceSetLayout,
                                       pointsSetLayout};
   VkDescriptorSet sets[4];
@@ -422,8 +403,9 @@ void Renderer::Impl::updateDescriptors() {
                       .descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
                       .pBufferInfo = &infos.back()});
   };
-  const Buffer* deformBuffers[9] = {&frameParams, &rest, &basisOffsets, &basisEntries, &calOffsets,
-                                    &calEntries,  &cage, &skin,         &positions};
+  const Buffer* deformBuffers[9] = {&frameParams,   &rest,       &basisOffsets,
+                                    &basisEntries,  &mapOffsets, &mapEntries,
+                                    &controlPoints, &skin,       &positions};
   for (uint32_t i = 0; i < 9; ++i) add(deformSet, i, *deformBuffers[i]);
   const Buffer* normalBuffers[4] = {&positions, &adjOffsets, &adjEdges, &normals};
   for (uint32_t i = 0; i < 4; ++i) add(normalsSet, i, *normalBuffers[i]);
@@ -455,7 +437,7 @@ Buffer uploadArray(vk::Context& ctx, const std::vector<T>& data, VkBufferUsageFl
 void Renderer::Impl::fillFrameParams(const FrameInput& frame, gpu::FrameParams& p) const {
   p.vertexCount = vertexCount;
   p.coefficientCount = coefficientCount;
-  p.cageCount = cageCount;
+  p.controlPointCount = controlPointCount;
   p.boneCount = boneCount;
   for (uint32_t k = 0; k < coefficientCount; ++k)
     p.coefficients[k] = k < frame.coefficients.size() ? frame.coefficients[k] : 0.0f;
@@ -700,7 +682,7 @@ VkCommandBuffer Renderer::Impl::beginFrame() {
 void Renderer::Impl::submitFrame(VkCommandBuffer cmd, const VkSemaphoreSubmitInfo* wait,
                                  const VkSemaphoreSubmitInfo* signal) {
   VK_CHECK(vkEndCommandBuffer(cmd));
-  VK_CHECK(vkResetFences(ctx->device, 1, &frameFence));
+  VK_CHECK(vkResetFences(ctx->device, 1, frameFence.ptr()));
   VkCommandBufferSubmitInfo cbi{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO,
                                 .commandBuffer = cmd};
   VkSubmitInfo2 si{.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO_2,
@@ -746,7 +728,6 @@ void Renderer::setMesh(const DeformableMesh& mesh) {
   s.discardInFlight();
   const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
   const auto V = static_cast<uint32_t>(mesh.vertexCount());
-  const auto F = static_cast<uint32_t>(mesh.triangleCount());
   const auto K = static_cast<uint32_t>(mesh.coefficientCount);
 
   std::vector<float> rest4(4 * size_t{V});
@@ -758,38 +739,27 @@ void Renderer::setMesh(const DeformableMesh& mesh) {
   s.rest = uploadArray(ctx, rest4, storage);
 
   // Basis: per vertex, the coefficients that move it (exact; zero columns dropped).
-  std::vector<uint32_t> offsets(V + 1, 0);
-  std::vector<float> entries;
-  for (uint32_t i = 0; i < V; ++i) {
-    offsets[i] = static_cast<uint32_t>(entries.size() / 4);
-    for (uint32_t k = 0; k < K; ++k) {
-      const float* d = &mesh.basis[(size_t{k} * V + i) * 3];
-      if (d[0] == 0.0f && d[1] == 0.0f && d[2] == 0.0f) continue;
-      float kBits;
-      std::memcpy(&kBits, &k, 4);
-      entries.insert(entries.end(), {d[0], d[1], d[2], kBits});
-    }
-  }
-  offsets[V] = static_cast<uint32_t>(entries.size() / 4);
-  s.basisOffsets = uploadArray(ctx, offsets, storage);
-  s.basisEntries = uploadArray(ctx, entries, storage);
+  const pack::BasisRows basis = pack::basisRows(mesh.basis, V, K);
+  s.basisOffsets = uploadArray(ctx, basis.offsets, storage);
+  s.basisEntries = uploadArray(ctx, basis.entries, storage);
 
-  // Calibration map.
-  s.cageCount = mesh.calibration.offsets.empty() ? 0u : static_cast<uint32_t>(mesh.cageCount);
-  if (s.cageCount > 0) {
-    std::vector<uint32_t> cal(2 * mesh.calibration.columns.size());
-    for (size_t e = 0; e < mesh.calibration.columns.size(); ++e) {
-      cal[2 * e] = mesh.calibration.columns[e];
-      std::memcpy(&cal[2 * e + 1], &mesh.calibration.values[e], 4);
+  // Control map.
+  s.controlPointCount =
+      mesh.controlMap.offsets.empty() ? 0u : static_cast<uint32_t>(mesh.controlPointCount);
+  if (s.controlPointCount > 0) {
+    std::vector<uint32_t> cal(2 * mesh.controlMap.columns.size());
+    for (size_t e = 0; e < mesh.controlMap.columns.size(); ++e) {
+      cal[2 * e] = mesh.controlMap.columns[e];
+      std::memcpy(&cal[2 * e + 1], &mesh.controlMap.values[e], 4);
     }
-    s.calOffsets = uploadArray(ctx, mesh.calibration.offsets, storage);
-    s.calEntries = uploadArray(ctx, cal, storage);
-    s.cage = Buffer(ctx, size_t{s.cageCount} * 16, storage);
-    std::memset(s.cage.mapped, 0, size_t{s.cageCount} * 16);
+    s.mapOffsets = uploadArray(ctx, mesh.controlMap.offsets, storage);
+    s.mapEntries = uploadArray(ctx, cal, storage);
+    s.controlPoints = Buffer(ctx, size_t{s.controlPointCount} * 16, storage);
+    std::memset(s.controlPoints.mapped, 0, size_t{s.controlPointCount} * 16);
   } else {
-    s.calOffsets = Buffer(ctx, 16, storage);
-    s.calEntries = Buffer(ctx, 16, storage);
-    s.cage = Buffer(ctx, 16, storage);
+    s.mapOffsets = Buffer(ctx, 16, storage);
+    s.mapEntries = Buffer(ctx, 16, storage);
+    s.controlPoints = Buffer(ctx, 16, storage);
   }
 
   // Rigid slots.
@@ -804,50 +774,15 @@ void Renderer::setMesh(const DeformableMesh& mesh) {
   s.positions = Buffer(ctx, size_t{V} * 16, storage);
   s.normals = Buffer(ctx, size_t{V} * 16, storage);
 
-  // Normals: for each vertex, the edge opposite it in every face around it, in winding order.
-  std::vector<uint32_t> adjOffsets(V + 1, 0), adjEdges(6 * size_t{F});
-  for (uint32_t t : mesh.triangles) ++adjOffsets[t + 1];
-  for (uint32_t i = 0; i < V; ++i) adjOffsets[i + 1] += adjOffsets[i];
-  std::vector<uint32_t> fill(adjOffsets.begin(), adjOffsets.end() - 1);
-  for (uint32_t f = 0; f < F; ++f)
-    for (uint32_t c = 0; c < 3; ++c) {
-      const uint32_t at = fill[mesh.triangles[3 * f + c]]++;
-      adjEdges[2 * size_t{at}] = mesh.triangles[3 * f + (c + 1) % 3];
-      adjEdges[2 * size_t{at} + 1] = mesh.triangles[3 * f + (c + 2) % 3];
-    }
-  s.adjOffsets = uploadArray(ctx, adjOffsets, storage);
-  s.adjEdges = uploadArray(ctx, adjEdges, storage);
+  const pack::NormalAdjacency adjacency = pack::normalAdjacency(mesh.triangles, V);
+  s.adjOffsets = uploadArray(ctx, adjacency.offsets, storage);
+  s.adjEdges = uploadArray(ctx, adjacency.edges, storage);
 
-  // Render corners: one render vertex per distinct (vertex, uv) pair.
-  std::vector<gpu::RenderVertex> corners;
-  std::vector<uint32_t> indices(3 * size_t{F});
-  auto materialOf = [&](uint32_t v) { return mesh.material.empty() ? 0u : mesh.material[v]; };
-  if (mesh.cornerUv.empty()) {
-    corners.resize(V);
-    for (uint32_t i = 0; i < V; ++i) corners[i] = {i, materialOf(i), {0.0f, 0.0f}};
-    indices = mesh.triangles;
-  } else {
-    // Each vertex chains its render corners (most have one or two): no map, first-seen order.
-    constexpr uint32_t kNone = ~0u;
-    std::vector<uint32_t> firstOf(V, kNone), nextOf;
-    for (size_t c = 0; c < indices.size(); ++c) {
-      const uint32_t v = mesh.triangles[c];
-      // OBJ's v runs up; Vulkan samples with rows top to bottom.
-      const float u = mesh.cornerUv[2 * c], t = 1.0f - mesh.cornerUv[2 * c + 1];
-      uint32_t at = firstOf[v];
-      while (at != kNone && !(corners[at].uv[0] == u && corners[at].uv[1] == t)) at = nextOf[at];
-      if (at == kNone) {
-        at = static_cast<uint32_t>(corners.size());
-        corners.push_back({v, materialOf(v), {u, t}});
-        nextOf.push_back(firstOf[v]);
-        firstOf[v] = at;
-      }
-      indices[c] = at;
-    }
-  }
-  s.corners = uploadArray(ctx, corners, storage);
-  s.renderIndices = uploadArray(ctx, indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
-  s.renderIndexCount = static_cast<uint32_t>(indices.size());
+  const pack::RenderCorners render =
+      pack::renderCorners(mesh.triangles, mesh.cornerUv, mesh.material, V);
+  s.corners = uploadArray(ctx, render.corners, storage);
+  s.renderIndices = uploadArray(ctx, render.indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+  s.renderIndexCount = static_cast<uint32_t>(render.indices.size());
   s.partRanges.clear();
   if (mesh.parts.empty())
     s.partRanges.push_back({0u, s.renderIndexCount, 0u, static_cast<uint32_t>(mesh.lines.size())});
@@ -879,17 +814,17 @@ void Renderer::setMesh(const DeformableMesh& mesh) {
   s.updateDescriptors();
 }
 
-void Renderer::setCagePositions(const std::vector<float>& cagePositions) {
+void Renderer::setControlPoints(const std::vector<float>& points) {
   Impl& s = *m_impl;
-  if (cagePositions.size() != 3 * size_t{s.cageCount})
+  if (points.size() != 3 * size_t{s.controlPointCount})
     throw std::invalid_argument(
-        "setCagePositions: expected #C×3 = " + std::to_string(3 * s.cageCount) + " floats, got " +
-        std::to_string(cagePositions.size()));
-  vkDeviceWaitIdle(s.ctx->device);  // the previous frame may still read the cage
-  auto* dst = static_cast<float*>(s.cage.mapped);
-  for (uint32_t j = 0; j < s.cageCount; ++j) {
+        "setControlPoints: expected #C×3 = " + std::to_string(3 * s.controlPointCount) +
+        " floats, got " + std::to_string(points.size()));
+  vkDeviceWaitIdle(s.ctx->device);  // the previous frame may still read them
+  auto* dst = static_cast<float*>(s.controlPoints.mapped);
+  for (uint32_t j = 0; j < s.controlPointCount; ++j) {
     for (int c = 0; c < 3; ++c)
-      dst[4 * j + static_cast<uint32_t>(c)] = cagePositions[3 * j + static_cast<uint32_t>(c)];
+      dst[4 * j + static_cast<uint32_t>(c)] = points[3 * j + static_cast<uint32_t>(c)];
     dst[4 * j + 3] = 1.0f;
   }
 }
@@ -960,7 +895,7 @@ void Renderer::submit(const FrameInput& frame, const Camera& camera) {
   vk::memoryBarrier(cmd, VK_PIPELINE_STAGE_2_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
                     VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
   VK_CHECK(vkEndCommandBuffer(cmd));
-  VK_CHECK(vkResetFences(s.ctx->device, 1, &slot.fence));
+  VK_CHECK(vkResetFences(s.ctx->device, 1, slot.fence.ptr()));
   VkCommandBufferSubmitInfo cbi{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO,
                                 .commandBuffer = cmd};
   VkSubmitInfo2 si{.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO_2,

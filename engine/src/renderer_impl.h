@@ -20,26 +20,22 @@ struct Renderer::Impl {
   static constexpr VkFormat kColorFormat = VK_FORMAT_R8G8B8A8_UNORM;
   VkFormat depthFormat = VK_FORMAT_D32_SFLOAT;
 
-  // Pipelines.
-  VkDescriptorSetLayout deformSetLayout = VK_NULL_HANDLE, normalsSetLayout = VK_NULL_HANDLE,
-                        faceSetLayout = VK_NULL_HANDLE, pointsSetLayout = VK_NULL_HANDLE;
-  VkPipelineLayout deformLayout = VK_NULL_HANDLE, normalsLayout = VK_NULL_HANDLE,
-                   faceLayout = VK_NULL_HANDLE, pointsLayout = VK_NULL_HANDLE;
-  VkPipeline deformPipeline = VK_NULL_HANDLE, normalsPipeline = VK_NULL_HANDLE,
-             facePipeline = VK_NULL_HANDLE, pointsPipeline = VK_NULL_HANDLE,
-             linesPipeline = VK_NULL_HANDLE;
-  VkDescriptorPool descriptorPool = VK_NULL_HANDLE;
+  // Pipelines (owned: released before ctx, also when the constructor throws part-way).
+  vk::DescriptorSetLayout deformSetLayout, normalsSetLayout, faceSetLayout, pointsSetLayout;
+  vk::PipelineLayout deformLayout, normalsLayout, faceLayout, pointsLayout;
+  vk::Pipeline deformPipeline, normalsPipeline, facePipeline, pointsPipeline, linesPipeline;
+  vk::DescriptorPool descriptorPool;  // frees the sets with it
   VkDescriptorSet deformSet = VK_NULL_HANDLE, normalsSet = VK_NULL_HANDLE, faceSet = VK_NULL_HANDLE,
                   pointsSet = VK_NULL_HANDLE;
-  VkSampler sampler = VK_NULL_HANDLE;
+  vk::Sampler sampler;
 
   // Mesh data.
   bool hasMesh = false;
   bool hasTexture = false;
-  uint32_t vertexCount = 0, renderIndexCount = 0, markedCount = 0, cageCount = 0;
+  uint32_t vertexCount = 0, renderIndexCount = 0, markedCount = 0, controlPointCount = 0;
   uint32_t coefficientCount = 0, boneCount = 0;
-  vk::Buffer frameParams, rest, basisOffsets, basisEntries, calOffsets, calEntries, cage, skin,
-      positions, normals, adjOffsets, adjEdges, corners, renderIndices, marked;
+  vk::Buffer frameParams, rest, basisOffsets, basisEntries, mapOffsets, mapEntries, controlPoints,
+      skin, positions, normals, adjOffsets, adjEdges, corners, renderIndices, marked;
   vk::Image texture;
 
   // Parts: index ranges into renderIndices and lineIndices; which are drawn, and which come
@@ -67,13 +63,13 @@ struct Renderer::Impl {
   RgbaImage image;
 
   VkCommandBuffer frameCmd = VK_NULL_HANDLE;  // render(), deform(), the window path
-  VkFence frameFence = VK_NULL_HANDLE;
+  vk::Fence frameFence;
 
   // Pipelined offscreen frames (Renderer::submit/collect): each slot has its own command
   // buffer, fence and readback buffer; frame parameters travel inside the command buffer.
   struct Slot {
     VkCommandBuffer cmd = VK_NULL_HANDLE;
-    VkFence fence = VK_NULL_HANDLE;
+    vk::Fence fence;
     vk::Buffer readback;
   };
   std::array<Slot, 2> slots;
@@ -104,6 +100,11 @@ struct Renderer::Impl {
   VkCommandBuffer beginFrame();
   void submitFrame(VkCommandBuffer cmd, const VkSemaphoreSubmitInfo* wait = nullptr,
                    const VkSemaphoreSubmitInfo* signal = nullptr);
+};
+
+// The window path's way in: it draws with the same passes, then blits `resolved`.
+struct RendererAccess {
+  static Renderer::Impl& passes(Renderer& renderer) { return *renderer.m_impl; }
 };
 
 }  // namespace engine

@@ -12,11 +12,15 @@
 
 #include "calibrate/binding_cache.h"
 #include "calibrate/cage.h"
-#include "calibrate/cage_refine.h"
+#include "calibrate/cage_icp.h"
+#include "calibrate/fold_repair.h"
 #include "calibrate/fold_untangle.h"
 #include "calibrate/harmonic.h"
 #include "calibrate/landmark_slide.h"
 #include "calibrate/landmarks.h"
+#include "calibrate/rigid_parts.h"
+#include "calibrate/surface_projection.h"
+#include "calibrate/surface_tightening.h"
 #include "common/mesh.h"
 
 namespace calibrate {
@@ -29,7 +33,7 @@ enum class Rescale {
 
 enum class FitMethod {
   Paper,  // the paper: input cage by ray-cast distance reduction, p' = H·C', bounding-box rescale
-  Refined,  // the paper's cage, then optimised so the face hugs the input (cage_refine.h)
+  Refined,  // the paper's cage, then optimised so the face hugs the input (refined_fit.h)
 };
 
 struct FitOptions {
@@ -42,7 +46,8 @@ struct FitOptions {
   // Refined: H truncated to this many weights per vertex (renormalised) for the optimisation
   // and for the refined face itself; the truncation's row mass is reported.
   int refineWeightsPerVertex = 32;
-  bool projectToSurface = true;  // refined: the last, small surface projection (cage_refine.h)
+  bool projectToSurface =
+      true;  // refined: the last, small surface projection (surface_projection.h)
   ProjectOptions project;
   // refined: pull the face back toward a reference (the refined cage's face, else the
   // paper's H·C') wherever it folds a triangle the paper's fit does not (repairFolds), so
@@ -56,9 +61,9 @@ struct FitOptions {
   // repairFolds, which would otherwise pull their whole neighbourhood back.
   bool untangleFolds = true;
   // refined: project → untangle → repair rounds, each toward the previous fold-free result
-  // (cage_refine.h: tightenToSurface); rounds = 0 turns it off. One round before the landmark
-  // slide, then three held (slideTighten) and four sampled rounds (sampleTighten) after it; five
-  // before and three after left ear lobes 1 % off their landmarks (calibrate/README.md).
+  // (surface_tightening.h); rounds = 0 turns it off. One round before the landmark
+  // slide, then three held (slideTighten) and four sampled rounds (sampleTighten) after it
+  // (docs/refined-fit.md).
   TightenOptions tighten = [] {
     TightenOptions o;
     o.rounds = 1;
@@ -86,9 +91,8 @@ struct FitOptions {
   // (ProjectOptions::faceSampleWeight), which pulls triangle interiors onto curved and creased
   // skin where vertex-only rounds leave chords (the fit→input max), with the feature points
   // held: not moved by the untangling, so the rounds keep every landmark where the slide and
-  // the rounds before put it (rounds = 0: off). Four rounds at weight 12 (calibrate/README.md,
-  // "Face samples", "Corner-only repair"): fit→input max ≤ 1.78 % on the six shared heads and
-  // six unseen warps at MeshLab's default sampling.
+  // the rounds before put it (rounds = 0: off). Four rounds at weight 12 (docs/refined-fit.md,
+  // "Face samples", "Corner-only repair").
   TightenOptions sampleTighten = [] {
     TightenOptions o;
     o.rounds = 4;

@@ -49,8 +49,8 @@ class Renderer {
 
   // Uploads a mesh (replacing any previous one). Throws std::invalid_argument on bad shapes.
   void setMesh(const DeformableMesh& mesh);
-  // Live update of the calibration cage positions C' (#C×3).
-  void setCagePositions(const std::vector<float>& cage);
+  // Live update of the control points C' (#C×3) the control map H carries to the base.
+  void setControlPoints(const std::vector<float>& points);
   // Vertices whose deformed positions the overlay marks (empty: no overlay).
   void setMarkedVertices(const std::vector<uint32_t>& vertices);
 
@@ -83,10 +83,11 @@ class Renderer {
   int width() const;
   int height() const;
 
-  struct Impl;
-  Impl& impl() { return *m_impl; }  // for the window path in the same library
-
  private:
+  // The renderer's state and passes (engine/src/renderer_impl.h); the window path reaches
+  // them through RendererAccess, which is defined there too.
+  struct Impl;
+  friend struct RendererAccess;
   std::unique_ptr<Impl> m_impl;
 };
 
