@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <memory>
 
 #include "cli_values.h"
 #include "commands.h"
@@ -338,72 +339,74 @@ void registerEditCommand(CLI::App& cli) {
   CLI::App* cmd = cli.add_subcommand(
       "edit",
       "Mark the 56 points on a head, preview and correct the fit live (window or --script)");
-  static EditArgs a;
-  cmd->add_option("--input", a.input, "input head (OBJ, glTF or GLB)")->required();
-  cmd->add_option("--landmarks", a.landmarks, "landmarks JSON to resume from (may be partial)");
-  cmd->add_option("--generic", a.generic,
+  auto a = std::make_shared<EditArgs>();  // owned by the callback
+  cmd->add_option("--input", a->input, "input head (OBJ, glTF or GLB)")->required();
+  cmd->add_option("--landmarks", a->landmarks, "landmarks JSON to resume from (may be partial)");
+  cmd->add_option("--generic", a->generic,
                   "generic face folder (default: the built-in generic face)");
-  cmd->add_option("--out", a.out, "output folder (autosave, saves)")->required();
-  cmd->add_option("--script", a.script, "apply the actions of EDITS.json (README: edit)");
-  cmd->add_flag("--headless", a.headless, "no window: run the script and exit");
-  cmd->add_option("--render", a.render, "with --script: render a PNG per step into this folder");
-  cmd->add_option("--size", a.size, "window / render size WxH")->capture_default_str();
-  cmd->add_option("--cage-topology", a.topology, "base cage topology JSON (as fit)");
-  cmd->add_option("--cache-dir", a.cacheDir,
+  cmd->add_option("--out", a->out, "output folder (autosave, saves)")->required();
+  cmd->add_option("--script", a->script, "apply the actions of EDITS.json (README: edit)");
+  cmd->add_flag("--headless", a->headless, "no window: run the script and exit");
+  cmd->add_option("--render", a->render, "with --script: render a PNG per step into this folder");
+  cmd->add_option("--size", a->size, "window / render size WxH")->capture_default_str();
+  cmd->add_option("--cage-topology", a->topology, "base cage topology JSON (as fit)");
+  cmd->add_option("--cache-dir", a->cacheDir,
                   "binding cache folder (default: ~/.cache/talkinghead)");
-  cmd->add_flag("--no-cache", a.noCache, "always recompute the generic's harmonic coordinates");
-  cmd->add_option("--resolution", a.resolution, "harmonic grid cells along the cage's longest side")
+  cmd->add_flag("--no-cache", a->noCache, "always recompute the generic's harmonic coordinates");
+  cmd->add_option("--resolution", a->resolution,
+                  "harmonic grid cells along the cage's longest side")
       ->check(CLI::Range(8, 128));
-  cmd->add_option("--msaa", a.samples,
+  cmd->add_option("--msaa", a->samples,
                   "samples per pixel: 1, 4 or 0 = auto (default: 1 on a CPU rasterizer such as "
                   "lavapipe, where 4 halves the frame rate; 4 on a GPU)")
       ->check(CLI::IsMember({0, 1, 4}))
       ->capture_default_str();
   cmd->add_option(
-         "--method", a.method,
+         "--method", a->method,
          "fit method once the 56 points are placed: refined (default, as `fit`; drags add S·H·D "
          "to the refined face) or paper (drags act exactly as S·H·D on the paper's fit)")
       ->check(CLI::IsMember({"paper", "refined"}))
       ->capture_default_str();
-  cmd->add_flag("--keep-going", a.keepGoing, "script: go on after a failing action");
-  cmd->add_flag("--validation", a.validation, "enable the Vulkan validation layer");
-  cmd->add_flag("--quiet", a.quiet, "no per-action lines, no progress bar");
-  cmd->add_option("--synthetic-input", a.syntheticInput, "tests: window events to inject (JSON)")
+  cmd->add_flag("--keep-going", a->keepGoing, "script: go on after a failing action");
+  cmd->add_flag("--validation", a->validation, "enable the Vulkan validation layer");
+  cmd->add_flag("--quiet", a->quiet, "no per-action lines, no progress bar");
+  cmd->add_option("--synthetic-input", a->syntheticInput, "tests: window events to inject (JSON)")
       ->group("");
-  cmd->callback([] {
-    if (a.headless && a.script.empty()) throw th::InputError("--headless", 0, "needs --script");
-    if (!a.render.empty() && a.script.empty())
+  cmd->callback([a] {
+    if (a->headless && a->script.empty()) throw th::InputError("--headless", 0, "needs --script");
+    if (!a->render.empty() && a->script.empty())
       throw th::InputError("--render", 0, "needs --script");
-    if (!a.render.empty()) {
+    if (!a->render.empty()) {
       // A save swaps --out in whole (edit_session.h), which would drop frames rendered inside it.
-      const fs::path out = fs::absolute(a.out).lexically_normal();
-      const fs::path render = fs::absolute(a.render).lexically_normal();
+      const fs::path out = fs::absolute(a->out).lexically_normal();
+      const fs::path render = fs::absolute(a->render).lexically_normal();
       const auto rel = render.lexically_relative(out);
       if (!rel.empty() && *rel.begin() != "..")
         throw th::InputError("--render", 0,
-                             "'" + a.render +
+                             "'" + a->render +
                                  "' is inside --out, which a save replaces whole; "
                                  "render somewhere else");
     }
-    parseSize(a.size);
+    parseSize(a->size);
     std::vector<EditAction> actions;  // decoded whole before any work: a bad step fails first
-    if (!a.script.empty()) actions = readEditScript(a.script);
+    if (!a->script.empty()) actions = readEditScript(a->script);
     EditConfig c;
-    c.input = a.input;
-    if (!a.landmarks.empty()) c.landmarks = a.landmarks;
-    c.generic = face::faceOrDefault(a.generic, "--generic");
-    c.out = a.out;
-    if (!a.topology.empty()) c.cageTopology = a.topology;
-    c.cacheDir = a.noCache ? fs::path()
-                           : (a.cacheDir.empty() ? face::defaultCacheDir() : fs::path(a.cacheDir));
-    c.options.harmonic.resolution = a.resolution;
+    c.input = a->input;
+    if (!a->landmarks.empty()) c.landmarks = a->landmarks;
+    c.generic = face::faceOrDefault(a->generic, "--generic");
+    c.out = a->out;
+    if (!a->topology.empty()) c.cageTopology = a->topology;
+    c.cacheDir = a->noCache
+                     ? fs::path()
+                     : (a->cacheDir.empty() ? face::defaultCacheDir() : fs::path(a->cacheDir));
+    c.options.harmonic.resolution = a->resolution;
     c.options.method =
-        a.method == "refined" ? calibrate::FitMethod::Refined : calibrate::FitMethod::Paper;
-    c.progress = !a.quiet;
+        a->method == "refined" ? calibrate::FitMethod::Refined : calibrate::FitMethod::Paper;
+    c.progress = !a->quiet;
     EditSession session(c);
     int rc = 0;
-    if (!actions.empty() || a.headless) rc = runScript(session, a, actions);
-    if (!a.headless && rc == 0) rc = runWindow(session, a);
+    if (!actions.empty() || a->headless) rc = runScript(session, *a, actions);
+    if (!a->headless && rc == 0) rc = runWindow(session, *a);
     if (rc != 0) throw CLI::RuntimeError(rc);
   });
 }

@@ -4,6 +4,7 @@
 // and, with --fap, the stream baked as an animation (app/gltf_export.h).
 #include <chrono>
 #include <iostream>
+#include <memory>
 
 #include "commands.h"
 #include "common/error.h"
@@ -16,68 +17,74 @@
 namespace app {
 
 namespace {
+struct ExportArgs {
+  std::string model, fap, out, targets = "faps";
+  bool normals = false, noTexture = false, dropEmpty = false, quantize = false;
+  PlayOptions play;
+};
+
 void registerExportCommand(CLI::App& cli) {
   CLI::App* cmd = cli.add_subcommand(
       "export", "Write a face as glTF 2.0 (GLB or .gltf) with morph targets and a baked stream");
-  static std::string model, fap, out, targets = "faps";
-  static bool normals = false, noTexture = false, dropEmpty = false, quantize = false;
-  static PlayOptions play;
-  cmd->add_option("--model", model,
+  auto a = std::make_shared<ExportArgs>();  // owned by the callback
+  cmd->add_option("--model", a->model,
                   "face folder (or its face.json); default: the built-in generic face");
-  cmd->add_option("--out", out, "output .glb or .gltf")->required();
-  cmd->add_option("--fap", fap, "a .fap stream to bake as the animation");
-  cmd->add_option("--targets", targets,
+  cmd->add_option("--out", a->out, "output .glb or .gltf")->required();
+  cmd->add_option("--fap", a->fap, "a .fap stream to bake as the animation");
+  cmd->add_option("--targets", a->targets,
                   "comma-separated morph target sets: faps, visemes, oculus, arkit, vrm "
                   "(default faps)");
-  cmd->add_flag("--normals", normals, "write NORMAL and per-target normal deltas");
+  cmd->add_flag("--normals", a->normals, "write NORMAL and per-target normal deltas");
   cmd->add_flag(
-      "--quantize", quantize,
+      "--quantize", a->quantize,
       "KHR_mesh_quantization: int16 positions/targets/normals, uint16 UVs, uint8 weights");
-  cmd->add_flag("--no-texture", noTexture, "leave out the face's texture");
-  cmd->add_flag("--drop-empty", dropEmpty, "leave out morph targets that move nothing");
-  addPlayOptions(*cmd, play);
-  cmd->callback([] {
+  cmd->add_flag("--no-texture", a->noTexture, "leave out the face's texture");
+  cmd->add_flag("--drop-empty", a->dropEmpty, "leave out morph targets that move nothing");
+  addPlayOptions(*cmd, a->play);
+  cmd->callback([a] {
     const auto t0 = std::chrono::steady_clock::now();
     // Validate everything before writing anything.
     GltfExportOptions options;
-    options.sets = parseTargetSets(targets, "--targets");
-    options.normals = normals;
-    options.texture = !noTexture;
-    options.dropEmpty = dropEmpty;
-    options.quantize = quantize;
+    options.sets = parseTargetSets(a->targets, "--targets");
+    options.normals = a->normals;
+    options.texture = !a->noTexture;
+    options.dropEmpty = a->dropEmpty;
+    options.quantize = a->quantize;
     {
-      std::string ext = std::filesystem::path(out).extension().string();
+      std::string ext = std::filesystem::path(a->out).extension().string();
       for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
       if (ext != ".glb" && ext != ".gltf")
-        throw th::InputError(out, 0, "the output must end in .glb or .gltf", "--out");
+        throw th::InputError(a->out, 0, "the output must end in .glb or .gltf", "--out");
     }
-    const face::Face face = face::loadFace(face::faceOrDefault(model, "--model"));
-    const faps::FaceRig rig = face::buildRig(face, play.rig);
+    const face::Face face = face::loadFace(face::faceOrDefault(a->model, "--model"));
+    const faps::FaceRig rig = face::buildRig(face, a->play.rig);
     BakedStream baked;
-    if (!fap.empty()) {
-      const faps::FapStream stream = faps::readFap(fap, play.read);
+    if (!a->fap.empty()) {
+      const faps::FapStream stream = faps::readFap(a->fap, a->play.read);
       if (stream.fps <= 0)
-        throw th::InputError(fap, 0, "the stream's frame rate must be positive", "fps");
-      const auto resolved = faps::resolveFrames(stream, play.resolve);
+        throw th::InputError(a->fap, 0, "the stream's frame rate must be positive", "fps");
+      const auto resolved = faps::resolveFrames(stream, a->play.resolve);
       if (static_cast<double>(resolved.size()) / stream.fps > 3600.0)
-        throw th::InputError(fap, 0, "the stream is longer than one hour; not baked", "frames");
-      baked.source = fap;
+        throw th::InputError(a->fap, 0, "the stream is longer than one hour; not baked", "frames");
+      baked.source = a->fap;
       baked.fps = stream.fps;
-      baked.maskedPolicy = play.resolve.maskPolicy == faps::MaskPolicy::Hold ? "hold" : "zero";
+      baked.maskedPolicy = a->play.resolve.maskPolicy == faps::MaskPolicy::Hold ? "hold" : "zero";
       for (const auto& f : resolved) baked.frames.push_back(faps::lowLevelValues(f));
       // The weights channel drives the FAP targets: make sure they are there.
       if (std::find(options.sets.begin(), options.sets.end(), TargetSet::Faps) ==
           options.sets.end())
         options.sets.insert(options.sets.begin(), TargetSet::Faps);
     }
-    const th::GltfBuilder doc = buildFaceGltf(face, rig, options, fap.empty() ? nullptr : &baked);
-    doc.write(out);
+    const th::GltfBuilder doc =
+        buildFaceGltf(face, rig, options, a->fap.empty() ? nullptr : &baked);
+    doc.write(a->out);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const size_t targetCount = doc.json()["meshes"][0]["extras"]["targetNames"].size();
-    std::cout << "wrote " << out << ": " << targetCount << " morph targets, "
+    std::cout << "wrote " << a->out << ": " << targetCount << " morph targets, "
               << doc.json()["meshes"][0]["primitives"].size() << " primitives"
-              << (fap.empty() ? "" : ", " + std::to_string(baked.frames.size()) + " frames baked")
+              << (a->fap.empty() ? ""
+                                 : ", " + std::to_string(baked.frames.size()) + " frames baked")
               << " (" << seconds << " s)\n";
   });
 }

@@ -1,6 +1,5 @@
 #include "engine/image.h"
 
-#include <stb_image.h>
 #include <stb_image_write.h>
 
 #include <algorithm>
@@ -9,6 +8,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/image_file.h"
 
 namespace engine {
 
@@ -34,16 +34,13 @@ void writePng(const std::filesystem::path& path, const RgbaImage& image, bool fa
 }
 
 RgbaImage readPng(const std::filesystem::path& path) {
-  int w = 0, h = 0, n = 0;
-  unsigned char* data = stbi_load(path.string().c_str(), &w, &h, &n, 4);
-  if (!data)
-    throw th::InputError(path.string(), 0,
-                         std::string("cannot read image: ") + stbi_failure_reason());
+  // One image reader (common/image_file.h): regular files only, size and side caps checked
+  // before decoding, errors naming the file.
+  th::Rgba8Image decoded = th::readImageFile(path);
   RgbaImage img;
-  img.width = w;
-  img.height = h;
-  img.pixels.assign(data, data + static_cast<size_t>(w) * h * 4);
-  stbi_image_free(data);
+  img.width = decoded.width;
+  img.height = decoded.height;
+  img.pixels = std::move(decoded.pixels);
   return img;
 }
 

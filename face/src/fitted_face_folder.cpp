@@ -22,7 +22,8 @@ void writeCage(const fs::path& path, const calibrate::Cage& c, const std::string
 FittedFaceFolder writeFittedFaceFolder(const fs::path& out, const Face& generic,
                                        const th::MatX3d& fittedV,
                                        const calibrate::Cage& genericCage,
-                                       const calibrate::Cage& inputCage, const fs::path& input, const th::Rgba8Image* texture) {
+                                       const calibrate::Cage& inputCage, const fs::path& input,
+                                       const th::Rgba8Image* texture) {
   // The fitted face: the generic's topology and UVs, new positions.
   th::Mesh fitted = generic.mesh;
   fitted.V = fittedV;

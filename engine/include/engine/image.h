@@ -19,7 +19,8 @@ void writePng(const std::filesystem::path& path, const RgbaImage& image, bool fa
 // a third larger). Deterministic: the bytes depend only on the pixels and `fast`. Not to be
 // called with different `fast` values from concurrent threads (stb keeps them in globals).
 std::string encodePng(const RgbaImage& image, bool fast = true);
-// Throws th::InputError when the file cannot be read or decoded.
+// PNG or JPEG through th::readImageFile (regular file, size caps before decoding); throws
+// th::InputError naming the file when it cannot be read or decoded.
 RgbaImage readPng(const std::filesystem::path& path);
 
 // Halves the image (2×2 box filter) until both sides are ≤ maxSide. Keeps RGBA.

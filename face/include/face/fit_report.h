@@ -5,10 +5,10 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "face/texture_transfer.h"
 #include <optional>
 #include <string>
 #include <vector>
+#include "face/texture_transfer.h"
 
 #include "calibrate/fit.h"
 #include "calibrate/measure.h"

@@ -19,10 +19,10 @@ constexpr double kCoverage = 0.015;
 
 // report.json "texture": where the fitted face's colour came from.
 struct TextureTransferReport {
-  bool baked = false;       // false: the generic's texture, for `why`
-  std::string source, why;  // e.g. "map_Kd skin.jpg"; "the input carries no colour"
-  int size = 0;             // the baked texture's side
-  int skinTexels = 0;       // texels of the skin's atlas
+  bool baked = false;          // false: the generic's texture, for `why`
+  std::string source, why;     // e.g. "map_Kd skin.jpg"; "the input carries no colour"
+  int size = 0;                // the baked texture's side
+  int skinTexels = 0;          // texels of the skin's atlas
   double coveredFraction = 0;  // of those, coloured from the input
   std::string rule;            // which texels take the input's colour
   nlohmann::json toJson() const;
