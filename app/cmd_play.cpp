@@ -264,9 +264,9 @@ void runPlay(const PlayArgs& a) {
         audio->start(position, speed);
     }
     const int frame = std::min(count - 1, static_cast<int>(position * stream.fps));
-    // Test mode counts presented frames: keep presenting once a short stream has reached its
-    // end and paused (under load it may get there in fewer frames than asked), or it never quits.
-    if (a.exitAfterFrames > 0) dirty = true;
+    // Test mode counts presented frames: keep presenting while paused (a short stream that
+    // reached its end under load, in fewer frames than asked), or it never quits.
+    if (a.exitAfterFrames > 0 && paused) dirty = true;
     if (frame != shownFrame || dirty) {
       if (shownFrame >= 0 && frame > shownFrame + 1) dropped += frame - shownFrame - 1;
       const auto values = faps::lowLevelValues(resolved[static_cast<size_t>(frame)]);

@@ -12,6 +12,7 @@ add_library(th_common STATIC
   src/gltf_writer.cpp
   src/image_file.cpp
   src/mesh_colour.cpp
+  src/folder_guard.cpp
   src/point_triangle.cpp
   src/landmarks_json.cpp
 )

@@ -19,6 +19,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/folder_guard.h"
 #include "common/json_file.h"
 #include "common/obj_io.h"
 
@@ -332,17 +333,7 @@ void addNodes(const Context& c, const std::vector<int>& roots, const std::string
 struct FileAccess {
   std::filesystem::path base;  // canonical; empty: no file may be read
   std::string refused;         // the last side-car path refused as lying outside `base`
-  bool inside(const std::string& path) const {
-    if (base.empty()) return false;
-    std::error_code ec;
-    const std::filesystem::path p = std::filesystem::weakly_canonical(path, ec);
-    if (ec) return false;
-    auto b = base.begin();
-    auto q = p.begin();
-    for (; b != base.end(); ++b, ++q)
-      if (q == p.end() || *q != *b) return false;
-    return q != p.end();
-  }
+  bool inside(const std::string& path) const { return liesInside(path, base); }
 };
 bool sideCarExists(const std::string& path, void* user) {
   auto* access = static_cast<FileAccess*>(user);
@@ -469,9 +460,7 @@ Mesh parseGltf(std::string_view bytes, const std::string& name,
   loader.SetImageLoader(keepImageBytes, baseColourImage ? &images : nullptr);
   FileAccess access;
   if (!baseDir.empty()) {
-    std::error_code ec;
-    access.base = std::filesystem::weakly_canonical(std::filesystem::absolute(baseDir, ec), ec);
-    if (ec) access.base.clear();
+    access.base = guardedFolder(baseDir);
   }
   loader.SetFsCallbacks({sideCarExists, sideCarPath, readSideCar, refuseWrite, &access});
   tinygltf::Model model;

@@ -7,6 +7,7 @@
 
 #include "common/atomic_file.h"
 #include "common/error.h"
+#include "common/folder_guard.h"
 #include "common/text_lines.h"
 
 namespace th {
@@ -174,18 +175,17 @@ Mesh readObj(const std::filesystem::path& path, ObjReadStats* stats, MatX3d* ver
 }
 
 namespace {
-// `relative` resolved against `folder`, refused unless it stays inside `root` (as glTF buffer
-// URIs: an input names files beside itself, never /etc/passwd through ../).
+// `relative` resolved against `folder`, refused unless it resolves inside `root` (the same
+// guard as glTF URIs: an input names files beside itself, never /etc/passwd through ../ or a
+// link).
 std::filesystem::path insideFolder(const std::filesystem::path& folder, const std::string& relative,
                                    const std::filesystem::path& root, const std::string& file,
                                    int line) {
-  namespace fs = std::filesystem;
-  const fs::path p = fs::path(relative);
+  const std::filesystem::path p(relative);
   if (p.is_absolute())
     throw InputError(file, line, "'" + relative + "' is an absolute path; name a file beside it");
-  const fs::path full = (folder / p).lexically_normal();
-  const fs::path rel = full.lexically_relative(root.lexically_normal());
-  if (rel.empty() || *rel.begin() == "..")
+  const std::filesystem::path full = (folder / p).lexically_normal();
+  if (!liesInside(full, guardedFolder(root)))
     throw InputError(file, line, "'" + relative + "' lies outside the OBJ's folder");
   return full;
 }

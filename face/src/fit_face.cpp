@@ -157,6 +157,7 @@ FitReport fitFace(const FitRequest& req) {
     std::cerr << "warning: " << req.input.string() << ": ignoring " << stray.unreferencedVertices
               << " vertices no triangle uses and " << stray.farComponents
               << " components far from the landmarks (" << stray.farTriangles << " triangles)\n";
+  const double headHeight = calibrate::headHeight(input.V, inputLandmarks);  // report units
   timings["load_input"] = th::secondsSince(t);
   checkpoint();
 
@@ -179,8 +180,7 @@ FitReport fitFace(const FitRequest& req) {
   t = Clock::now();
   std::optional<TransferredTexture> baked;
   if (bake) {
-    baked = transferTexture(generic, fit.V, input, colour,
-                            calibrate::headHeight(input.V, inputLandmarks), req.textureSize);
+    baked = transferTexture(generic, fit.V, input, colour, headHeight, req.textureSize);
     report.texture = baked->report;
     timings["texture"] = th::secondsSince(t);
     checkpoint();
@@ -212,7 +212,6 @@ FitReport fitFace(const FitRequest& req) {
   checkpoint();
   if (req.measure) {
     t = Clock::now();
-    const double h = calibrate::headHeight(input.V, inputLandmarks);
     // Input→fit once, split by where its closest fitted points lie (issue 7: how much of it is
     // input geometry the generic has no counterpart for); its whole is the usual b_to_a.
     const auto measureFit = [&](const th::Mesh& fittedMesh, const th::MatX3d& V) {
@@ -221,7 +220,7 @@ FitReport fitFace(const FitRequest& req) {
       q.distance.ab = calibrate::oneSidedDistance(fittedMesh, input);
       q.distance.ba = q.inputToFitted.all;
       q.distance.hausdorff = std::max(q.distance.ab.max, q.distance.ba.max);
-      q.headHeight = h;
+      q.headHeight = headHeight;
       q.invertedTriangles = invertedTriangles(generic.mesh, V);
       double worst = 0;
       for (const calibrate::Landmark& l : inputLandmarks.points) {
@@ -229,7 +228,7 @@ FitReport fitFace(const FitRequest& req) {
         if (g && g->vertex >= 0)
           worst = std::max(worst, (V.row(g->vertex).transpose() - l.position).norm());
       }
-      q.landmarkMaxPercentOfHeight = 100 * worst / h;
+      q.landmarkMaxPercentOfHeight = 100 * worst / headHeight;
       return q;
     };
     report.quality = measureFit(written.face.mesh, fitted.V);

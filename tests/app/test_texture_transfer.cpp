@@ -175,6 +175,12 @@ TEST(TextureTransfer, BadColourInputsAreClearErrorsAndWriteNothing) {
        [](const fs::path& d) {
          std::ofstream(d / "head.mtl") << "newmtl skin\nKd 1 1 1\nmap_Kd ../../outside.png\n";
        }},
+      {"a map behind a link that leaves the folder",
+       "head.mtl:3: 'skin.png' lies outside the OBJ's folder",
+       [](const fs::path& d) {
+         fs::rename(d / "skin.png", d.parent_path() / "outside.png");
+         fs::create_symlink(d.parent_path() / "outside.png", d / "skin.png");
+       }},
       {"a texture for only some faces", "texture coordinates on only",
        [](const fs::path& d) {
          rewriteFirstLine(d / "head.obj", "f ", [](const std::string& line) {
