@@ -63,7 +63,7 @@ fs::path cacheDir() {
 // A warped copy of the built-in face: head.obj + head.landmarks.json (made once per process).
 const fs::path& person() {
   static const fs::path dir = [] {
-    const fs::path d = th::test::freshTempDir("reliability_person");
+    const fs::path d = th::test::processTempDir("reliability_person");
     const CommandResult r =
         run("warp --model " + q(face::defaultFacePath()) + " --out " + q(d / "person"));
     EXPECT_EQ(r.status, 0) << r.output;

@@ -31,7 +31,7 @@ CommandResult run(const std::string& args) {
 // The warped person (head.obj, head.landmarks.json), made once.
 const fs::path& person() {
   static const fs::path dir = [] {
-    const fs::path d = th::test::freshTempDir("texture_person");
+    const fs::path d = th::test::processTempDir("texture_person");
     const CommandResult r = run("warp --model " + shellQuoted(face::defaultFacePath()) + " --out " +
                                 shellQuoted(d / "person"));
     EXPECT_EQ(r.status, 0) << r.output;

@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <system_error>
+#include <vector>
 
 namespace th::test {
 
@@ -34,6 +37,22 @@ inline std::filesystem::path freshTempDir(const std::string& name) {
   std::filesystem::remove_all(p);
   std::filesystem::create_directories(p);
   return p;
+}
+
+// A fresh folder for fixtures that several tests of one executable share. ctest runs each test
+// in its own process, two at a time: a shared name would let one process wipe the fixture
+// another is using, so the folder is this process's own (and removed when the process exits).
+inline std::filesystem::path processTempDir(const std::string& name) {
+  struct Sweeper {
+    std::vector<std::filesystem::path> paths;
+    ~Sweeper() {
+      std::error_code ec;
+      for (const auto& p : paths) std::filesystem::remove_all(p, ec);
+    }
+  };
+  static Sweeper sweeper;
+  sweeper.paths.push_back(freshTempDir(name + "_" + std::to_string(::getpid())));
+  return sweeper.paths.back();
 }
 
 struct CommandResult {
