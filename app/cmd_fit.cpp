@@ -107,8 +107,18 @@ void registerFitCommand(CLI::App& cli) {
     for (const std::string& n : rep.genericCage.notes) std::cout << "  generic_cage: " << n << "\n";
     for (const std::string& n : rep.fit.inputCage.notes) std::cout << "  input_cage: " << n << "\n";
     if (const auto& q = rep.quality) {
-      std::cout << "  fitted→input mean " << q->percentOfHeight(q->distance.ab.mean) << "% max "
-                << q->percentOfHeight(q->distance.ab.max) << "%, Hausdorff "
+      std::cout << "  outer skin: fitted→input mean " << q->percentOfHeight(q->outerSkin.ab.mean)
+                << "% max " << q->percentOfHeight(q->outerSkin.ab.max) << "%, input→fitted mean "
+                << q->percentOfHeight(q->outerSkin.ba.mean) << "%, Hausdorff "
+                << q->percentOfHeight(q->outerSkin.hausdorff) << "% of the head height\n";
+      if (!q->crossings.empty()) {
+        std::cout << "  inner parts, edges through the skin:";
+        for (const face::PartCrossings& c : q->crossings)
+          std::cout << " " << c.name << " " << c.crossing << "/" << c.edges;
+        std::cout << "\n";
+      }
+      std::cout << "  whole mesh: fitted→input mean " << q->percentOfHeight(q->distance.ab.mean)
+                << "% max " << q->percentOfHeight(q->distance.ab.max) << "%, Hausdorff "
                 << q->percentOfHeight(q->distance.hausdorff)
                 << "% of the head height, landmarks within " << q->landmarkMaxPercentOfHeight
                 << "%, " << q->invertedTriangles << " inverted triangles ("

@@ -245,9 +245,10 @@ ActionResult EditSession::commit(State next, const std::string& message) {
       // The head as `fit` sees it: stray vertices and far components left out (fit_face.h).
       th::Mesh head = s.head;
       face::ignoreStrayGeometry(head, lm, s.config.input.string());
-      auto fit = std::make_shared<calibrate::FitResult>(
-          calibrate::fitGeneric(s.bound.binding, s.generic.mesh, s.generic.landmarks, head, lm,
-                                s.bound.topology, s.config.options, s.config.input.string()));
+      auto fit = std::make_shared<calibrate::FitResult>(calibrate::fitGeneric(
+          s.bound.binding, s.generic.mesh, s.generic.landmarks, head, lm, s.bound.topology,
+          s.config.options, s.config.input.string(),
+          face::cavityMask(s.generic.manifest.parts, s.generic.mesh.vertexCount())));
       // Landmarks that fold the cage: folds the cage build could not repair, or a cage turned
       // inside out (a scan's base cage often has a few triangles facing its centroid; the
       // build's radius smoothing repairs those, as in `fit`).

@@ -113,38 +113,23 @@ bool isZero(const th::MatX3d& d) {
   return d.size() == 0 || d.cwiseAbs().maxCoeff() == 0.0;
 }
 
-// Each vertex's part (index into names), from the manifest's "parts" when present and complete,
+// Each vertex's part (index into names): the face's parts when it declares them (face_parts.h),
 // else skin / left_eye / right_eye by the rig's eyes.
 std::vector<int> vertexParts(const face::Face& face, const faps::FaceRig& rig,
                              std::vector<std::string>& names) {
   const int V = rig.vertexCount();
-  std::vector<int> part(static_cast<size_t>(V), -1);
-  try {
-    const nlohmann::json m = th::readJsonFile(face.manifest.manifestPath);
-    if (m.contains("parts") && m["parts"].is_array()) {
-      for (const auto& p : m["parts"]) {
-        const int first = p.at("first_vertex").get<int>();
-        const int count = p.at("vertex_count").get<int>();
-        if (first < 0 || count < 0 || first + count > V) throw std::out_of_range("part range");
-        names.push_back(p.at("name").get<std::string>());
-        for (int i = first; i < first + count; ++i)
-          part[static_cast<size_t>(i)] = static_cast<int>(names.size()) - 1;
-      }
+  std::vector<int> part(static_cast<size_t>(V), 0);
+  const std::vector<face::FacePart>& declared = face.manifest.parts.parts;
+  if (!declared.empty()) {
+    for (size_t k = 0; k < declared.size(); ++k) {
+      names.push_back(declared[k].name);
+      for (int i = declared[k].firstVertex; i < declared[k].firstVertex + declared[k].vertexCount;
+           ++i)
+        part[static_cast<size_t>(i)] = static_cast<int>(k);
     }
-  } catch (const std::exception&) {
-    names.clear();
-    std::fill(part.begin(), part.end(), -1);
+    return part;
   }
-  for (size_t k = 0; k < names.size(); ++k)
-    for (size_t i = 0; i < k; ++i)
-      if (names[i] == names[k])
-        throw th::InputError(face.manifest.manifestPath.string(), 0,
-                             "two parts are both named '" + names[k] +
-                                 "' (each part is a primitive named by extras.part)",
-                             "parts[" + std::to_string(k) + "].name");
-  if (!names.empty() && std::find(part.begin(), part.end(), -1) == part.end()) return part;
   names = {"skin", "left_eye", "right_eye"};
-  std::fill(part.begin(), part.end(), 0);
   for (int e = 0; e < 2; ++e) {
     const faps::RotatingPart& eye = e == 0 ? rig.leftEye : rig.rightEye;
     if (eye.separateMesh)

@@ -27,6 +27,7 @@ add_library(th_calibrate STATIC
   src/texture_bake.cpp
   src/refined_fit.cpp
   src/rigid_parts.cpp
+  src/part_seating.cpp
   src/surface_projection.cpp
   src/surface_tightening.cpp
   src/triangle_bvh.cpp

@@ -3,6 +3,8 @@
 # never on engine or app.
 add_library(th_face STATIC
   src/face.cpp
+  src/face_parts.cpp
+  src/part_containment.cpp
   src/gltf_face.cpp
   src/fitted_face_folder.cpp
   src/fit_face.cpp

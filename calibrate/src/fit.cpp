@@ -63,7 +63,8 @@ GenericBinding bindGeneric(const th::Mesh& generic, const Landmarks& landmarks,
 FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
                      const Landmarks& genericLandmarks, const th::Mesh& input,
                      const Landmarks& inputLandmarks, const CageTopology& topology,
-                     const FitOptions& options, const std::string& inputName) {
+                     const FitOptions& options, const std::string& inputName,
+                     const std::vector<bool>& cavity) {
   FitResult out;
   auto t0 = Clock::now();
   CageOptions co = options.cage;
@@ -94,7 +95,7 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
   }
   out.deformSeconds = th::secondsSince(t0);
   if (options.method == FitMethod::Refined)
-    runRefinedFit(binding, generic, genericLandmarks, input, inputLandmarks, options, out);
+    runRefinedFit(binding, generic, genericLandmarks, input, inputLandmarks, options, out, cavity);
   return out;
 }
 

@@ -89,7 +89,8 @@ RepairChoice repairStage(const th::MatX3d& projected, const th::MatX3d& paper,
 
 void runRefinedFit(const GenericBinding& binding, const th::Mesh& generic,
                    const Landmarks& genericLandmarks, const th::Mesh& input,
-                   const Landmarks& inputLandmarks, const FitOptions& options, FitResult& out) {
+                   const Landmarks& inputLandmarks, const FitOptions& options, FitResult& out,
+                   const std::vector<bool>& cavity) {
   using th::Clock;
   const Clock::time_point t0 = Clock::now();
   out.paperV = out.V;
@@ -140,6 +141,12 @@ void runRefinedFit(const GenericBinding& binding, const th::Mesh& generic,
   }
   tighten(options.sampleTighten, &out.sampleTighten, "sample_tighten");
   if (options.slideToLandmarks) out.partsPlaced = placePartsOnLandmarks(out.V, in.label, in.held);
+  if (options.seatParts) {
+    out.seats =
+        seatInnerParts(out.V, generic.F, generic.V, in.label, faceForward(inputLandmarks), cavity,
+                       eyeAnchors(genericLandmarks, inputLandmarks, in.label), options.seat);
+    stage("seat");
+  }
   out.deformed = out.V;
   out.rescaleFactor = Eigen::Vector3d::Ones();
   out.refineSeconds = th::secondsSince(t0);

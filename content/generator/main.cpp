@@ -37,6 +37,63 @@ th::Mesh spineMarker(const Eigen::Vector3d& apex) {
   return m;
 }
 
+// What each skin vertex is (face_parts.h): the sculpt's own carve regions, and the flat
+// bottom of the neck cut (below the rim's rounding, facing down by the sculpt's gradient).
+std::vector<face::SkinRegion> skinRegions(const th::Mesh& skin) {
+  std::vector<face::SkinRegion> regions = {{"neck_cap", face::VertexKind::Cap, {}},
+                                           {"mouth", face::VertexKind::Cavity, {}},
+                                           {"nostrils", face::VertexKind::Cavity, {}},
+                                           {"eye_sockets", face::VertexKind::Cavity, {}}};
+  const double neckBottom = content::headShape().neckBottomY;
+  for (int v = 0; v < skin.vertexCount(); ++v) {
+    const Eigen::Vector3d p = skin.V.row(v).transpose();
+    int region = -1;
+    switch (content::skinRegion(p)) {
+      case content::SkinRegion::MouthInterior:
+        region = 1;
+        break;
+      case content::SkinRegion::NostrilInterior:
+        region = 2;
+        break;
+      case content::SkinRegion::SocketInterior:
+        region = 3;
+        break;
+      case content::SkinRegion::Skin:
+        if (p.y() < neckBottom + 1.0) {
+          const double h = 0.01;
+          const double dy = content::skinSdf(p + Eigen::Vector3d(0, h, 0)) -
+                            content::skinSdf(p - Eigen::Vector3d(0, h, 0));
+          const Eigen::Vector3d g(content::skinSdf(p + Eigen::Vector3d(h, 0, 0)) -
+                                      content::skinSdf(p - Eigen::Vector3d(h, 0, 0)),
+                                  dy,
+                                  content::skinSdf(p + Eigen::Vector3d(0, 0, h)) -
+                                      content::skinSdf(p - Eigen::Vector3d(0, 0, h)));
+          if (g.norm() > 0 && g.normalized().y() < -0.7) region = 0;
+        }
+        break;
+    }
+    if (region >= 0) regions[static_cast<size_t>(region)].vertices.push_back(v);
+  }
+  return regions;
+}
+
+face::PartKind partKind(int part) {
+  switch (part) {
+    case content::kSkin:
+      return face::PartKind::Skin;
+    case content::kLeftEye:
+    case content::kRightEye:
+      return face::PartKind::Eyeball;
+    case content::kUpperTeeth:
+    case content::kLowerTeeth:
+      return face::PartKind::Teeth;
+    case content::kTongue:
+      return face::PartKind::Tongue;
+    default:
+      return face::PartKind::Marker;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -126,14 +183,16 @@ int main(int argc, char** argv) {
     manifest.fdp = out / "generic_head.fdp";
     manifest.landmarks = out / "generic_head.landmarks.json";
     manifest.texture = out / "skin.png";
-    nlohmann::json partsJson = nlohmann::json::array();
     int first = 0;
-    for (const Part& p : parts) {
-      partsJson.push_back(
-          {{"name", p.name}, {"first_vertex", first}, {"vertex_count", p.mesh.vertexCount()}});
-      first += p.mesh.vertexCount();
+    for (size_t i = 0; i < parts.size(); ++i) {
+      manifest.parts.parts.push_back(
+          {parts[i].name, partKind(static_cast<int>(i)), first, parts[i].mesh.vertexCount()});
+      first += parts[i].mesh.vertexCount();
     }
-    face::writeFaceManifest(out, manifest, {{"units", "cm"}, {"parts", partsJson}});
+    // The skin is the first part, so its vertex indices are the face's.
+    manifest.parts.regions = skinRegions(parts[content::kSkin].mesh);
+    face::checkFaceParts(manifest.parts, mesh.vertexCount(), (out / "face.json").string());
+    face::writeFaceManifest(out, manifest, {{"units", "cm"}});
     std::cout << "th_make_default_face: " << mesh.vertexCount() << " vertices, " << mesh.faceCount()
               << " triangles, " << fdp.items.size() << " FDP items, "
               << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()

@@ -49,6 +49,7 @@ FaceManifest parseFaceManifest(const std::string& text, const fs::path& manifest
   if (doc.contains("texture") && !doc["texture"].is_null()) m.texture = pathField("texture");
   m.name = doc.contains("name") ? th::requireString(doc["name"], file, "name")
                                 : manifestPath.parent_path().filename().string();
+  m.parts = parseFaceParts(doc, file);
   for (const auto& [key, p] :
        {std::pair{"mesh", m.mesh}, std::pair{"fdp", m.fdp}, std::pair{"landmarks", m.landmarks}})
     if (!fs::exists(p, ec)) throw InputError(file, 0, "file not found: " + p.string(), key);
@@ -87,6 +88,7 @@ void writeFaceManifest(const fs::path& folder, const FaceManifest& m, const nloh
   doc["fdp"] = rel(m.fdp);
   doc["landmarks"] = rel(m.landmarks);
   if (m.texture) doc["texture"] = rel(*m.texture);
+  writeFaceParts(doc, m.parts);
   th::writeJsonFile(folder / "face.json", doc);
 }
 
@@ -99,6 +101,8 @@ Face loadFace(const fs::path& folderOrManifest) {
     face.mesh = th::readObj(face.manifest.mesh);
     face.fdp = faps::readFdp(face.manifest.fdp, face.mesh.vertexCount());
     face.landmarks = calibrate::readLandmarks(face.manifest.landmarks, face.mesh);
+    checkFaceParts(face.manifest.parts, face.mesh.vertexCount(),
+                   face.manifest.manifestPath.string());
   }
   faps::FeaturePoints marked;
   for (const calibrate::Landmark& l : face.landmarks.points) marked[l.name] = l.position;

@@ -171,7 +171,8 @@ FitReport fitFace(const FitRequest& req) {
   t = Clock::now();
   calibrate::FitResult fit =
       calibrate::fitGeneric(bound.binding, generic.mesh, generic.landmarks, input, inputLandmarks,
-                            bound.topology, req.options, req.input.string());
+                            bound.topology, req.options, req.input.string(),
+                            cavityMask(generic.manifest.parts, generic.mesh.vertexCount()));
   timings["input_cage"] = fit.cageSeconds;
   timings["deform_and_rescale"] = fit.deformSeconds;
   if (req.options.method == calibrate::FitMethod::Refined) timings["refine"] = fit.refineSeconds;
@@ -221,6 +222,17 @@ FitReport fitFace(const FitRequest& req) {
       q.distance.ba = q.inputToFitted.all;
       q.distance.hausdorff = std::max(q.distance.ab.max, q.distance.ba.max);
       q.headHeight = headHeight;
+      if (generic.manifest.parts.empty()) {
+        q.outerSkin = q.distance;
+      } else {
+        const th::Mesh outer = trianglesOfKind(
+            fittedMesh, vertexKinds(generic.manifest.parts, fittedMesh.vertexCount()),
+            VertexKind::OuterSkin);
+        q.outerSkin.ab = calibrate::oneSidedDistance(outer, input);
+        q.outerSkin.ba = calibrate::oneSidedDistance(input, outer);
+        q.outerSkin.hausdorff = std::max(q.outerSkin.ab.max, q.outerSkin.ba.max);
+      }
+      q.crossings = partCrossings(V, fittedMesh.F, generic.manifest.parts);
       q.invertedTriangles = invertedTriangles(generic.mesh, V);
       double worst = 0;
       for (const calibrate::Landmark& l : inputLandmarks.points) {

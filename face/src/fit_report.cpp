@@ -31,6 +31,17 @@ nlohmann::json qualityJson(const FitQuality& q) {
       "border (neck cut, mouth and eye openings), input past where the generic ends; behind = "
       "on the fitted skin's inner side (mouth interiors, backs of eyeballs, inner shells, and "
       "skin the fit lies just outside of); in_front = the rest";
+  j["outer_skin"] = measureJson(q.outerSkin, h, "input head height, top of head to 2.1");
+  j["outer_skin"]["note"] =
+      "fitted outer skin only (the generic's parts and regions: no neck cap, mouth bag, "
+      "nostril or socket interiors, eyeballs, teeth or tongue)";
+  nlohmann::json parts = nlohmann::json::array();
+  for (const PartCrossings& c : q.crossings)
+    parts.push_back({{"part", c.name},
+                     {"kind", kindName(c.kind)},
+                     {"edges", c.edges},
+                     {"edges_crossing_skin", c.crossing}});
+  j["inner_parts"] = parts;
   j["inverted_triangles"] = q.invertedTriangles;
   j["landmark_max_percent_of_height"] = q.landmarkMaxPercentOfHeight;
   return j;
@@ -96,6 +107,15 @@ nlohmann::json FitReport::toJson() const {
     nlohmann::json stages = nlohmann::json::object();
     for (const auto& [name, seconds] : fit.refineStages) stages[name] = seconds;
     out["refine"]["stage_seconds"] = stages;
+    nlohmann::json seats = nlohmann::json::array();
+    for (const calibrate::PartSeat& seat : fit.seats)
+      seats.push_back({{"component", seat.label},
+                       {"edges", seat.edges},
+                       {"edges_crossing_skin_before", seat.crossingBefore},
+                       {"edges_crossing_skin_after", seat.crossingAfter},
+                       {"retreat", seat.retreat},
+                       {"scale", seat.scale}});
+    out["refine"]["seat_parts"] = seats;
     out["refine"]["untangle"] = {{"inverted_before", fit.untangle.before},
                                  {"moves", fit.untangle.moves},
                                  {"inverted_after", fit.untangle.remaining}};

@@ -63,6 +63,7 @@ FittedFaceFolder writeFittedFaceFolder(const fs::path& out, const Face& generic,
   m.mesh = out / "mesh.obj";
   m.fdp = out / "face.fdp";
   m.landmarks = out / "landmarks.json";
+  m.parts = generic.manifest.parts;  // vertex order is kept, so every part and region still holds
   if (texture) {
     th::writePngFile(out / "texture.png", *texture);
     m.texture = out / "texture.png";

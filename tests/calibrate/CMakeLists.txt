@@ -11,6 +11,7 @@ add_executable(test_calibrate
   test_measure.cpp
   test_texture_bake.cpp
   test_refined_fit.cpp
+  test_part_seating.cpp
   test_rigid_parts.cpp
   test_surface_projection.cpp
   test_triangle_bvh.cpp

@@ -5,6 +5,7 @@ add_executable(test_content
   test_default_face_animation.cpp
   test_fdp_build.cpp
   test_default_face_fit.cpp
+  test_face_parts.cpp
 )
 target_link_libraries(test_content PRIVATE th_face th_faps th_calibrate th_common th_test_support th_warnings)
 target_compile_definitions(test_content PRIVATE

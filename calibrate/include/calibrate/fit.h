@@ -18,6 +18,7 @@
 #include "calibrate/harmonic.h"
 #include "calibrate/landmark_slide.h"
 #include "calibrate/landmarks.h"
+#include "calibrate/part_seating.h"
 #include "calibrate/rigid_parts.h"
 #include "calibrate/surface_projection.h"
 #include "calibrate/surface_tightening.h"
@@ -74,6 +75,10 @@ struct FitOptions {
   // parts carrying a feature point are translated onto it.
   bool slideToLandmarks = true;
   SlideOptions slide;
+  // refined, very last: inner parts that cross the fitted skin (eyeballs through lids, teeth
+  // through lips) moved back, or shrunk, until they clear it (part_seating.h).
+  bool seatParts = true;
+  SeatOptions seat;
   // refined, after the slide: three tightening rounds with the feature points held firmly
   // (landmark weight 1000 against 1 per data vertex), which bring the skin the slide's faded
   // re-projection left off back onto the input (rounds = 0: off). Their untangling may still
@@ -145,18 +150,22 @@ struct FitResult {
   TightenResult tighten;
   TightenResult slideTighten;
   TightenResult sampleTighten;
-  SlideResult slide;    // its V left empty
-  int partsPlaced = 0;  // parts translated onto their feature point
+  SlideResult slide;            // its V left empty
+  int partsPlaced = 0;          // parts translated onto their feature point
+  std::vector<PartSeat> seats;  // refined with seatParts: one per inner part
   double refineSeconds = 0;
   // Refined only: wall seconds of each stage, in the order they ran (report.json's
   // refine.stage_seconds), so a slow head shows where its time went.
   std::vector<std::pair<std::string, double>> refineStages;
 };
 
+// cavity (#V of the generic, or empty): skin vertices no viewer sees (socket, mouth-bag and
+// nostril walls; face_parts.h), which seating inner parts may move (part_seating.h).
 FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
                      const Landmarks& genericLandmarks, const th::Mesh& input,
                      const Landmarks& inputLandmarks, const CageTopology& topology,
-                     const FitOptions& options, const std::string& inputName = "input");
+                     const FitOptions& options, const std::string& inputName = "input",
+                     const std::vector<bool>& cavity = {});
 
 // Top of the head (bounding-box y max) to the chin point 2.1, in model units.
 double headHeight(const th::MatX3d& V, const Landmarks& landmarks);

@@ -61,6 +61,7 @@ RepairChoice repairStage(const th::MatX3d& projected, const th::MatX3d& paper,
 // out.deformed.
 void runRefinedFit(const GenericBinding& binding, const th::Mesh& generic,
                    const Landmarks& genericLandmarks, const th::Mesh& input,
-                   const Landmarks& inputLandmarks, const FitOptions& options, FitResult& out);
+                   const Landmarks& inputLandmarks, const FitOptions& options, FitResult& out,
+                   const std::vector<bool>& cavity = {});
 
 }  // namespace calibrate

@@ -7,7 +7,8 @@
 //     "mesh": "head.obj",                neutral mesh (OBJ, vertex order = FDP indices)
 //     "fdp": "head.fdp",                 Xface xfdp
 //     "landmarks": "head.landmarks.json" the 56 cage feature points
-//     "texture": "skin.png"              (optional)
+//     "texture": "skin.png",             (optional)
+//     "parts": [...], "regions": [...]   (optional) what each vertex is: face_parts.h
 //   }
 // `--model` accepts the folder or the manifest path itself.
 #include <cstdint>
@@ -18,6 +19,7 @@
 
 #include "calibrate/landmarks.h"
 #include "common/mesh.h"
+#include "face/face_parts.h"
 #include "faps/face_rig.h"
 #include "faps/fapu.h"
 #include "faps/fdp.h"
@@ -29,6 +31,7 @@ struct FaceManifest {
   std::string name;
   std::filesystem::path mesh, fdp, landmarks;  // resolved (absolute or relative to cwd)
   std::optional<std::filesystem::path> texture;
+  FaceParts parts;  // empty: every vertex is outer skin
 };
 
 struct Face {
@@ -54,12 +57,13 @@ std::filesystem::path defaultFacePath();
 // `given` when not empty, else defaultFacePath(); th::InputError naming `option` when that
 // folder does not exist either.
 std::filesystem::path faceOrDefault(const std::string& given, const std::string& option);
-// Writes folder/face.json (atomically) with paths relative to `folder`; `extra` adds fields
-// beyond the format's (e.g. the default face's "units" and "parts"), which readers ignore.
+// Writes folder/face.json (atomically) with paths relative to `folder`, and its parts; `extra`
+// adds fields beyond the format's (e.g. the default face's "units"), which readers ignore.
 void writeFaceManifest(const std::filesystem::path& folder, const FaceManifest& manifest,
                        const nlohmann::json& extra = nlohmann::json::object());
 
-// Loads and validates every part; throws th::InputError naming the file and field.
+// Loads and validates every file and the parts against the mesh; throws th::InputError naming
+// the file and field.
 Face loadFace(const std::filesystem::path& folderOrManifest);
 
 // Builds the CPU reference rig for a loaded face.

@@ -12,6 +12,7 @@
 
 #include "calibrate/fit.h"
 #include "calibrate/measure.h"
+#include "face/part_containment.h"
 #include "face/stray_geometry.h"
 #include "faps/fapu.h"
 
@@ -24,6 +25,11 @@ struct FitQuality {
   double headHeight = 0;
   int invertedTriangles = 0;  // against the generic's own orientation
   double landmarkMaxPercentOfHeight = 0;
+  // The same distances over the generic's outer skin alone (face_parts.h): what a viewer sees,
+  // without the caps, cavities and inner parts the input has no counterpart for. Equal to
+  // `distance` for a generic that declares no parts.
+  calibrate::HausdorffDistance outerSkin;
+  std::vector<PartCrossings> crossings;  // inner parts against the fitted skin, at neutral
   double percentOfHeight(double d) const;
 };
 

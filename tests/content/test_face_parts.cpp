@@ -1,0 +1,160 @@
+// The face folder's parts and regions (face/face_parts.h): the default face declares what each
+// vertex is, the declaration round-trips and survives `fit`, bad declarations name their field;
+// and on shared heads the fitted default face keeps every inner part behind its skin with the
+// outer skin on the head (report.json's quality.outer_skin and inner_parts).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "common/error.h"
+#include "common/json_file.h"
+#include "face/face.h"
+#include "face/part_containment.h"
+#include "test_support.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kFace = TH_DEFAULT_FACE_DIR;
+
+nlohmann::json manifest() {
+  return th::readJsonFile(kFace / "face.json");
+}
+
+TEST(FaceParts, TheDefaultFaceDeclaresEveryKind) {
+  const face::Face generic = face::loadFace(kFace);
+  const face::FaceParts& p = generic.manifest.parts;
+  std::vector<std::string> kinds;
+  for (const face::FacePart& part : p.parts) kinds.push_back(face::kindName(part.kind));
+  EXPECT_EQ(kinds, (std::vector<std::string>{"skin", "eyeball", "eyeball", "teeth", "teeth",
+                                             "tongue", "marker"}));
+  std::map<std::string, size_t> regions;
+  for (const face::SkinRegion& r : p.regions) regions[r.name] = r.vertices.size();
+  EXPECT_GT(regions["neck_cap"], 100u);
+  EXPECT_GT(regions["mouth"], 100u);
+  EXPECT_GT(regions["nostrils"], 10u);
+  EXPECT_GT(regions["eye_sockets"], 100u);
+  // The cap is the neck's flat bottom: every cap vertex is in the lowest centimetre of the skin.
+  const std::vector<face::VertexKind> kind = face::vertexKinds(p, generic.mesh.vertexCount());
+  const int skinCount = p.parts[0].vertexCount;
+  const double bottom = generic.mesh.V.topRows(skinCount).col(1).minCoeff();
+  for (const face::SkinRegion& r : p.regions) {
+    if (r.kind != face::VertexKind::Cap) continue;
+    for (int v : r.vertices) EXPECT_LT(generic.mesh.V(v, 1), bottom + 1.0) << v;
+  }
+  // Every feature point the FDP animates on the skin is outer skin or cavity (the inner lip
+  // contour lies on the mouth's rim), never the neck cap.
+  for (const calibrate::Landmark& l : generic.landmarks.points)
+    EXPECT_NE(kind[static_cast<size_t>(l.vertex)], face::VertexKind::Cap) << l.name;
+  // The unfitted default face is clean: no inner part crosses its skin.
+  for (const face::PartCrossings& c :
+       face::partCrossings(generic.mesh.V, generic.mesh.F, generic.manifest.parts))
+    EXPECT_EQ(c.crossing, 0) << c.name;
+}
+
+TEST(FaceParts, TheDeclarationRoundTrips) {
+  const face::FaceParts read = face::parseFaceParts(manifest(), "face.json");
+  nlohmann::json written = nlohmann::json::object();
+  face::writeFaceParts(written, read);
+  const face::FaceParts again = face::parseFaceParts(written, "again.json");
+  ASSERT_EQ(again.parts.size(), read.parts.size());
+  for (size_t i = 0; i < read.parts.size(); ++i) {
+    EXPECT_EQ(again.parts[i].name, read.parts[i].name);
+    EXPECT_EQ(again.parts[i].kind, read.parts[i].kind);
+    EXPECT_EQ(again.parts[i].firstVertex, read.parts[i].firstVertex);
+    EXPECT_EQ(again.parts[i].vertexCount, read.parts[i].vertexCount);
+  }
+  ASSERT_EQ(again.regions.size(), read.regions.size());
+  for (size_t i = 0; i < read.regions.size(); ++i) {
+    EXPECT_EQ(again.regions[i].kind, read.regions[i].kind);
+    EXPECT_EQ(again.regions[i].vertices, read.regions[i].vertices);
+  }
+  // A face without a declaration is all outer skin.
+  for (face::VertexKind k : face::vertexKinds({}, 5)) EXPECT_EQ(k, face::VertexKind::OuterSkin);
+}
+
+TEST(FaceParts, BadDeclarationsNameTheirField) {
+  const face::Face generic = face::loadFace(kFace);
+  const int n = generic.mesh.vertexCount();
+  struct Case {
+    const char* what;
+    void (*edit)(nlohmann::json&);
+    const char* field;
+  };
+  const Case cases[] = {
+      {"unknown kind", [](nlohmann::json& m) { m["parts"][1]["kind"] = "hair"; }, "parts[1].kind"},
+      {"no kind", [](nlohmann::json& m) { m["parts"][2].erase("kind"); }, "parts[2].kind"},
+      {"a gap", [](nlohmann::json& m) { m["parts"][1]["first_vertex"] = 10728; },
+       "parts[1].first_vertex"},
+      {"short cover", [](nlohmann::json& m) { m["parts"].erase(m["parts"].size() - 1); }, "parts"},
+      {"negative count", [](nlohmann::json& m) { m["parts"][0]["vertex_count"] = -1; },
+       "parts[0].vertex_count"},
+      {"two names", [](nlohmann::json& m) { m["parts"][2]["name"] = "left_eye"; }, "parts[2].name"},
+      {"region kind", [](nlohmann::json& m) { m["regions"][0]["kind"] = "hole"; },
+       "regions[0].kind"},
+      {"region out of range",
+       [](nlohmann::json& m) { m["regions"][0]["vertices"].push_back(1 << 30); },
+       "regions[0].vertices["},
+      {"descending", [](nlohmann::json& m) { m["regions"][1]["vertices"][1] = 0; },
+       "regions[1].vertices[1]"},
+      {"in an eyeball", [](nlohmann::json& m) { m["regions"][2]["vertices"].push_back(10800); },
+       "regions[2].vertices["},
+      {"in two regions",
+       [](nlohmann::json& m) { m["regions"][1]["vertices"] = m["regions"][2]["vertices"]; },
+       "regions[2].vertices[0]"},
+  };
+  for (const Case& c : cases) {
+    nlohmann::json m = manifest();
+    c.edit(m);
+    try {
+      face::checkFaceParts(face::parseFaceParts(m, "bad/face.json"), n, "bad/face.json");
+      ADD_FAILURE() << c.what << ": accepted";
+    } catch (const th::InputError& e) {
+      EXPECT_EQ(e.file(), "bad/face.json") << c.what;
+      EXPECT_EQ(e.field().rfind(c.field, 0), 0u)
+          << c.what << ": " << e.field() << " — " << e.what();
+    }
+  }
+}
+
+// A shared head fitted with the default face: the parts survive the fit, no inner part crosses
+// the skin, the outer skin lies on the head (loose versions of issue 16's targets: the bench
+// prints the figures for all six heads).
+void expectSeatedFit(const std::string& head) {
+  const fs::path obj = th::test::sharedData("heads/" + head + ".obj");
+  if (obj.empty()) GTEST_SKIP() << "../shared/data/heads absent: shared-head fit not checked";
+  const fs::path out = th::test::freshTempDir("face_parts_" + head);
+  const std::string cmd = std::string(TH_TALKINGHEAD_EXE) + " fit --input " + obj.string() +
+                          " --landmarks " +
+                          th::test::sharedData("heads/" + head + ".landmarks.json").string() +
+                          " --out " + (out / "fitted").string() + " --cache-dir " +
+                          (th::test::binaryDir() / "test_tmp" / "default_face_fit_cache").string() +
+                          " --quiet > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const face::Face fitted = face::loadFace(out / "fitted");
+  const face::Face generic = face::loadFace(kFace);
+  ASSERT_EQ(fitted.manifest.parts.parts.size(), generic.manifest.parts.parts.size());
+  ASSERT_EQ(fitted.manifest.parts.regions.size(), generic.manifest.parts.regions.size());
+  for (const face::PartCrossings& c :
+       face::partCrossings(fitted.mesh.V, fitted.mesh.F, fitted.manifest.parts))
+    EXPECT_EQ(c.crossing, 0) << head << ": " << c.name << " crosses the skin";
+  const nlohmann::json q = th::readJsonFile(out / "fitted" / "report.json")["quality"];
+  EXPECT_EQ(q["inverted_triangles"], 0) << head;
+  const nlohmann::json& outer = q["outer_skin"];
+  EXPECT_LT(outer["a_to_b"]["percent_of_height"]["mean"].get<double>(), 0.1) << head;
+  EXPECT_LT(outer["a_to_b"]["percent_of_height"]["max"].get<double>(), 2.5) << head;
+  // The outer skin's max is the whole mesh's minus what the caps and cavities added.
+  EXPECT_LT(outer["a_to_b"]["percent_of_height"]["max"].get<double>(),
+            q["a_to_b"]["percent_of_height"]["max"].get<double>())
+      << head;
+  for (const nlohmann::json& p : q["inner_parts"]) EXPECT_EQ(p["edges_crossing_skin"], 0) << p;
+}
+
+TEST(FacePartsFit, LeePerrySmithsClosedEyesKeepTheEyeballsBehindTheLids) {
+  expectSeatedFit("lee_perry_smith");
+}
+TEST(FacePartsFit, IctNeutralKeepsTeethAndTongueBehindItsLips) {
+  expectSeatedFit("ict_neutral");
+}
+
+}  // namespace
