@@ -91,6 +91,7 @@ int main(int argc, char** argv) {
     }
     const th::Mesh m = th::readObj(argv[1]);
     faps::Fdp fdp;
+    std::string fdpName;  // the file the FDP came from, for error messages
     bool alone = false;
     std::vector<std::string> streams;
     std::vector<int> without;  // FAPs held at 0 (which ones a fold needs)
@@ -98,10 +99,11 @@ int main(int argc, char** argv) {
     for (int i = 2; i < argc; ++i) {
       const std::string a = argv[i];
       if (a == "--fdp" && i + 1 < argc) {
-        fdp = faps::readFdp(argv[++i], m.vertexCount());
+        fdpName = argv[++i];
+        fdp = faps::readFdp(fdpName, m.vertexCount());
       } else if (a == "--build" && i + 1 < argc) {
-        const std::string points = argv[++i];
-        fdp = faps::buildFdp(m, faps::readFeaturePointVertices(points, m), "mesh", points);
+        fdpName = argv[++i];
+        fdp = faps::buildFdp(m, faps::readFeaturePointVertices(fdpName, m), "mesh", fdpName);
       } else if (a == "--write" && i + 1 < argc) {
         faps::writeFdp(argv[++i], fdp);
       } else if (a == "--without" && i + 1 < argc) {
@@ -122,7 +124,8 @@ int main(int argc, char** argv) {
       }
     }
     const faps::FeaturePoints points = faps::featurePointsFromFdp(fdp, m.V);
-    const faps::FaceRig rig = faps::buildFaceRig(m.V, m.F, fdp, points, faps::measureFapu(points));
+    const faps::FaceRig rig =
+        faps::buildFaceRig(m.V, m.F, fdp, points, faps::measureFapu(points, fdpName), fdpName);
     faps::FapReadOptions read;
     read.allowFractional = true;
     read.allowFrameCountMismatch = true;

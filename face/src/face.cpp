@@ -111,11 +111,8 @@ Face loadFace(const fs::path& folderOrManifest) {
 }
 
 faps::FaceRig buildRig(const Face& face, const faps::RigOptions& options) {
-  try {
-    return faps::buildFaceRig(face.mesh.V, face.mesh.F, face.fdp, face.points, face.fapu, options);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(face.manifest.fdp.string(), 0, e.what());
-  }
+  return faps::buildFaceRig(face.mesh.V, face.mesh.F, face.fdp, face.points, face.fapu,
+                            face.manifest.fdp.string(), options);
 }
 
 }  // namespace face

@@ -8,7 +8,9 @@
 #include <limits>
 #include <map>
 #include <numbers>
-#include <stdexcept>
+#include <string>
+
+#include "common/error.h"
 
 namespace faps {
 using th::connectedComponents;
@@ -123,10 +125,10 @@ FeaturePoints featurePointsFromFdp(const Fdp& fdp, const MatX3d& V) {
 }
 
 FaceRig buildFaceRig(const MatX3d& V, const MatX3i& F, const Fdp& fdp, const FeaturePoints& points,
-                     const Fapu& fapu, const RigOptions& options) {
+                     const Fapu& fapu, const std::string& source, const RigOptions& options) {
   FaceRig rig;
   const int n = static_cast<int>(V.rows());
-  if (n == 0) throw std::invalid_argument("empty mesh");
+  if (n == 0) throw th::InputError(source, 0, "the mesh is empty");
   rig.neutral = V;
   rig.fapu = fapu;
   rig.basis = Eigen::MatrixXd::Zero(3 * static_cast<Eigen::Index>(n), kFapCount);
@@ -134,20 +136,23 @@ FaceRig buildFaceRig(const MatX3d& V, const MatX3i& F, const Fdp& fdp, const Fea
   rig.maxValue.fill(std::numeric_limits<double>::infinity());
   for (const FapRange& r : fdp.ranges) {
     if (r.fap < 1 || r.fap > kFapCount || !(r.min <= 0 && r.max >= 0))
-      throw std::invalid_argument("FDP range of motion for FAP " + std::to_string(r.fap) +
-                                  " is not valid");
+      throw th::InputError(source, 0,
+                           "FDP range of motion for FAP " + std::to_string(r.fap) +
+                               " is not valid (it must contain 0)",
+                           "range[fap=" + std::to_string(r.fap) + "]");
     rig.minValue[static_cast<size_t>(r.fap - 1)] = r.min;
     rig.maxValue[static_cast<size_t>(r.fap - 1)] = r.max;
   }
 
   for (const FdpItem& item : fdp.items) {
     if (item.controlVertex < 0 || item.controlVertex >= n)
-      throw std::invalid_argument("FDP item " + item.name + ": control vertex " +
-                                  std::to_string(item.controlVertex) + " outside the mesh");
+      throw th::InputError(
+          source, 0, "control vertex " + std::to_string(item.controlVertex) + " outside the mesh",
+          "fdp[name=" + item.name + "]");
     for (int v : item.indices)
       if (v < 0 || v >= n)
-        throw std::invalid_argument("FDP item " + item.name + ": zone vertex " + std::to_string(v) +
-                                    " outside the mesh");
+        throw th::InputError(source, 0, "zone vertex " + std::to_string(v) + " outside the mesh",
+                             "fdp[name=" + item.name + "]/indices");
     // Group this item's influences by (corrected) FAP so their gains normalise together.
     std::map<int, std::vector<Influence>> byFap;
     for (Influence in : item.influences) {
@@ -166,8 +171,10 @@ FaceRig buildFaceRig(const MatX3d& V, const MatX3i& F, const Fdp& fdp, const Fea
     // at the control vertex is the profile's peak), else the raised cosine per influence.
     std::vector<double> profile = item.weights;
     if (!profile.empty() && profile.size() != zone.size())
-      throw std::invalid_argument("FDP item " + item.name + ": " + std::to_string(profile.size()) +
-                                  " weights for " + std::to_string(zone.size()) + " zone vertices");
+      throw th::InputError(source, 0,
+                           std::to_string(profile.size()) + " weights for " +
+                               std::to_string(zone.size()) + " zone vertices",
+                           "fdp[name=" + item.name + "]/weights");
     if (!std::binary_search(zone.begin(), zone.end(), item.controlVertex)) {
       const auto at = std::lower_bound(zone.begin(), zone.end(), item.controlVertex);
       if (!profile.empty()) profile.insert(profile.begin() + (at - zone.begin()), 0.0);
@@ -261,9 +268,10 @@ FaceRig buildFaceRig(const MatX3d& V, const MatX3i& F, const Fdp& fdp, const Fea
     const Eigen::Vector3d* e1 = findPoint(points, "10.5");
     const Eigen::Vector3d* e2 = findPoint(points, "10.6");
     if (!e1 || !e2)
-      throw std::invalid_argument(
-          "FP 7.1 (head pivot) is missing and cannot be estimated without "
-          "the ear lobes 10.5 and 10.6");
+      throw th::InputError(source, 0,
+                           "FP 7.1 (head pivot) is missing and cannot be estimated without "
+                           "the ear lobes 10.5 and 10.6",
+                           "7.1");
     const Eigen::Vector3d mid = 0.5 * (*e1 + *e2);
     double midX = mid.x();
     if (l && r) midX = 0.5 * (l->x() + r->x());

@@ -1,15 +1,19 @@
 #include "faps/fapu.h"
 
 #include <cmath>
-#include <stdexcept>
+
+#include "common/error.h"
 
 namespace faps {
 namespace {
-const Eigen::Vector3d& need(const FeaturePoints& p, const std::string& name, const char* forWhat) {
+const Eigen::Vector3d& need(const FeaturePoints& p, const std::string& name, const char* forWhat,
+                            const std::string& source) {
   auto it = p.find(name);
   if (it == p.end())
-    throw std::invalid_argument("feature point " + name + " is needed to measure " + forWhat +
-                                " but the face does not define it");
+    throw th::InputError(source, 0,
+                         "cannot measure FAPU: feature point " + name + " is needed to measure " +
+                             forWhat + " but the face does not define it",
+                         name);
   return it->second;
 }
 bool has(const FeaturePoints& p, const char* name) {
@@ -37,13 +41,14 @@ double Fapu::unitValue(FapUnit unit) const {
   return 0.0;
 }
 
-Fapu measureFapu(const FeaturePoints& p, FapuReport* report) {
+Fapu measureFapu(const FeaturePoints& p, const std::string& source, FapuReport* report) {
   Fapu f;
   auto note = [&](const std::string& s) {
     if (report) report->notes.push_back(s);
   };
   {
-    const double left = std::abs(need(p, "3.1", "IRISD0").y() - need(p, "3.3", "IRISD0").y());
+    const double left =
+        std::abs(need(p, "3.1", "IRISD0", source).y() - need(p, "3.3", "IRISD0", source).y());
     if (has(p, "3.2") && has(p, "3.4")) {
       const double right = std::abs(p.at("3.2").y() - p.at("3.4").y());
       f.IRISD0 = 0.5 * (left + right);
@@ -53,23 +58,25 @@ Fapu measureFapu(const FeaturePoints& p, FapuReport* report) {
       note("IRISD0 = |3.1.y-3.3.y| (right eye points absent)");
     }
   }
-  const Eigen::Vector3d& l = need(p, "3.5", "ES0 and ENS0");
-  const Eigen::Vector3d& r = need(p, "3.6", "ES0 and ENS0");
+  const Eigen::Vector3d& l = need(p, "3.5", "ES0 and ENS0", source);
+  const Eigen::Vector3d& r = need(p, "3.6", "ES0 and ENS0", source);
   f.ES0 = std::abs(l.x() - r.x());
   note("ES0 = |3.5.x-3.6.x|");
-  const Eigen::Vector3d& sn = need(p, "9.15", "ENS0 and MNS0");
+  const Eigen::Vector3d& sn = need(p, "9.15", "ENS0 and MNS0", source);
   f.ENS0 = std::abs(0.5 * (l.y() + r.y()) - sn.y());
   note("ENS0 = |mean(3.5.y,3.6.y)-9.15.y|");
-  f.MNS0 = std::abs(sn.y() - need(p, "2.2", "MNS0").y());
+  f.MNS0 = std::abs(sn.y() - need(p, "2.2", "MNS0", source).y());
   note("MNS0 = |9.15.y-2.2.y|");
-  f.MW0 = std::abs(need(p, "8.3", "MW0").x() - need(p, "8.4", "MW0").x());
+  f.MW0 = std::abs(need(p, "8.3", "MW0", source).x() - need(p, "8.4", "MW0", source).x());
   note("MW0 = |8.3.x-8.4.x|");
   const std::pair<const char*, double> all[] = {
       {"IRISD0", f.IRISD0}, {"ES0", f.ES0}, {"ENS0", f.ENS0}, {"MNS0", f.MNS0}, {"MW0", f.MW0}};
   for (auto [name, v] : all)
     if (!(v > 0) || !std::isfinite(v))
-      throw std::invalid_argument(std::string(name) + " measures " + std::to_string(v) +
-                                  ": the feature points defining it coincide");
+      throw th::InputError(source, 0,
+                           std::string("cannot measure FAPU: ") + name + " measures " +
+                               std::to_string(v) + ": the feature points defining it coincide",
+                           name);
   return f;
 }
 

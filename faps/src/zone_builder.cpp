@@ -218,26 +218,23 @@ Fdp buildFdp(const th::Mesh& mesh, const FeaturePointVertices& points, const std
                        name);
   }
   FeaturePointVertices withEstimates = points;
-  if (!withEstimates.count("9.15")) {
-    // Heads marked with only the 56 cage landmarks lack the subnasale; estimate it from the
-    // mid-sagittal profile (fapu.h) and say so.
-    FeaturePoints known;
-    for (const auto& [name, v] : points) known[name] = mesh.V.row(v).transpose();
-    Eigen::Vector3d sn;
-    if (estimateSubnasale(mesh.V, known, &sn)) {
-      int best = 0;
-      double bestD = kInf;
-      for (int v = 0; v < n; ++v) {
-        const double dv = (mesh.V.row(v).transpose() - sn).squaredNorm();
-        if (dv < bestD) {
-          bestD = dv;
-          best = v;
-        }
+  // Heads marked with only the 56 cage landmarks lack the subnasale: the estimate every face
+  // gets (face_fapu.h), put on its nearest vertex because an FDP item needs one.
+  FeaturePoints known;
+  for (const auto& [name, v] : points) known[name] = mesh.V.row(v).transpose();
+  if (const auto sn = missingSubnasale(mesh.V, known)) {
+    int best = 0;
+    double bestD = kInf;
+    for (int v = 0; v < n; ++v) {
+      const double dv = (mesh.V.row(v).transpose() - *sn).squaredNorm();
+      if (dv < bestD) {
+        bestD = dv;
+        best = v;
       }
-      withEstimates["9.15"] = best;
-      note("FP 9.15 absent: estimated at vertex " + std::to_string(best) +
-           " from the mid-line profile");
     }
+    withEstimates["9.15"] = best;
+    note("FP 9.15 absent: estimated at vertex " + std::to_string(best) +
+         " from the mid-line profile");
   }
   return buildFdpFrom(mesh, withEstimates, meshName, source, report);
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/error.h"
 #include "faps/face_rig.h"
 
 namespace {
@@ -100,9 +101,20 @@ Eigen::Vector3d displacement(const FaceRig& rig, const Values& v, int vertex) {
   return (out.row(vertex) - rig.neutral.row(vertex)).transpose();
 }
 
+// The field of the th::InputError that buildFaceRig throws for s ("" when it does not throw).
+std::string rigErrorField(const Synthetic& s) {
+  try {
+    faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu, "synthetic.fdp");
+  } catch (const th::InputError& e) {
+    EXPECT_EQ(e.file(), "synthetic.fdp");
+    return e.field();
+  }
+  return "";
+}
+
 TEST(FaceRig, AllZeroFrameIsNeutral) {
   Synthetic s = makeSynthetic();
-  FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu);
+  FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu, "synthetic.fdp");
   th::MatX3d out;
   rig.deform(Values{}, out);
   EXPECT_EQ(out, s.V);
@@ -110,7 +122,7 @@ TEST(FaceRig, AllZeroFrameIsNeutral) {
 
 TEST(FaceRig, FeaturePointMovesValueTimesFapuAlongTheStandardDirection) {
   Synthetic s = makeSynthetic();
-  FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu);
+  FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu, "synthetic.fdp");
   const double mns = 2.0 / 1024, ens = 4.0 / 1024, es = 6.0 / 1024;
   Eigen::Vector3d d = displacement(rig, frame({{3, 512}}), gridId(0, -6));
   EXPECT_NEAR(d.y(), -512 * mns, 1e-12);  // open_jaw: down
@@ -130,14 +142,14 @@ TEST(FaceRig, XfaceGainIsTwiceTheCoefficient) {
   Synthetic s = makeSynthetic();
   faps::RigOptions o;
   o.gain = faps::GainMode::Xface;
-  FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu, o);
+  FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu, "synthetic.fdp", o);
   Eigen::Vector3d d = displacement(rig, frame({{3, 512}}), gridId(0, -6));
   EXPECT_NEAR(d.y(), -2 * 0.3 * 512 * 2.0 / 1024, 1e-12);
 }
 
 TEST(FaceRig, ZoneFallsOffAndNothingOutsideMoves) {
   Synthetic s = makeSynthetic();
-  FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu);
+  FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu, "synthetic.fdp");
   th::MatX3d out;
   rig.deform(frame({{3, 700}}), out);
   const auto& zone = s.fdp.items[0].indices;
@@ -155,7 +167,7 @@ TEST(FaceRig, ZoneFallsOffAndNothingOutsideMoves) {
 
 TEST(FaceRig, BidirectionalFapsMoveBothWays) {
   Synthetic s = makeSynthetic();
-  FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu);
+  FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu, "synthetic.fdp");
   const Eigen::Vector3d up = displacement(rig, frame({{31, 250}}), gridId(2, 6));
   const Eigen::Vector3d down = displacement(rig, frame({{31, -250}}), gridId(2, 6));
   EXPECT_GT(up.y(), 0);
@@ -174,7 +186,7 @@ double maxPairwiseChange(const th::MatX3d& a, const th::MatX3d& b, const std::ve
 
 TEST(FaceRig, EyeRotationIsRigidAndSigned) {
   Synthetic s = makeSynthetic();
-  FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu);
+  FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu, "synthetic.fdp");
   ASSERT_TRUE(rig.leftEye.separateMesh);
   ASSERT_EQ(rig.leftEye.vertices.size(), 6u);
   th::MatX3d yaw, pitch;
@@ -193,7 +205,7 @@ TEST(FaceRig, EyeRotationIsRigidAndSigned) {
 
 TEST(FaceRig, HeadRotationPreservesDistancesAboveThePivot) {
   Synthetic s = makeSynthetic();
-  FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu);
+  FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu, "synthetic.fdp");
   std::vector<int> rigid;
   for (int i = 0; i < rig.vertexCount(); ++i)
     if (rig.headWeight(i) == 1.0) rigid.push_back(i);
@@ -221,7 +233,7 @@ TEST(FaceRig, HeadRotationPreservesDistancesAboveThePivot) {
 
 TEST(FaceRig, TransformsAgreeWithDeform) {
   Synthetic s = makeSynthetic();
-  FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu);
+  FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu, "synthetic.fdp");
   const Values v = frame({{3, 300}, {23, 1000}, {49, 5000}});
   th::MatX3d lin, full;
   rig.deformLinear(v, lin);
@@ -236,7 +248,17 @@ TEST(FaceRig, TransformsAgreeWithDeform) {
 TEST(FaceRig, RejectsAnFdpThatDoesNotFitTheMesh) {
   Synthetic s = makeSynthetic();
   s.fdp.items[0].indices.push_back(100000);
-  EXPECT_THROW(faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu), std::invalid_argument);
+  EXPECT_EQ(rigErrorField(s), "fdp[name=" + s.fdp.items[0].name + "]/indices");
+  s = makeSynthetic();
+  s.fdp.items[0].controlVertex = -1;
+  EXPECT_EQ(rigErrorField(s), "fdp[name=" + s.fdp.items[0].name + "]");
+}
+
+TEST(FaceRig, AMissingHeadPivotWithoutEarLobesIsNamed) {
+  Synthetic s = makeSynthetic();
+  s.points.erase("7.1");
+  s.points.erase("10.5");
+  EXPECT_EQ(rigErrorField(s), "7.1");
 }
 
 TEST(FaceRig, AWeightProfileReplacesTheRaisedCosine) {
@@ -250,17 +272,18 @@ TEST(FaceRig, AWeightProfileReplacesTheRaisedCosine) {
   for (int v : jaw.indices)
     jaw.weights.push_back(
         0.5 * (1 + std::cos(std::numbers::pi * (s.V.row(v).transpose() - c).norm() / dmax)));
-  const FaceRig plain = faps::buildFaceRig(s.V, s.F, makeSynthetic().fdp, s.points, s.fapu);
-  const FaceRig weighted = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu);
+  const FaceRig plain =
+      faps::buildFaceRig(s.V, s.F, makeSynthetic().fdp, s.points, s.fapu, "synthetic.fdp");
+  const FaceRig weighted = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu, "synthetic.fdp");
   EXPECT_LT((plain.basis - weighted.basis).cwiseAbs().maxCoeff(), 1e-15);
   // Any profile: each vertex moves by its weight relative to the control vertex's, which moves
   // by value × FAPU (Standard) or 2·coef·weight × value × FAPU (Xface).
   for (size_t k = 0; k < jaw.weights.size(); ++k)
     jaw.weights[k] = jaw.indices[k] == jaw.controlVertex ? 0.8 : 0.1 * static_cast<double>(k % 7);
-  const FaceRig standard = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu);
+  const FaceRig standard = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu, "synthetic.fdp");
   faps::RigOptions xface;
   xface.gain = faps::GainMode::Xface;
-  const FaceRig raw = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu, xface);
+  const FaceRig raw = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu, "synthetic.fdp", xface);
   const double mns = 2.0 / 1024;
   for (size_t k = 0; k < jaw.indices.size(); ++k) {
     const int v = jaw.indices[k];
@@ -274,13 +297,13 @@ TEST(FaceRig, AWeightProfileReplacesTheRaisedCosine) {
   EXPECT_NEAR(displacement(standard, frame({{3, 512}}), jaw.controlVertex).y(), -512 * mns, 1e-12);
   // A profile that does not match its zone is refused.
   jaw.weights.pop_back();
-  EXPECT_THROW(faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu), std::invalid_argument);
+  EXPECT_EQ(rigErrorField(s), "fdp[name=" + jaw.name + "]/weights");
 }
 
 TEST(FaceRig, RangesOfMotionClampTheValuesDeformUses) {
   Synthetic s = makeSynthetic();
   s.fdp.ranges.push_back({3, -100, 200});
-  const FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu);
+  const FaceRig rig = faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu, "synthetic.fdp");
   const double mns = 2.0 / 1024;
   EXPECT_NEAR(displacement(rig, frame({{3, 150}}), gridId(0, -6)).y(), -150 * mns,
               1e-12);  // inside: linear
@@ -294,7 +317,7 @@ TEST(FaceRig, RangesOfMotionClampTheValuesDeformUses) {
   rig.deformLinear(frame({{3, 512}}), lin);
   EXPECT_NEAR(lin(gridId(0, -6), 1) - s.V(gridId(0, -6), 1), -512 * mns, 1e-12);
   s.fdp.ranges.push_back({31, 10, 20});  // does not contain 0
-  EXPECT_THROW(faps::buildFaceRig(s.V, s.F, s.fdp, s.points, s.fapu), std::invalid_argument);
+  EXPECT_EQ(rigErrorField(s), "range[fap=31]");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "common/error.h"
 #include "common/mesh.h"
 #include "faps/fapu.h"
 
@@ -14,7 +15,7 @@ faps::FeaturePoints syntheticPoints() {
 
 TEST(Fapu, MeasuredAsTheStandardDefines) {
   faps::FapuReport report;
-  faps::Fapu f = faps::measureFapu(syntheticPoints(), &report);
+  faps::Fapu f = faps::measureFapu(syntheticPoints(), "points.json", &report);
   EXPECT_DOUBLE_EQ(f.IRISD0, 0.5 * (1.0 + 1.2));
   EXPECT_DOUBLE_EQ(f.ES0, 6.2);
   EXPECT_DOUBLE_EQ(f.ENS0, 4.5);
@@ -26,17 +27,23 @@ TEST(Fapu, MeasuredAsTheStandardDefines) {
 }
 
 TEST(Fapu, MissingOrDegeneratePointsAreNamed) {
+  // The file and the point (or distance) as th::InputError's field ("" when nothing is thrown).
+  const auto errorField = [](const faps::FeaturePoints& p) -> std::string {
+    try {
+      faps::measureFapu(p, "points.json");
+    } catch (const th::InputError& e) {
+      EXPECT_EQ(e.file(), "points.json");
+      return e.field();
+    }
+    return "";
+  };
   auto p = syntheticPoints();
   p.erase("9.15");
-  try {
-    faps::measureFapu(p);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("9.15"), std::string::npos);
-  }
+  EXPECT_EQ(errorField(p), "9.15");
   p = syntheticPoints();
   p["8.4"] = p["8.3"];
-  EXPECT_THROW(faps::measureFapu(p), std::invalid_argument);
+  EXPECT_EQ(errorField(p), "MW0");
+  EXPECT_EQ(errorField(syntheticPoints()), "");
 }
 
 TEST(Fapu, SubnasaleEstimateFindsTheConcavity) {

@@ -97,9 +97,10 @@ struct FaceRig {
 
 // Builds the rig on a neutral mesh. `points` must hold the FPs that FAPU and pivots need
 // (see fapu.h; 7.1 is estimated from the ear lobes 10.5/10.6 when absent). Throws
-// std::invalid_argument when the FDP does not fit the mesh or a needed point is missing.
+// th::InputError(source, 0, why, field), source naming the FDP, when the FDP does not fit the
+// mesh (field: the item, e.g. `fdp[name=2.1]/indices`, or range) or 7.1 cannot be had.
 FaceRig buildFaceRig(const MatX3d& V, const MatX3i& F, const Fdp& fdp, const FeaturePoints& points,
-                     const Fapu& fapu, const RigOptions& options = {});
+                     const Fapu& fapu, const std::string& source, const RigOptions& options = {});
 
 // The positions of the FDP items' control vertices (name → V.row(index)).
 FeaturePoints featurePointsFromFdp(const Fdp& fdp, const MatX3d& V);

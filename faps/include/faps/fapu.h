@@ -34,8 +34,9 @@ struct FapuReport {
 //   MNS0   = |9.15.y − 2.2.y|
 //   MW0    = |8.3.x − 8.4.x|
 // 9.15 must be in `points` (see estimateSubnasale for meshes that lack it). Throws
-// std::invalid_argument naming the missing point or a zero distance.
-Fapu measureFapu(const FeaturePoints& points, FapuReport* report = nullptr);
+// th::InputError(source, 0, why, field) with the missing point or the zero distance as field.
+Fapu measureFapu(const FeaturePoints& points, const std::string& source,
+                 FapuReport* report = nullptr);
 
 // Estimates 9.15 (bottom middle edge of the nose, the subnasale) when a face has no such
 // point: on the mid-sagittal strip between the nose tip 9.3 and the upper-lip point 8.1, the
