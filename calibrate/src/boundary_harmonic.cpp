@@ -13,6 +13,7 @@
 #include "calibrate/cage.h"
 #include "calibrate/layer_potentials.h"
 #include "calibrate/parallel.h"
+#include "common/error.h"
 #include "common/stopwatch.h"
 
 // LAPACK / BLAS (OpenBLAS on Debian), Fortran interface; the trailing lengths are gfortran's
@@ -139,14 +140,23 @@ class CageLayers {
 
 RowMatrix boundaryHarmonicCoordinates(const th::MatX3d& cageV, const th::MatX3i& cageF,
                                       const th::MatX3d& points, const HarmonicOptions& options,
-                                      HarmonicStats* statsOut, const ProgressFn& progress) {
+                                      HarmonicStats* statsOut, const ProgressFn& progress,
+                                      const std::string& source) {
   HarmonicStats stats;
   stats.method = HarmonicMethod::Boundary;
   const auto t0 = Clock::now();
   const int nC = static_cast<int>(cageV.rows());
-  if (nC < 4 || cageF.rows() < 4) throw std::invalid_argument("the cage has too few faces");
+  if (nC < 4 || cageF.rows() < 4)
+    throw std::logic_error("boundaryHarmonicCoordinates: the cage has too few faces");
   if (cageF.minCoeff() < 0 || cageF.maxCoeff() >= nC)
-    throw std::invalid_argument("cage face index out of range");
+    throw std::logic_error("boundaryHarmonicCoordinates: cage face index out of range");
+  for (Eigen::Index f = 0; f < cageF.rows(); ++f)
+    if (isDegenerateTriangle(cageV.row(cageF(f, 0)).transpose(), cageV.row(cageF(f, 1)).transpose(),
+                             cageV.row(cageF(f, 2)).transpose()))
+      throw th::InputError(source, 0,
+                           "cage triangle " + std::to_string(f) +
+                               " is degenerate: the boundary method needs every cage triangle "
+                               "to have an area");
 
   // The flux mesh: the cage, or its midpoint subdivision (the data stay P1 on the cage's faces).
   th::MatX3d V = cageV;
@@ -204,13 +214,20 @@ RowMatrix boundaryHarmonicCoordinates(const th::MatX3d& cageV, const th::MatX3i&
   std::vector<int> ipiv(static_cast<size_t>(nF));
   int info = 0;
   dgetrf_(&nF, &nF, At.data(), &nF, ipiv.data(), &info);
-  if (info != 0)
-    throw std::runtime_error("LU of the single-layer collocation matrix failed (info " +
-                             std::to_string(info) + ")");
+  // info < 0 is a bad argument (a bug); info > 0 a singular matrix, which only a cage that
+  // nearly touches itself gives.
+  if (info < 0) throw std::logic_error("dgetrf: argument " + std::to_string(-info) + " is bad");
+  if (info > 0)
+    throw th::InputError(source, 0,
+                         "the cage's single-layer collocation matrix is singular (LU pivot " +
+                             std::to_string(info) + "): the cage nearly touches itself");
   const char trans = 'T';
   dgetrs_(&trans, &nF, &nC, At.data(), &nF, ipiv.data(), sigma.data(), &nF, &info, 1);
-  if (info != 0) throw std::runtime_error("single-layer solve failed");
-  if (!sigma.allFinite()) throw std::runtime_error("single-layer solve gave non-finite fluxes");
+  if (info != 0) throw std::logic_error("dgetrs: argument " + std::to_string(-info) + " is bad");
+  if (!sigma.allFinite())
+    throw th::InputError(source, 0,
+                         "the single-layer solve gave non-finite fluxes: the cage is too "
+                         "ill-conditioned for the boundary method");
   At.resize(0, 0);
   stats.factorSeconds = th::secondsSince(t1);
   if (progress) progress(2, 3);
@@ -251,7 +268,8 @@ RowMatrix boundaryHarmonicCoordinates(const th::MatX3d& cageV, const th::MatX3i&
   }
   for (int r = 0; r < np; ++r)
     if (!(winding[static_cast<size_t>(r)] > 0.5))
-      throw std::invalid_argument("point " + std::to_string(r) + " lies outside the cage");
+      throw std::logic_error("boundaryHarmonicCoordinates: point " + std::to_string(r) +
+                             " lies outside the cage");
   stats.minWinding = np ? *std::min_element(winding.begin(), winding.end()) : 0.0;
   stats.solveSeconds = th::secondsSince(t2);
   if (progress) progress(3, 3);

@@ -46,9 +46,14 @@ double tetVolume(const Eigen::Vector3d& o, const Eigen::Vector3d& a, const Eigen
 
 // Incremental convex hull of points in general position (a tiny deterministic radial
 // perturbation breaks the co-circular quadruples that mirror-symmetric landmarks produce).
-std::vector<std::array<int, 3>> convexHull(const std::vector<Eigen::Vector3d>& P) {
+std::vector<std::array<int, 3>> convexHull(const std::vector<Eigen::Vector3d>& P,
+                                           const std::string& source) {
   const int n = static_cast<int>(P.size());
-  if (n < 4) throw std::invalid_argument("convex hull needs at least 4 points");
+  if (n < 4)
+    throw InputError(
+        source, 0,
+        "cannot derive the cage topology: a convex hull needs at least 4 points, not " +
+            std::to_string(n));
   // Initial tetrahedron: 0, the farthest from 0, the farthest from that line, the farthest from
   // that plane.
   int i0 = 0, i1 = -1, i2 = -1, i3 = -1;
@@ -65,7 +70,8 @@ std::vector<std::array<int, 3>> convexHull(const std::vector<Eigen::Vector3d>& P
     const double d = std::abs(tetVolume(P[i0], P[i1], P[i2], P[i]));
     if (d > best) best = d, i3 = i;
   }
-  if (best <= 0) throw std::invalid_argument("points are coplanar");
+  if (best <= 0)
+    throw InputError(source, 0, "cannot derive the cage topology: the base points are coplanar");
   const Eigen::Vector3d inner = (P[i0] + P[i1] + P[i2] + P[i3]) / 4.0;
   std::vector<std::array<int, 3>> faces;
   auto addFace = [&](int a, int b, int c) {
@@ -135,48 +141,48 @@ th::MatX3d baseCagePoints(const Landmarks& landmarks, const th::MatX3d& meshV) {
   return B;
 }
 
-void validateClosedSurface(const th::MatX3i& F, int vertexCount) {
+void validateClosedSurface(const th::MatX3i& F, int vertexCount, const std::string& source,
+                           const std::string& field) {
+  const auto fail = [&](const std::string& why) { throw InputError(source, 0, why, field); };
   std::map<std::pair<int, int>, int> directed;
   std::set<int> used;
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int k = 0; k < 3; ++k) {
       const int a = F(f, k), b = F(f, (k + 1) % 3);
-      if (a < 0 || a >= vertexCount)
-        throw std::invalid_argument("face " + std::to_string(f) + ": index out of range");
-      if (a == b) throw std::invalid_argument("face " + std::to_string(f) + " is degenerate");
+      if (a < 0 || a >= vertexCount) fail("face " + std::to_string(f) + ": index out of range");
+      if (a == b) fail("face " + std::to_string(f) + " is degenerate");
       if (++directed[{a, b}] > 1)
-        throw std::invalid_argument(
-            "edge " + std::to_string(a) + "-" + std::to_string(b) +
-            " is used twice in one direction (non-manifold or inconsistently wound)");
+        fail("edge " + std::to_string(a) + "-" + std::to_string(b) +
+             " is used twice in one direction (non-manifold or inconsistently wound)");
       used.insert(a);
     }
   for (const auto& [e, count] : directed)
     if (!directed.count({e.second, e.first}))
-      throw std::invalid_argument("edge " + std::to_string(e.first) + "-" +
-                                  std::to_string(e.second) +
-                                  " has no opposite half-edge (the surface is open)");
+      fail("edge " + std::to_string(e.first) + "-" + std::to_string(e.second) +
+           " has no opposite half-edge (the surface is open)");
   const long long V = static_cast<long long>(used.size()),
                   E = static_cast<long long>(directed.size()) / 2;
-  if (V != vertexCount) throw std::invalid_argument("not every vertex is used by a face");
-  if (V - E + F.rows() != 2)
-    throw std::invalid_argument("the surface is not genus 0 (Euler characteristic ≠ 2)");
+  if (V != vertexCount) fail("not every vertex is used by a face");
+  if (V - E + F.rows() != 2) fail("the surface is not genus 0 (Euler characteristic ≠ 2)");
 }
 
-CageTopology deriveCageTopology(const th::MatX3d& basePoints) {
+CageTopology deriveCageTopology(const th::MatX3d& basePoints, const std::string& source) {
   const Eigen::Vector3d c = basePoints.colwise().mean().transpose();
   std::vector<Eigen::Vector3d> P;
   for (Eigen::Index i = 0; i < basePoints.rows(); ++i) {
     const Eigen::Vector3d d = basePoints.row(i).transpose() - c;
     if (!(d.norm() > 0))
-      throw std::invalid_argument("a base cage point coincides with the centroid");
+      throw InputError(source, 0,
+                       "cannot derive the cage topology: base cage point " + std::to_string(i) +
+                           " coincides with the centroid");
     P.push_back(d.normalized() * (1.0 + 1e-7 * static_cast<double>((i * 37) % 64) / 64.0));
   }
-  const auto faces = convexHull(P);
+  const auto faces = convexHull(P, source);
   CageTopology t;
   t.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
   for (size_t f = 0; f < faces.size(); ++f)
     t.F.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
-  validateClosedSurface(t.F, static_cast<int>(basePoints.rows()));
+  validateClosedSurface(t.F, static_cast<int>(basePoints.rows()), source, "derived cage topology");
   t.origin = "derived: convex hull of the base points projected on a sphere about their centroid";
   return t;
 }
@@ -202,11 +208,7 @@ CageTopology readCageTopology(const std::filesystem::path& path) {
       t.F(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(k)) = static_cast<int>(v);
     }
   }
-  try {
-    validateClosedSurface(t.F, kBaseCageVertexCount);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(file, 0, e.what(), "faces");
-  }
+  validateClosedSurface(t.F, kBaseCageVertexCount, file, "faces");
   t.origin = file;
   return t;
 }

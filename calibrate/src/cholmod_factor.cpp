@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/error.h"
+
 namespace calibrate {
 namespace {
 // A cholmod_sparse view of Eigen's compressed column storage (no copy; CHOLMOD only reads it).
@@ -32,7 +34,10 @@ cholmod_sparse lowerView(const Eigen::SparseMatrix<double>& A) {
 
 CholmodFactor::CholmodFactor(const Eigen::SparseMatrix<double>& A)
     : common_(new cholmod_common), n_(static_cast<int>(A.rows())) {
-  if (!A.isCompressed()) throw std::invalid_argument("CholmodFactor: A must be compressed");
+  if (!A.isCompressed()) {
+    delete common_;
+    throw std::logic_error("CholmodFactor: A must be compressed");
+  }
   cholmod_start(common_);
   common_->supernodal = CHOLMOD_SUPERNODAL;
   common_->final_ll = 1;
@@ -55,8 +60,8 @@ CholmodFactor::CholmodFactor(const Eigen::SparseMatrix<double>& A)
     if (factor_) cholmod_free_factor(&factor_, common_);
     cholmod_finish(common_);
     delete common_;
-    throw std::runtime_error("CHOLMOD factorisation failed (status " + std::to_string(status) +
-                             ")");
+    throw th::EnvironmentError("CHOLMOD factorisation failed (status " + std::to_string(status) +
+                               (status == CHOLMOD_OUT_OF_MEMORY ? ": out of memory)" : ")"));
   }
 }
 
@@ -90,7 +95,7 @@ CholmodFactor::Workspace::~Workspace() {
 }
 
 void CholmodFactor::Workspace::solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X) {
-  if (B.rows() != factor_.n_) throw std::invalid_argument("CholmodFactor: B has the wrong rows");
+  if (B.rows() != factor_.n_) throw std::logic_error("CholmodFactor: B has the wrong rows");
   cholmod_dense b{};
   b.nrow = static_cast<size_t>(B.rows());
   b.ncol = static_cast<size_t>(B.cols());
@@ -102,8 +107,9 @@ void CholmodFactor::Workspace::solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& 
   // The factor is only read by a solve; common_, x_, y_, e_ are this thread's own.
   if (!cholmod_solve2(CHOLMOD_A, factor_.factor_, &b, nullptr, &x_, nullptr, &y_, &e_, common_) ||
       !x_)
-    throw std::runtime_error("CHOLMOD solve failed (status " + std::to_string(common_->status) +
-                             ")");
+    throw th::EnvironmentError(
+        "CHOLMOD solve failed (status " + std::to_string(common_->status) +
+        (common_->status == CHOLMOD_OUT_OF_MEMORY ? ": out of memory)" : ")"));
   X = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>(
       static_cast<double*>(x_->x), B.rows(), B.cols(),
       Eigen::OuterStride<>(static_cast<Eigen::Index>(x_->d)));

@@ -15,8 +15,9 @@ namespace calibrate {
 
 class CholmodFactor {
  public:
-  // A: symmetric positive definite, n×n; only its lower triangle is read.
-  // Throws std::runtime_error when CHOLMOD fails (e.g. not positive definite).
+  // A: symmetric positive definite, n×n, compressed (std::logic_error otherwise); only its
+  // lower triangle is read. Throws th::EnvironmentError when CHOLMOD fails (out of memory; a
+  // matrix that is not positive definite cannot come from the grid's M-matrix).
   explicit CholmodFactor(const Eigen::SparseMatrix<double>& A);
   ~CholmodFactor();
   CholmodFactor(const CholmodFactor&) = delete;
@@ -34,7 +35,8 @@ class CholmodFactor {
     ~Workspace();
     Workspace(const Workspace&) = delete;
     Workspace& operator=(const Workspace&) = delete;
-    // X = A⁻¹·B for a dense n×k B (column-major); X is resized to n×k.
+    // X = A⁻¹·B for a dense n×k B (column-major; n rows or std::logic_error); X is resized to
+    // n×k. Throws th::EnvironmentError when CHOLMOD fails (out of memory).
     void solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X);
 
    private:

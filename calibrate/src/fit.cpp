@@ -20,7 +20,7 @@ double headHeight(const th::MatX3d& V, const Landmarks& landmarks) {
 GenericBinding bindGeneric(const th::Mesh& generic, const Landmarks& landmarks,
                            const CageTopology& topology, const FitOptions& options,
                            const std::filesystem::path& cacheFile, BindReport* report,
-                           const ProgressFn& progress) {
+                           const ProgressFn& progress, const std::string& genericName) {
   BindReport local;
   BindReport& r = report ? *report : local;
   const std::uint64_t key =
@@ -42,10 +42,11 @@ GenericBinding bindGeneric(const th::Mesh& generic, const Landmarks& landmarks,
   GenericBinding b;
   auto t0 = Clock::now();
   b.cage =
-      buildCage(generic, landmarks, topology, CageTarget::EncloseModel, options.cage, "generic");
+      buildCage(generic, landmarks, topology, CageTarget::EncloseModel, options.cage, genericName);
   r.cageSeconds = th::secondsSince(t0);
   t0 = Clock::now();
-  b.H = harmonicCoordinates(b.cage.V, b.cage.F, generic.V, options.harmonic, &r.harmonic, progress);
+  b.H = harmonicCoordinates(b.cage.V, b.cage.F, generic.V, options.harmonic, &r.harmonic, progress,
+                            genericName);
   r.harmonicSeconds = th::secondsSince(t0);
   if (!cacheFile.empty()) {
     // The cache is an optimisation: a read-only folder, a file in its place or a full disk

@@ -17,6 +17,7 @@
 #include "calibrate/parallel.h"
 #include "calibrate/triangle_bvh.h"
 #include "cholmod_factor.h"
+#include "common/error.h"
 #include "common/stopwatch.h"
 
 namespace calibrate {
@@ -31,14 +32,15 @@ double processCpuSeconds() {
 
 Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> gridHarmonicCoordinates(
     const th::MatX3d& cageV, const th::MatX3i& cageF, const th::MatX3d& points,
-    const HarmonicOptions& options, HarmonicStats* statsOut, const ProgressFn& progress) {
+    const HarmonicOptions& options, HarmonicStats* statsOut, const ProgressFn& progress,
+    const std::string& source) {
   HarmonicStats stats;
   const auto t0 = Clock::now();
   const double cpu0 = processCpuSeconds();
   const int m = static_cast<int>(cageV.rows());
   const th::Aabb box = th::boundingBox(cageV);
   const double h = box.extent().maxCoeff() / options.resolution;
-  if (!(h > 0)) throw std::invalid_argument("the cage has zero extent");
+  if (!(h > 0)) throw th::InputError(source, 0, "the cage has zero extent");
   const Eigen::Vector3d lo = box.min - Eigen::Vector3d::Constant(options.padding * h);
   int dims[3];
   for (int k = 0; k < 3; ++k)
@@ -76,7 +78,9 @@ Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> gridHarmo
   for (auto& u : unknown)
     if (u > 0) u = n++;
   stats.unknowns = n;
-  if (n == 0) throw std::invalid_argument("the cage contains no grid node; raise the resolution");
+  if (n == 0)
+    throw th::InputError(source, 0, "the cage contains no grid node; raise the resolution",
+                         "resolution");
 
   // Assemble A (n×n) and B (n×m) row by row.
   std::vector<Eigen::Triplet<double>> at, bt;
@@ -179,7 +183,8 @@ Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> gridHarmo
     for (int a = 0; a < 3; ++a) {
       c0[a] = static_cast<int>(std::floor(g[a]));
       if (c0[a] < 0 || c0[a] + 1 >= dims[a] || !std::isfinite(g[a]))
-        throw std::invalid_argument("point " + std::to_string(r) + " lies outside the cage's grid");
+        throw std::logic_error("harmonicCoordinates: point " + std::to_string(r) +
+                               " lies outside the cage's grid");
       f[a] = g[a] - c0[a];
     }
     for (int corner = 0; corner < 8; ++corner) {
@@ -303,10 +308,11 @@ const char* harmonicMethodName(HarmonicMethod method) {
 
 Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> harmonicCoordinates(
     const th::MatX3d& cageV, const th::MatX3i& cageF, const th::MatX3d& points,
-    const HarmonicOptions& options, HarmonicStats* stats, const ProgressFn& progress) {
+    const HarmonicOptions& options, HarmonicStats* stats, const ProgressFn& progress,
+    const std::string& source) {
   if (options.method == HarmonicMethod::Boundary)
-    return boundaryHarmonicCoordinates(cageV, cageF, points, options, stats, progress);
-  return gridHarmonicCoordinates(cageV, cageF, points, options, stats, progress);
+    return boundaryHarmonicCoordinates(cageV, cageF, points, options, stats, progress, source);
+  return gridHarmonicCoordinates(cageV, cageF, points, options, stats, progress, source);
 }
 
 }  // namespace calibrate

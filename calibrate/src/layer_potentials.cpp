@@ -7,15 +7,22 @@
 
 namespace calibrate {
 
+bool isDegenerateTriangle(const Eigen::Vector3d& v0, const Eigen::Vector3d& v1,
+                          const Eigen::Vector3d& v2) {
+  const double twiceArea = (v1 - v0).cross(v2 - v0).norm();
+  const double scale =
+      std::max({(v1 - v0).squaredNorm(), (v2 - v1).squaredNorm(), (v0 - v2).squaredNorm()});
+  return !(twiceArea > 1e-14 * scale);
+}
+
 TriangleGeometry triangleGeometry(const Eigen::Vector3d& v0, const Eigen::Vector3d& v1,
                                   const Eigen::Vector3d& v2) {
+  if (isDegenerateTriangle(v0, v1, v2))
+    throw std::logic_error("triangleGeometry: degenerate triangle (see isDegenerateTriangle)");
   TriangleGeometry T;
   T.v[0] = v0, T.v[1] = v1, T.v[2] = v2;
   const Eigen::Vector3d c = (v1 - v0).cross(v2 - v0);
   const double twiceArea = c.norm();
-  const double scale =
-      std::max({(v1 - v0).squaredNorm(), (v2 - v1).squaredNorm(), (v0 - v2).squaredNorm()});
-  if (!(twiceArea > 1e-14 * scale)) throw std::invalid_argument("degenerate cage triangle");
   T.area = 0.5 * twiceArea;
   T.n = c / twiceArea;
   for (int e = 0; e < 3; ++e) {

@@ -67,13 +67,9 @@ BoundGeneric bindGenericFace(const Face& generic, const std::optional<fs::path>&
   if (cageTopology) {
     topology = calibrate::readCageTopology(*cageTopology);
   } else {
-    try {
-      topology = calibrate::deriveCageTopology(
-          calibrate::baseCagePoints(generic.landmarks, generic.mesh.V));
-    } catch (const std::invalid_argument& e) {
-      throw th::InputError(generic.manifest.landmarks.string(), 0,
-                           std::string("cannot derive the cage topology: ") + e.what());
-    }
+    topology =
+        calibrate::deriveCageTopology(calibrate::baseCagePoints(generic.landmarks, generic.mesh.V),
+                                      generic.manifest.landmarks.string());
   }
   out.topologySeconds = th::secondsSince(t);
 
@@ -105,13 +101,9 @@ BoundGeneric bindGenericFace(const Face& generic, const std::optional<fs::path>&
                 << std::string(static_cast<size_t>(width - filled), ' ') << "] " << done << "/"
                 << all << (done == all ? "\n" : "") << std::flush;
     };
-  try {
-    out.binding = calibrate::bindGeneric(generic.mesh, generic.landmarks, topology, options,
-                                         cacheFile, &out.report, progress);
-  } catch (const std::invalid_argument& e) {
-    throw th::InputError(generic.manifest.mesh.string(), 0,
-                         std::string("cannot bind the generic: ") + e.what());
-  }
+  out.binding =
+      calibrate::bindGeneric(generic.mesh, generic.landmarks, topology, options, cacheFile,
+                             &out.report, progress, generic.manifest.mesh.string());
   // The cache keeps H in float32; rounding a fresh H the same way makes the fit the same to the
   // last bit whether its binding was just built, loaded from the cache or never cached.
   if (!out.report.fromCache) out.binding.H = out.binding.H.cast<float>().cast<double>();

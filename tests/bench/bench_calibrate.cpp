@@ -55,7 +55,8 @@ Generic loadGeneric() {
   Generic g;
   g.mesh = th::readObj(kSm / "generic_model.obj");
   g.landmarks = calibrate::readLandmarks(kSm / "generic_landmarks.json", g.mesh);
-  g.topology = calibrate::deriveCageTopology(calibrate::baseCagePoints(g.landmarks, g.mesh.V));
+  g.topology =
+      calibrate::deriveCageTopology(calibrate::baseCagePoints(g.landmarks, g.mesh.V), "landmarks");
   return g;
 }
 

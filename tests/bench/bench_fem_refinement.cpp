@@ -345,7 +345,7 @@ int main(int argc, char** argv) {
   const calibrate::Landmarks landmarks =
       calibrate::readLandmarks(kSm / "generic_landmarks.json", generic);
   const calibrate::CageTopology topology =
-      calibrate::deriveCageTopology(calibrate::baseCagePoints(landmarks, generic.V));
+      calibrate::deriveCageTopology(calibrate::baseCagePoints(landmarks, generic.V), "landmarks");
   const calibrate::FitOptions options;  // the default grid, for comparison
   const calibrate::GenericBinding grid =
       calibrate::bindGeneric(generic, landmarks, topology, options, {});

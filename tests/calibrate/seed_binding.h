@@ -24,7 +24,7 @@ inline SeedBinding bindSeedGeneric(const std::filesystem::path& standardizeme,
   const calibrate::Landmarks l =
       calibrate::readLandmarks(standardizeme / "generic_landmarks.json", s.generic);
   const calibrate::CageTopology t =
-      calibrate::deriveCageTopology(calibrate::baseCagePoints(l, s.generic.V));
+      calibrate::deriveCageTopology(calibrate::baseCagePoints(l, s.generic.V), "landmarks");
   s.binding = calibrate::bindGeneric(s.generic, l, t, options, {}, &s.report);
   return s;
 }

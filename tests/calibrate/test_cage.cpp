@@ -38,20 +38,46 @@ TEST(Subdivision, MidpointKeepsOriginalsAndCountsMatch) {
   EXPECT_TRUE(s.S.topRows(4).isApprox(Eigen::MatrixXd::Identity(4, 4)));
   EXPECT_LT((s.S.rowwise().sum().array() - 1).abs().maxCoeff(), 1e-15);
   EXPECT_GE(s.S.minCoeff(), 0);
-  EXPECT_NO_THROW(validateClosedSurface(s.F, 34));
+  EXPECT_NO_THROW(validateClosedSurface(s.F, 34, "subdivided", "F"));
   // Deterministic: the same input gives the same order.
   const Subdivision again = subdivideMidpoint(F, 4, 2);
   EXPECT_EQ(s.F, again.F);
   EXPECT_EQ(s.S, again.S);
 }
 
+TEST(CageTopology, BadPointsOrFacesAreInputErrorsNamingTheSource) {
+  // Too few or coplanar base points: no hull, so no cage topology from these landmarks.
+  th::MatX3d three(3, 3);
+  three << 1, 0, 0, 0, 1, 0, 0, 0, 1;
+  try {
+    deriveCageTopology(three, "few.landmarks.json");
+    FAIL() << "three points gave a topology";
+  } catch (const th::InputError& e) {
+    EXPECT_EQ(e.file(), "few.landmarks.json");
+  }
+  th::MatX3d flat(5, 3);
+  flat << 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1, 0, 0.5, 0.5, 0;
+  EXPECT_THROW(deriveCageTopology(flat, "flat.landmarks.json"), th::InputError);
+  // A tetrahedron with one face missing is open; the error names the field given.
+  th::MatX3i open(3, 3);
+  open << 0, 2, 1, 0, 1, 3, 0, 3, 2;
+  try {
+    validateClosedSurface(open, 4, "cage_topology.json", "faces");
+    FAIL() << "an open surface passed";
+  } catch (const th::InputError& e) {
+    EXPECT_EQ(e.file(), "cage_topology.json");
+    EXPECT_EQ(e.field(), "faces");
+    EXPECT_NE(e.message().find("open"), std::string::npos) << e.message();
+  }
+}
+
 TEST(CageTopology, DerivedFromTheGenericIsClosedOutwardAndStarShaped) {
   TH_REQUIRE_SHARED(dir, "standardizeme");
   const Head g = loadGeneric(dir);
   const th::MatX3d base = baseCagePoints(g.landmarks, g.mesh.V);
-  const CageTopology t = deriveCageTopology(base);
+  const CageTopology t = deriveCageTopology(base, "landmarks");
   EXPECT_EQ(t.F.rows(), kBaseCageFaceCount);
-  EXPECT_NO_THROW(validateClosedSurface(t.F, kBaseCageVertexCount));
+  EXPECT_NO_THROW(validateClosedSurface(t.F, kBaseCageVertexCount, "derived", "F"));
   EXPECT_GT(signedVolume(base, t.F), 0);
   EXPECT_EQ(countFacingTriangles(base, t.F, base.colwise().mean().transpose()), 0);
   const CageTopology seed = readCageTopology(dir / "cage_topology.json");
@@ -96,7 +122,7 @@ TEST(Cage, GenericCageEnclosesTheModelAndHeadsGetMatchingCages) {
   TH_REQUIRE_SHARED(dir, "standardizeme");
   TH_REQUIRE_SHARED(heads, "heads");
   const Head g = loadGeneric(dir);
-  const CageTopology t = deriveCageTopology(baseCagePoints(g.landmarks, g.mesh.V));
+  const CageTopology t = deriveCageTopology(baseCagePoints(g.landmarks, g.mesh.V), "landmarks");
   const Cage gc = buildCage(g.mesh, g.landmarks, t, CageTarget::EncloseModel);
   EXPECT_EQ(gc.V.rows(), 994);  // 64 + 186 + 744
   EXPECT_EQ(gc.F.rows(), 124 * 16);
@@ -128,7 +154,7 @@ TEST(Cage, ScalesWithTheHead) {
   Head h;
   h.mesh = th::readObj(heads);
   h.landmarks = readLandmarks(lm, h.mesh);
-  const CageTopology t = deriveCageTopology(baseCagePoints(h.landmarks, h.mesh.V));
+  const CageTopology t = deriveCageTopology(baseCagePoints(h.landmarks, h.mesh.V), "landmarks");
   const Cage c = buildCage(h.mesh, h.landmarks, t, CageTarget::OnSurface);
   for (double s : {1000.0, 0.001}) {
     Head big = h;
@@ -144,7 +170,7 @@ TEST(Cage, ScalesWithTheHead) {
 TEST(Cage, MirroredLandmarksAreRejected) {
   TH_REQUIRE_SHARED(dir, "standardizeme");
   const Head g = loadGeneric(dir);
-  const CageTopology t = deriveCageTopology(baseCagePoints(g.landmarks, g.mesh.V));
+  const CageTopology t = deriveCageTopology(baseCagePoints(g.landmarks, g.mesh.V), "landmarks");
   Head m = g;
   m.mesh.V.col(0) *= -1;
   for (auto& l : m.landmarks.points) l.position.x() *= -1;
@@ -159,7 +185,7 @@ TEST(Cage, MirroredLandmarksAreRejected) {
 TEST(Cage, SwappedLandmarksFoldTheBaseCageAndAreReported) {
   TH_REQUIRE_SHARED(dir, "standardizeme");
   const Head g = loadGeneric(dir);
-  const CageTopology t = deriveCageTopology(baseCagePoints(g.landmarks, g.mesh.V));
+  const CageTopology t = deriveCageTopology(baseCagePoints(g.landmarks, g.mesh.V), "landmarks");
   Head s = g;
   // Chin and top-of-forehead points exchanged: triangles turn toward the centroid.
   std::swap(s.landmarks.points[0].position, s.landmarks.points[48].position);
@@ -175,7 +201,7 @@ TEST(Cage, SwappedLandmarksFoldTheBaseCageAndAreReported) {
 TEST(Cage, EmptyMeshIsAnInputError) {
   TH_REQUIRE_SHARED(dir, "standardizeme");
   const Head g = loadGeneric(dir);
-  const CageTopology t = deriveCageTopology(baseCagePoints(g.landmarks, g.mesh.V));
+  const CageTopology t = deriveCageTopology(baseCagePoints(g.landmarks, g.mesh.V), "landmarks");
   th::Mesh empty;
   EXPECT_THROW(buildCage(empty, g.landmarks, t, CageTarget::OnSurface), th::InputError);
 }
@@ -189,7 +215,7 @@ TEST(Cage, DegenerateAndNonManifoldTrianglesDoNotChangeTheCage) {
   Head h;
   h.mesh = th::readObj(obj);
   h.landmarks = readLandmarks(lm, h.mesh);
-  const CageTopology t = deriveCageTopology(baseCagePoints(h.landmarks, h.mesh.V));
+  const CageTopology t = deriveCageTopology(baseCagePoints(h.landmarks, h.mesh.V), "landmarks");
   const Cage clean = buildCage(h.mesh, h.landmarks, t, CageTarget::OnSurface);
   // Append zero-area (collinear) triangles, a duplicated face (three faces on one edge) and a
   // flipped copy of another: an open, non-manifold, inconsistently wound mesh.

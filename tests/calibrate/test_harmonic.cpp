@@ -2,6 +2,8 @@
 // partition of unity, non-negativity, interpolation on the cage, linear precision.
 #include <gtest/gtest.h>
 
+#include "common/error.h"
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
@@ -258,12 +260,33 @@ TEST_P(HarmonicMethods, PointOutsideIsRejected) {
   const auto cage = th::test::wobblyCage(1);
   th::MatX3d far(1, 3);
   far << 10, 0, 0;
-  EXPECT_THROW(harmonicCoordinates(cage.V, cage.F, far, options(12)), std::invalid_argument);
+  // A broken precondition (callers check enclosure first): a logic error, not bad input.
+  EXPECT_THROW(harmonicCoordinates(cage.V, cage.F, far, options(12)), std::logic_error);
   if (GetParam() == calibrate::HarmonicMethod::Boundary) {
     th::MatX3d justOutside(1, 3);
     justOutside << 1.5, 0, 0;  // inside the grid's box, outside the cage (radius ≤ 1.25)
-    EXPECT_THROW(harmonicCoordinates(cage.V, cage.F, justOutside, options(12)),
-                 std::invalid_argument);
+    EXPECT_THROW(harmonicCoordinates(cage.V, cage.F, justOutside, options(12)), std::logic_error);
+  }
+}
+
+TEST_P(HarmonicMethods, ACageItCannotDiscretiseIsAnInputErrorNamingTheSource) {
+  auto cage = th::test::wobblyCage(1);
+  th::MatX3d centre(1, 3);
+  centre << 0, 0, 0;
+  // Grid: flattened to a sliver, the cage holds no grid node; boundary: a triangle collapsed to
+  // a point has no area.
+  if (GetParam() == calibrate::HarmonicMethod::Grid) {
+    cage.V.col(2) *= 1e-3;
+  } else {
+    const Eigen::RowVector3d corner = cage.V.row(cage.F(0, 0));
+    cage.V.row(cage.F(0, 1)) = corner;
+    cage.V.row(cage.F(0, 2)) = corner;
+  }
+  try {
+    harmonicCoordinates(cage.V, cage.F, centre, options(8), nullptr, {}, "generic_head.obj");
+    FAIL() << "a degenerate cage was discretised";
+  } catch (const th::InputError& e) {
+    EXPECT_EQ(e.file(), "generic_head.obj");
   }
 }
 

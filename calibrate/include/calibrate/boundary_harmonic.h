@@ -24,6 +24,6 @@ namespace calibrate {
 Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> boundaryHarmonicCoordinates(
     const th::MatX3d& cageV, const th::MatX3i& cageF, const th::MatX3d& points,
     const HarmonicOptions& options = {}, HarmonicStats* stats = nullptr,
-    const ProgressFn& progress = {});
+    const ProgressFn& progress = {}, const std::string& source = "cage");
 
 }  // namespace calibrate

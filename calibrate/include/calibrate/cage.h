@@ -50,16 +50,18 @@ struct CageTopology {
 
 // The project's own topology: the base points projected onto a sphere about their centroid,
 // convex hull, outward-wound. Deterministic; every triangle faces away from the centroid for
-// the points it was derived from. Throws std::invalid_argument if the hull misses a point.
-CageTopology deriveCageTopology(const th::MatX3d& basePoints);
+// the points it was derived from. Throws th::InputError naming `source` (the landmarks the base
+// points came from) when the points are too few, coplanar or the hull misses one.
+CageTopology deriveCageTopology(const th::MatX3d& basePoints, const std::string& source);
 
 // Reads the seed's cage_topology.json (`faces`: 124 triangles over 64 vertices). InputError on
 // a malformed, open or non-manifold face list.
 CageTopology readCageTopology(const std::filesystem::path& path);
 
-// Throws std::invalid_argument unless F is a closed, edge-manifold, genus-0 triangulation of
-// vertexCount vertices.
-void validateClosedSurface(const th::MatX3i& F, int vertexCount);
+// Throws th::InputError(source, 0, why, field) unless F is a closed, edge-manifold, genus-0
+// triangulation of vertexCount vertices.
+void validateClosedSurface(const th::MatX3i& F, int vertexCount, const std::string& source,
+                           const std::string& field);
 
 // How many triangles of a appear in b (as the same vertex triple, any rotation).
 int countSharedTriangles(const th::MatX3i& a, const th::MatX3i& b);

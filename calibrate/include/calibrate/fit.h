@@ -121,11 +121,13 @@ struct BindReport {
 
 // cacheFile empty: no cache. Progress goes to `progress` during the harmonic solve. A failure to
 // write the cache is reported in cacheWarning, not thrown. (The cache stores H in float32: a
-// loaded H is the fresh one rounded; app::bindGenericFace rounds a fresh one the same way.)
+// loaded H is the fresh one rounded; face::bindGenericFace rounds a fresh one the same way.)
+// A generic whose cage cannot be built or discretised throws th::InputError naming genericName.
 GenericBinding bindGeneric(const th::Mesh& generic, const Landmarks& landmarks,
                            const CageTopology& topology, const FitOptions& options,
                            const std::filesystem::path& cacheFile, BindReport* report = nullptr,
-                           const ProgressFn& progress = {});
+                           const ProgressFn& progress = {},
+                           const std::string& genericName = "generic");
 
 struct FitResult {
   th::MatX3d V;         // #generic V × 3: the fitted positions

@@ -20,6 +20,7 @@
 // columns of Eᵀ).
 #include <Eigen/Core>
 #include <functional>
+#include <string>
 
 #include "common/mesh.h"
 
@@ -32,19 +33,17 @@ struct HarmonicOptions {
   int padding = 2;      // grid: empty cells around the box
   int blockSize = 512;  // boundary: points per BLAS-3 product
   // grid: right-hand sides per CHOLMOD solve, each thread solving its own blocks. Small blocks
-  // keep the solve's n×block work arrays in cache: on the seed's generic 32 takes a third of
-  // the CPU time of 512 (tests/bench/bench_calibrate precompute grid 32 BLOCK).
+  // keep the solve's n×block work arrays in cache (docs/harmonic-coordinates.md).
   int solveBlockSize = 32;
   // grid: points closer to the cage than boundaryBand × the cage's mean edge length get the
   // grid's error at their closest cage point (where the exact coordinates are the barycentric
   // weights of its triangle) added back, faded out across the band. Keeps partition of unity
   // and linear precision exactly and makes the coordinates exact on the cage; 0 = plain
-  // trilinear interpolation everywhere. 0.6 edges (≈ one cell at resolution 32 on the seed's
-  // generic) halves the largest 32→64 refinement change there (calibrate/README.md).
+  // trilinear interpolation everywhere. Units: mean cage edge lengths (why 0.6:
+  // docs/harmonic-coordinates.md).
   double boundaryBand = 0.6;
-  // Grid stays the default: on the seed's generic it changes less under refinement (max entry),
-  // stays non-negative and its fits are never worse; boundary is faster, smaller and exactly
-  // linear (calibrate/README.md has the measurements).
+  // Grid is the default; boundary is faster, smaller and exactly linear (the comparison:
+  // docs/harmonic-coordinates.md).
   HarmonicMethod method = HarmonicMethod::Grid;
   int fluxSubdivisions = 0;  // boundary: 4^levels flux faces per cage face (refinement)
 };
@@ -77,12 +76,15 @@ struct HarmonicStats {
 // at a time).
 using ProgressFn = std::function<void(int done, int total)>;
 
-// H: #points × #cageV, row-major. points must lie inside the cage (callers check with a winding
-// number); a point outside the grid (grid) or outside the cage (boundary) throws
-// std::invalid_argument.
+// H: #points × #cageV, row-major. Preconditions (std::logic_error when broken): cageF is a
+// closed, outward-wound triangulation of cageV (validateClosedSurface) and every point lies
+// inside the cage (callers check with a winding number; buildCage's cages enclose their mesh).
+// A cage the method cannot discretise (zero extent, no grid node at this resolution, a
+// degenerate or nearly self-touching triangle for the boundary method) throws
+// th::InputError(source, …), source naming what the cage was built from.
 Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> harmonicCoordinates(
     const th::MatX3d& cageV, const th::MatX3i& cageF, const th::MatX3d& points,
     const HarmonicOptions& options = {}, HarmonicStats* stats = nullptr,
-    const ProgressFn& progress = {});
+    const ProgressFn& progress = {}, const std::string& source = "cage");
 
 }  // namespace calibrate

@@ -28,7 +28,11 @@ struct TriangleGeometry {
   double area = 0;
 };
 
-// Throws std::invalid_argument for a degenerate (zero-area) triangle.
+// True when the triangle's area is zero to round-off (relative to its longest edge squared).
+bool isDegenerateTriangle(const Eigen::Vector3d& v0, const Eigen::Vector3d& v1,
+                          const Eigen::Vector3d& v2);
+
+// Precondition: !isDegenerateTriangle(v0, v1, v2) (std::logic_error otherwise).
 TriangleGeometry triangleGeometry(const Eigen::Vector3d& v0, const Eigen::Vector3d& v1,
                                   const Eigen::Vector3d& v2);
 
