@@ -8,18 +8,20 @@
 #include <glm/glm.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
-#include <stdexcept>
 #include <string>
+
+#include "common/error.h"
 
 namespace engine {
 
-CameraPreset parseCameraPreset(const char* name) {
+CameraPreset parseCameraPreset(const char* name, const std::string& source) {
   const std::string n = name;
   if (n == "front") return CameraPreset::Front;
   if (n == "three-quarter") return CameraPreset::ThreeQuarter;
   if (n == "profile") return CameraPreset::Profile;
   if (n == "orbit") return CameraPreset::Orbit;
-  throw std::invalid_argument("unknown camera '" + n + "' (front, three-quarter, profile, orbit)");
+  throw th::InputError(source, 0,
+                       "unknown camera '" + n + "' (front, three-quarter, profile, orbit)");
 }
 
 Camera orbitCamera(const Box& box, float yawDeg, float pitchDeg, float aspect, float fovYDeg,

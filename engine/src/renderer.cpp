@@ -25,9 +25,7 @@ using vk::Image;
 
 void DeformableMesh::validate() const {
   const size_t V = rest.size() / 3;
-  auto bad = [](const std::string& what) {
-    throw std::invalid_argument("DeformableMesh: " + what);
-  };
+  auto bad = [](const std::string& what) { throw std::logic_error("DeformableMesh: " + what); };
   if (rest.size() % 3 || V == 0) bad("rest must be #V×3 with #V > 0");
   if (triangles.size() % 3 || triangles.empty()) bad("triangles must be #F×3 with #F > 0");
   for (uint32_t t : triangles)
@@ -77,7 +75,7 @@ void DeformableMesh::validate() const {
 
 Renderer::Impl::Impl(const RendererOptions& opts) : options(opts) {
   if (opts.width <= 0 || opts.height <= 0 || opts.width > 16384 || opts.height > 16384)
-    throw std::invalid_argument("render size must be within 1..16384");
+    throw std::logic_error("render size must be within 1..16384");
   vk::ContextOptions co;
   co.validation = opts.validation;
   co.instanceExtensions = opts.instanceExtensions;
@@ -715,7 +713,7 @@ int Renderer::height() const {
 
 void Renderer::resize(int width, int height) {
   if (width <= 0 || height <= 0 || width > 16384 || height > 16384)
-    throw std::invalid_argument("render size must be within 1..16384");
+    throw std::logic_error("render size must be within 1..16384");
   if (width == m_impl->width && height == m_impl->height) return;
   m_impl->createTargets(width, height);
 }
@@ -817,7 +815,7 @@ void Renderer::setMesh(const DeformableMesh& mesh) {
 void Renderer::setControlPoints(const std::vector<float>& points) {
   Impl& s = *m_impl;
   if (points.size() != 3 * size_t{s.controlPointCount})
-    throw std::invalid_argument(
+    throw std::logic_error(
         "setControlPoints: expected #C×3 = " + std::to_string(3 * s.controlPointCount) +
         " floats, got " + std::to_string(points.size()));
   vkDeviceWaitIdle(s.ctx->device);  // the previous frame may still read them
@@ -846,8 +844,7 @@ void Renderer::invalidateFrozenParts() {
 void Renderer::setMarkedVertices(const std::vector<uint32_t>& vertices) {
   Impl& s = *m_impl;
   for (uint32_t v : vertices)
-    if (v >= s.vertexCount)
-      throw std::invalid_argument("setMarkedVertices: vertex index out of range");
+    if (v >= s.vertexCount) throw std::logic_error("setMarkedVertices: vertex index out of range");
   // Called every frame by the edit view; rebuilding the buffer means waiting for the device.
   if (s.hasMesh && vertices == s.markedVertices && s.marked.buffer) return;
   vkDeviceWaitIdle(s.ctx->device);

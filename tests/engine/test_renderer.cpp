@@ -2,6 +2,8 @@
 // the DeformableMesh contract computed on the CPU, golden images, zero validation messages.
 #include <gtest/gtest.h>
 
+#include "common/error.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -77,7 +79,7 @@ TEST(EngineRenderer, ControlMapReproducesRestAndFollowsTheControlPoints) {
   r->setControlPoints(moved);
   EXPECT_LT(maxError(r->deform(syntheticFrame(2)), cpuDeform(mesh, syntheticFrame(2), &moved)),
             2e-5);
-  EXPECT_THROW(r->setControlPoints({1.0f, 2.0f}), std::invalid_argument);
+  EXPECT_THROW(r->setControlPoints({1.0f, 2.0f}), std::logic_error);
   EXPECT_EQ(r->validationMessageCount(), 0);
 }
 
@@ -87,13 +89,13 @@ TEST(EngineRenderer, RejectsInconsistentMeshes) {
   bad.triangles.push_back(1u << 30);
   bad.triangles.push_back(0);
   bad.triangles.push_back(0);
-  EXPECT_THROW(r->setMesh(bad), std::invalid_argument);
+  EXPECT_THROW(r->setMesh(bad), std::logic_error);
   bad = syntheticMesh(4, 6);
   bad.basis.pop_back();
-  EXPECT_THROW(r->setMesh(bad), std::invalid_argument);
+  EXPECT_THROW(r->setMesh(bad), std::logic_error);
   bad = syntheticMesh(4, 6);
   bad.skinBone[0] = 5;  // only 2 bones
-  EXPECT_THROW(r->setMesh(bad), std::invalid_argument);
+  EXPECT_THROW(r->setMesh(bad), std::logic_error);
 }
 
 TEST(EngineRenderer, RenderingIsDeterministicAndShowsTheMesh) {
@@ -152,7 +154,7 @@ TEST(EngineRenderer, ResizeChangesTheImage) {
   const engine::RgbaImage& img = r->render({}, engine::orbitCamera(sphereBox(), 0, 0, 2.5f));
   EXPECT_EQ(img.width, 100);
   EXPECT_EQ(img.height, 40);
-  EXPECT_THROW(r->resize(0, 10), std::invalid_argument);
+  EXPECT_THROW(r->resize(0, 10), std::logic_error);
   EXPECT_EQ(r->validationMessageCount(), 0);
 }
 
@@ -209,9 +211,9 @@ TEST(EngineRenderer, RejectsOverlappingParts) {
   TH_MAKE_RENDERER(r);
   engine::DeformableMesh mesh = syntheticMesh(4, 6);
   mesh.parts = {{0, 10}, {5, 3}};
-  EXPECT_THROW(r->setMesh(mesh), std::invalid_argument);
+  EXPECT_THROW(r->setMesh(mesh), std::logic_error);
   mesh.parts = {{0, static_cast<uint32_t>(mesh.triangleCount()) + 1}};
-  EXPECT_THROW(r->setMesh(mesh), std::invalid_argument);
+  EXPECT_THROW(r->setMesh(mesh), std::logic_error);
 }
 
 TEST(EngineGolden, SyntheticNeutralFront) {
@@ -288,7 +290,12 @@ TEST(EngineCamera, FramesTheBoxAndOrbits) {
   }
   const engine::Camera half = engine::presetCamera(engine::CameraPreset::Orbit, box, 1, 50, 100);
   EXPECT_LT(half.position[2], 0);  // behind after half a turn
-  EXPECT_THROW(engine::parseCameraPreset("top"), std::invalid_argument);
+  try {
+    engine::parseCameraPreset("top", "--camera");
+    FAIL() << "'top' parsed";
+  } catch (const th::InputError& e) {
+    EXPECT_EQ(e.file(), "--camera");
+  }
 }
 
 }  // namespace

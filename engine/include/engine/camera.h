@@ -2,6 +2,7 @@
 // Cameras that frame an axis-aligned box, deterministic (no state), Vulkan conventions:
 // right-handed world, y up, clip z in [0,1], clip y down (the projection flips y).
 #include <array>
+#include <string>
 
 namespace engine {
 
@@ -17,8 +18,9 @@ struct Box {
 
 enum class CameraPreset { Front, ThreeQuarter, Profile, Orbit };
 
-// Parses "front" | "three-quarter" | "profile" | "orbit"; throws std::invalid_argument.
-CameraPreset parseCameraPreset(const char* name);
+// Parses "front" | "three-quarter" | "profile" | "orbit"; anything else throws
+// th::InputError(source, …), source naming where the name came from (e.g. the option).
+CameraPreset parseCameraPreset(const char* name, const std::string& source);
 
 // A perspective camera at `yawDeg` around the box's vertical axis (0: looking at the +z face,
 // positive: camera moves towards +x) and `pitchDeg` above it, far enough that the whole box

@@ -77,7 +77,8 @@ struct DeformableMesh {
 
   int vertexCount() const { return static_cast<int>(rest.size() / 3); }
   int triangleCount() const { return static_cast<int>(triangles.size() / 3); }
-  // Throws std::invalid_argument naming the first inconsistent array.
+  // Throws std::logic_error naming the first inconsistent array (Renderer::setMesh's
+  // precondition; the face readers have validated what the arrays are built from).
   void validate() const;
 };
 

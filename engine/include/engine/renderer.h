@@ -47,7 +47,11 @@ class Renderer {
   // Validation messages (warnings + errors) seen so far; 0 when validation is off.
   int validationMessageCount() const;
 
-  // Uploads a mesh (replacing any previous one). Throws std::invalid_argument on bad shapes.
+  // Preconditions, std::logic_error when broken (callers build their arguments from validated
+  // faces and options): a mesh that passes DeformableMesh::validate(), #C×3 control points,
+  // marked vertices inside the mesh, a size within 1..16384 (constructor and resize).
+  //
+  // Uploads a mesh (replacing any previous one).
   void setMesh(const DeformableMesh& mesh);
   // Live update of the control points C' (#C×3) the control map H carries to the base.
   void setControlPoints(const std::vector<float>& points);
