@@ -248,11 +248,8 @@ ActionResult EditSession::commit(State next, const std::string& message) {
       auto fit = std::make_shared<calibrate::FitResult>(
           calibrate::fitGeneric(s.bound.binding, s.generic.mesh, s.generic.landmarks, head, lm,
                                 s.bound.topology, s.config.options, s.config.input.string()));
-      // Landmarks that fold the cage: folds the cage build could not repair, or a cage turned
-      // inside out (a scan's base cage often has a few triangles facing its centroid; the
-      // build's radius smoothing repairs those, as in `fit`).
       const calibrate::Cage& c = fit->inputCage;
-      if (c.foldsRemaining > 0 || calibrate::signedVolume(c.V, c.F) <= 0)
+      if (calibrate::landmarksFoldCage(c))
         return {false, "these landmarks fold the cage (" + std::to_string(c.foldsRemaining) +
                            " folded triangles remain after repair): check the points just placed"};
       next.fit = std::move(fit);

@@ -7,6 +7,10 @@
 
 namespace calibrate {
 
+bool landmarksFoldCage(const Cage& built) {
+  return built.foldsRemaining > 0 || signedVolume(built.V, built.F) <= 0;
+}
+
 int pointsOutsideCage(const th::MatX3d& cageV, const th::MatX3i& cageF, const th::MatX3d& points) {
   const TriangleBvh bvh(cageV, cageF);
   const std::vector<char> inside = insideClosed(bvh, points);

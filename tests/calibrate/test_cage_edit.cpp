@@ -30,6 +30,16 @@ TEST(CageEdit, CountsPointsOutside) {
   EXPECT_EQ(calibrate::pointsOutsideCage(c.V, c.F, innerPoints()), 0);
 }
 
+TEST(CageEdit, LandmarksFoldACageWithFoldsLeftOrTurnedInsideOut) {
+  calibrate::Cage c = wobbly();
+  EXPECT_FALSE(calibrate::landmarksFoldCage(c));
+  c.foldsRemaining = 1;  // the build could not repair one fold
+  EXPECT_TRUE(calibrate::landmarksFoldCage(c));
+  c.foldsRemaining = 0;
+  c.V = -c.V;  // point reflection: every triangle turns inward, the volume negative
+  EXPECT_TRUE(calibrate::landmarksFoldCage(c));
+}
+
 TEST(CageEdit, AcceptsASmallDrag) {
   const calibrate::Cage c = wobbly();
   th::MatX3d edited = c.V;

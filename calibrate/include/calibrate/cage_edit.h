@@ -1,13 +1,18 @@
 #pragma once
-// Validity of a hand-edited cage (`talkinghead edit`'s cage drags): pure checks on the cage
-// before and after the edit and on the generic deformed by it. The edited cage keeps the
-// original's triangles (#F×3) and vertex count.
+// Validity of a hand-edited cage (`talkinghead edit`'s landmark placements and cage drags): pure
+// checks on the cage before and after the edit and on the generic deformed by it. The edited
+// cage keeps the original's triangles (#F×3) and vertex count.
 #include <string>
 
 #include "calibrate/cage.h"
 #include "common/mesh.h"
 
 namespace calibrate {
+
+// True when a cage built from hand-placed landmarks (buildCage) cannot stand in for the input's
+// cage: folds remain that the build could not repair, or it is inside out (signed volume ≤ 0).
+// A few base triangles facing the centroid are fine: the build's radius smoothing repairs them.
+bool landmarksFoldCage(const Cage& built);
 
 // How many of `points` (#P×3) lie outside the closed cage (winding number, winding_number.h).
 int pointsOutsideCage(const th::MatX3d& cageV, const th::MatX3i& cageF, const th::MatX3d& points);
