@@ -1,6 +1,6 @@
 #pragma once
-// Texture transfer from a coloured input head onto the fitted face's own UV layout (issue 16,
-// "the head's own texture"): for every texel of the target's UV atlas, the point it covers on
+// Texture transfer from a coloured input head onto the fitted face's own UV layout ("the
+// head's own texture"): for every texel of the target's UV atlas, the point it covers on
 // the fitted surface is projected to the closest point of the input surface, and the input's
 // colour there (bilinear in its texture, or interpolated vertex colours) becomes the texel's.
 // Texels the input cannot colour — outside the faces chosen to take colour (eyeballs, teeth,

@@ -1,5 +1,5 @@
 #pragma once
-// The fitted face's own texture (issue 16): bakes the input head's colour (texture or vertex
+// The fitted face's own texture: bakes the input head's colour (texture or vertex
 // colours, common/mesh_colour.h) into the generic's UV layout on the fitted positions
 // (calibrate/texture_bake.h). Which faces take colour: the generic's largest connected
 // component, its skin (eyeballs, teeth and tongue are separate components and keep the
