@@ -4,9 +4,13 @@
 #include <iostream>
 #include <memory>
 
+#include <unistd.h>
+
 #include "cli_checks.h"
 #include "commands.h"
 #include "common/error.h"
+#include "common/json_file.h"
+#include "face/auto_landmarks.h"
 #include "face/face.h"
 #include "face/fit_face.h"
 #include "interrupt.h"
@@ -32,7 +36,10 @@ void registerFitCommand(CLI::App& cli) {
   cmd->add_option("--generic", a->generic,
                   "generic face folder (or its face.json); default: the built-in generic face");
   cmd->add_option("--input", a->input, "input head (OBJ, glTF or GLB)")->required();
-  cmd->add_option("--landmarks", a->landmarks, "the head's 56 landmarks (JSON)")->required();
+  cmd->add_option("--landmarks", a->landmarks,
+                  "the head's 56 landmarks (JSON), or `auto`: proposed from the head's geometry "
+                  "(as `talkinghead landmarks`; the proposal is kept in the folder and report)")
+      ->required();
   cmd->add_option("--out", a->out, "output face folder")->required();
   cmd->add_option(
       "--cage-topology", a->topology,
@@ -97,6 +104,26 @@ void registerFitCommand(CLI::App& cli) {
     // SIGINT/SIGTERM stop the fit at the next stage boundary; the staging folder is removed.
     installInterruptHandlers();
     r.checkpoint = throwIfInterrupted;
+    // --landmarks auto: the proposal goes through a temporary file (the fit reads landmarks
+    // from a file, with every check a marked file gets), removed whatever happens.
+    std::filesystem::path proposalFile;
+    struct Remove {
+      std::filesystem::path& p;
+      ~Remove() {
+        std::error_code ec;
+        if (!p.empty()) std::filesystem::remove(p, ec);
+      }
+    } removeProposal{proposalFile};
+    if (a->landmarks == "auto") {
+      const face::AutoLandmarks proposal = face::proposeHeadLandmarks(r.input, r.generic);
+      proposalFile = std::filesystem::temp_directory_path() /
+                     ("talkinghead-proposal-" + std::to_string(::getpid()) + ".json");
+      th::writeJsonFile(proposalFile, proposal.json);
+      r.landmarks = proposalFile;
+      r.landmarkProposal =
+          face::FitRequest::Proposal{proposal.json, face::proposalSummary(proposal)};
+      std::cout << "proposed landmarks in " << proposal.seconds << " s\n";
+    }
     const face::FitReport rep = face::fitFace(r);
     std::cout << "wrote " << a->out << " (fit " << rep.timings.at("fit_total") << " s, cache "
               << rep.bind.cacheNote << ")\n";

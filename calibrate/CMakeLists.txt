@@ -18,16 +18,20 @@ add_library(th_calibrate STATIC
   src/fold_repair.cpp
   src/fold_untangle.cpp
   src/harmonic.cpp
+  src/head_frame.cpp
   src/hole_caps.cpp
+  src/landmark_proposal.cpp
   src/landmark_slide.cpp
   src/landmarks.cpp
   src/layer_potentials.cpp
   src/mean_value.cpp
+  src/nonrigid_icp.cpp
   src/measure.cpp
   src/texture_bake.cpp
   src/refined_fit.cpp
   src/rigid_parts.cpp
   src/surface_projection.cpp
+  src/surface_samples.cpp
   src/surface_tightening.cpp
   src/triangle_bvh.cpp
   src/weight_truncation.cpp

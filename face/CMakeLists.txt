@@ -2,6 +2,7 @@
 # fitting a generic face to a head and writing the fitted face. Depends on faps and calibrate,
 # never on engine or app.
 add_library(th_face STATIC
+  src/auto_landmarks.cpp
   src/face.cpp
   src/gltf_face.cpp
   src/fitted_face_folder.cpp

@@ -244,7 +244,12 @@ FitReport fitFace(const FitRequest& req) {
   fit.deformed.resize(0, 3);
   fit.paperV.resize(0, 3);
   report.fit = std::move(fit);
-  th::writeJsonFile(staged.path() / "report.json", report.toJson());
+  nlohmann::json reportJson = report.toJson();
+  if (req.landmarkProposal) {
+    th::writeJsonFile(staged.path() / "proposed_landmarks.json", req.landmarkProposal->file);
+    reportJson["landmarks_proposal"] = req.landmarkProposal->summary;
+  }
+  th::writeJsonFile(staged.path() / "report.json", reportJson);
   staged.commit();
   return report;
 }

@@ -6,6 +6,7 @@ add_executable(test_calibrate
   test_fit.cpp
   test_fold_untangle.cpp
   test_harmonic.cpp
+  test_landmark_proposal.cpp
   test_landmark_slide.cpp
   test_landmarks.cpp
   test_measure.cpp

@@ -38,6 +38,13 @@ struct FitRequest {
   // off: the generic's texture, as before.
   bool textureTransfer = true;
   int textureSize = 2048;  // the baked texture's side, texels
+  // `fit --landmarks auto`: the proposal the landmarks came from (face/auto_landmarks.h):
+  // `file` is written into the folder as proposed_landmarks.json, `summary` into report.json
+  // as "landmarks_proposal".
+  struct Proposal {
+    nlohmann::json file, summary;
+  };
+  std::optional<Proposal> landmarkProposal;
 };
 
 // The generic's cage topology (read from `cageTopology` or derived) and its binding (cage +

@@ -1,0 +1,176 @@
+#include "calibrate/landmark_proposal.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "calibrate/fit.h"
+#include "calibrate/parallel.h"
+#include "common/stopwatch.h"
+
+namespace calibrate {
+namespace {
+
+th::MatX3i largestComponentFaces(const th::Mesh& m) {
+  const std::vector<int> label = th::connectedComponents(m.vertexCount(), m.F);
+  std::vector<int> keep;
+  for (int f = 0; f < m.F.rows(); ++f)
+    if (label[static_cast<size_t>(m.F(f, 0))] == 0) keep.push_back(f);
+  th::MatX3i F(static_cast<Eigen::Index>(keep.size()), 3);
+  for (size_t i = 0; i < keep.size(); ++i) F.row(static_cast<Eigen::Index>(i)) = m.F.row(keep[i]);
+  return F;
+}
+
+bool isEarPoint(const std::string& n) {
+  return n.rfind("10.", 0) == 0;
+}
+
+}  // namespace
+
+LandmarkProposal proposeLandmarks(const th::Mesh& head, const th::Mesh& generic,
+                                  const Landmarks& genericLandmarks, const ProposalOptions& o) {
+  LandmarkProposal out;
+  auto t = th::Clock::now();
+  const th::MatX3i skinF = largestComponentFaces(generic);
+  const AlignTarget skin(generic.V, skinF);
+  const AlignTarget target(head.V, head.F);
+
+  GenericShape shape;
+  shape.skin = &skin;
+  shape.height = headHeight(generic.V, genericLandmarks);
+  std::vector<int> vertexOf;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  int faceCount = 0;
+  for (const Landmark& l : genericLandmarks.points) {
+    int v = l.vertex;
+    if (v < 0) {  // a position-only generic: its nearest vertex carries the point
+      (generic.V.rowwise() - l.position.transpose()).rowwise().squaredNorm().minCoeff(&v);
+    }
+    vertexOf.push_back(v);
+    if (!isEarPoint(l.name)) {
+      c += generic.V.row(v).transpose();
+      ++faceCount;
+    }
+  }
+  c /= std::max(faceCount, 1);
+  double radius = 0;
+  for (size_t i = 0; i < vertexOf.size(); ++i)
+    if (!isEarPoint(genericLandmarks.points[i].name))
+      radius = std::max(radius, (generic.V.row(vertexOf[i]).transpose() - c).norm());
+  shape.faceCentre = c;
+  shape.faceRadius = 1.05 * radius;
+  const double H = shape.height;
+
+  if (o.knownFrame) {
+    out.frame.toHead = *o.knownFrame;
+    out.frame.faceOverlap = 1;
+    out.frame.residual = 0;
+  } else {
+    out.frame = estimateHeadFrame(target, shape, o.frame);
+    // Again from the head brought into the generic's frame by the first answer: the second
+    // search starts where an unposed head's would, so a posed head ends where it would have.
+    th::MatX3d V2(head.V.rows(), 3);
+    for (int i = 0; i < head.V.rows(); ++i)
+      V2.row(i) = out.frame.toHead.inverse(head.V.row(i).transpose()).transpose();
+    const AlignTarget second(V2, head.F);
+    const FrameResult f2 = estimateHeadFrame(second, shape, o.frame);
+    const Similarity& T1 = out.frame.toHead;
+    Similarity T;
+    T.scale = T1.scale * f2.toHead.scale;
+    T.R = T1.R * f2.toHead.R;
+    T.t = T1.scale * (T1.R * f2.toHead.t) + T1.t;
+    out.frame = f2;
+    out.frame.toHead = T;
+    out.frame.candidates *= 2;
+    out.frame.tiltDegrees =
+        std::acos(std::clamp((T.R.trace() - 1) / 2, -1.0, 1.0)) * 180 / 3.141592653589793;
+  }
+  out.frameSeconds = th::secondsSince(t);
+  out.headHeight = out.frame.toHead.scale * H;
+  const auto pct = [](double v) { return std::to_string(static_cast<int>(std::lround(v * 100))); };
+  if (out.frame.faceOverlap < o.minFaceOverlap) {
+    out.refusal = "the generic face's best alignment covers only " + pct(out.frame.faceOverlap) +
+                  " % of its face region with head surface (at least " + pct(o.minFaceOverlap) +
+                  " % needed)";
+    return out;
+  }
+  if (out.frame.residual > o.maxFrameResidual) {
+    out.refusal = "the head's shape is too far from a head's: residual " + pct(out.frame.residual) +
+                  " % of the head height after alignment";
+    return out;
+  }
+  if (out.frame.tiltDegrees > o.maxTiltDegrees) {
+    out.refusal = "the best alignment is rotated " +
+                  std::to_string(static_cast<int>(out.frame.tiltDegrees)) +
+                  "° from +Y up / face toward +Z (at most " +
+                  std::to_string(static_cast<int>(o.maxTiltDegrees)) + "° is resolved)";
+    return out;
+  }
+
+  t = th::Clock::now();
+  const NonrigidResult fit = fitNonrigid(generic.V, skinF, target, out.frame.toHead, o.nonrigid);
+  // Bend: how much the face's own shape had to change (the rigid part of the move removed).
+  {
+    th::MatX3d A(faceCount, 3), B(faceCount, 3);
+    int r = 0;
+    for (size_t i = 0; i < vertexOf.size(); ++i)
+      if (!isEarPoint(genericLandmarks.points[i].name)) {
+        A.row(r) = generic.V.row(vertexOf[i]);
+        B.row(r) = fit.V.row(vertexOf[i]);
+        ++r;
+      }
+    const Similarity S = fitSimilarity(A, B);
+    double e = 0;
+    for (int i = 0; i < faceCount; ++i)
+      e += (S.apply(A.row(i).transpose()) - B.row(i).transpose()).squaredNorm();
+    out.bend = std::sqrt(e / std::max(faceCount, 1)) / H;
+  }
+  // Overlap after the fit: the deformed face region's vertices that lie on the head.
+  {
+    int all = 0, on = 0;
+    for (int f = 0; f < skinF.rows(); f += 3) {
+      const int v = skinF(f, 0);
+      if ((generic.V.row(v).transpose() - shape.faceCentre).norm() > shape.faceRadius) continue;
+      ++all;
+      const SurfacePoint sp =
+          target.bvh().closest(out.frame.toHead.apply(fit.V.row(v).transpose()));
+      on +=
+          sp.face >= 0 && !target.onBoundary(sp) && sp.distance / out.frame.toHead.scale < 0.01 * H;
+    }
+    out.fitOverlap = all > 0 ? static_cast<double>(on) / all : 0;
+  }
+  out.fitResidual = fit.residual / H;
+  if (out.bend > o.maxBend) {
+    out.refusal = "the generic face had to bend " + pct(out.bend) +
+                  " % of the head height to lie on it (a face bends less than " + pct(o.maxBend) +
+                  " %)";
+    return out;
+  }
+  if (out.fitOverlap < o.minFitOverlap) {
+    out.refusal = "after fitting, only " + pct(out.fitOverlap) +
+                  " % of the generic's face lies on the surface (at least " + pct(o.minFitOverlap) +
+                  " % needed)";
+    return out;
+  }
+
+  out.points.resize(genericLandmarks.points.size());
+  parallelFor(static_cast<long long>(vertexOf.size()), [&](long long i) {
+    ProposedLandmark& p = out.points[static_cast<size_t>(i)];
+    p.name = genericLandmarks.points[static_cast<size_t>(i)].name;
+    const int v = vertexOf[static_cast<size_t>(i)];
+    const Eigen::Vector3d carried = out.frame.toHead.apply(fit.V.row(v).transpose());
+    const SurfacePoint sp = target.bvh().closest(carried);
+    p.position = sp.point;
+    int best = 0;
+    for (int k = 1; k < 3; ++k)
+      if (sp.barycentric[k] > sp.barycentric[best]) best = k;
+    p.vertex = head.F(sp.face, best);
+    p.gap = sp.distance / out.headHeight;
+    p.drift = (fit.V.row(v) - fit.Vprevious.row(v)).norm() / H;
+    // 1 % of the head height of gap or drift costs a third of the confidence.
+    p.confidence = std::exp(-(p.gap + p.drift) / 0.025);
+  });
+  out.fitSeconds = th::secondsSince(t);
+  return out;
+}
+
+}  // namespace calibrate

@@ -1,0 +1,262 @@
+// bench_landmarks: automatic landmarks (issue 19) against the shared heads' marks and against
+// warped, re-triangulated copies of the generic (whose true points are known). Not a test:
+// prints tables, run by hand on a quiet machine.
+//
+//   bench_landmarks [--generic FACE] [--heads a,b,...] [--poses N] [--seed S] [--no-unseen]
+//                   [--no-refuse]
+//
+// Per head: per-point error median / p90 / max as % of the head height (top of head to 2.1, the
+// file's head_height_top_to_2.1), the worst points, wall time. Then per point over all heads
+// (median, max), and, with --poses N > 0, the same heads under N random poses each (rotation
+// within ±30° about a random axis, scale 0.01–100×, translation), errors measured after undoing
+// the pose.
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "calibrate/fit.h"
+#include "calibrate/landmark_proposal.h"
+#include "common/json_file.h"
+#include "common/obj_io.h"
+#include "common/stopwatch.h"
+#include "face/face.h"
+#include "synthetic_head.h"
+
+namespace {
+namespace fs = std::filesystem;
+const fs::path kShared = TH_SHARED_DIR;
+
+struct Head {
+  std::string name;
+  th::Mesh mesh;
+  calibrate::Landmarks truth;
+  double height = 1;
+};
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double x = q * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(x);
+  return i + 1 < v.size() ? v[i] + (x - static_cast<double>(i)) * (v[i + 1] - v[i]) : v[i];
+}
+
+struct Run {
+  std::vector<double> err;  // % of the head height, canonical order
+  double seconds = 0;
+  std::string refusal;
+  calibrate::LandmarkProposal proposal;
+};
+
+calibrate::ProposalOptions gOptions;
+
+Run run(const Head& h, const th::Mesh& mesh, const face::Face& generic, const Eigen::Matrix3d& R,
+        double s, const Eigen::Vector3d& t) {
+  Run r;
+  const auto t0 = th::Clock::now();
+  r.proposal = calibrate::proposeLandmarks(mesh, generic.mesh, generic.landmarks, gOptions);
+  r.seconds = th::secondsSince(t0);
+  r.refusal = r.proposal.refusal;
+  if (!r.refusal.empty()) return r;
+  for (size_t i = 0; i < r.proposal.points.size(); ++i) {
+    const Eigen::Vector3d back = R.transpose() * (r.proposal.points[i].position - t) / s;
+    r.err.push_back(100 * (back - h.truth.points[i].position).norm() / h.height);
+  }
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string genericArg, headsArg =
+                              "ict_identity_s1,ict_identity_s7,ict_neutral,lee_perry_smith,"
+                              "makehuman_base,standardizeme_example";
+  int poses = 0;
+  unsigned seed = 19;
+  bool unseen = true, oracle = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
+    if (a == "--generic")
+      genericArg = next();
+    else if (a == "--heads")
+      headsArg = next();
+    else if (a == "--poses")
+      poses = std::stoi(next());
+    else if (a == "--seed")
+      seed = static_cast<unsigned>(std::stoul(next()));
+    else if (a == "--no-unseen")
+      unseen = false;
+    else if (a == "--oracle-frame")
+      oracle = true;  // start from the true points' Procrustes
+    else if (a == "--no-refuse") {
+      // Every head goes through (its figures are printed): for setting the refusal thresholds.
+      gOptions.minFaceOverlap = gOptions.minFitOverlap = 0;
+      gOptions.maxFrameResidual = gOptions.maxBend = 1e9;
+      gOptions.maxTiltDegrees = 180;
+    } else {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  const face::Face generic = face::loadFace(face::faceOrDefault(genericArg, "--generic"));
+  std::vector<Head> heads;
+  std::stringstream ss(headsArg);
+  for (std::string name; std::getline(ss, name, ',');) {
+    const fs::path obj = kShared / "data" / "heads" / (name + ".obj");
+    const fs::path lm = kShared / "data" / "heads" / (name + ".landmarks.json");
+    if (!fs::exists(obj)) {
+      std::fprintf(stderr, "skipping %s: %s not found\n", name.c_str(), obj.c_str());
+      continue;
+    }
+    Head h;
+    h.name = name;
+    h.mesh = th::readObj(obj);
+    h.truth = calibrate::readLandmarks(lm, h.mesh);
+    h.height = th::readJsonFile(lm).at("head_height_top_to_2.1").get<double>();
+    heads.push_back(std::move(h));
+  }
+  if (unseen)
+    for (const double strength : {0.6, 1.4}) {
+      // The generic warped and re-triangulated: its true points are the warped landmark
+      // vertices, moved onto the new surface (no vertex is shared with the generic).
+      Head h;
+      h.name = "unseen_warp_" + std::to_string(strength).substr(0, 3);
+      th::Mesh warped = generic.mesh;
+      warped.V = app::warpHead(generic.mesh.V, strength);
+      h.mesh = app::retriangulate(warped);
+      h.truth = generic.landmarks;
+      for (calibrate::Landmark& l : h.truth.points) {
+        l.position = warped.V.row(l.vertex).transpose();
+        l.vertex = -1;
+      }
+      h.height = calibrate::headHeight(warped.V, h.truth);
+      heads.push_back(std::move(h));
+    }
+
+  const auto names = calibrate::requiredLandmarkNames();
+  std::map<std::string, std::vector<double>> perPoint;
+  std::vector<double> all, allShared, times;
+  std::printf("%-24s %7s %7s %7s %7s  %s\n", "head", "median", "p90", "max", "sec",
+              "worst points (% of head height)");
+  for (const Head& h : heads) {
+    if (oracle)
+      gOptions.knownFrame =
+          calibrate::fitSimilarity(generic.landmarks.positions(), h.truth.positions());
+    const Run r = run(h, h.mesh, generic, Eigen::Matrix3d::Identity(), 1, Eigen::Vector3d::Zero());
+    gOptions.knownFrame.reset();
+    times.push_back(r.seconds);
+    if (!r.refusal.empty()) {
+      std::printf("%-24s REFUSED: %s\n", h.name.c_str(), r.refusal.c_str());
+      continue;
+    }
+    std::vector<int> order(r.err.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      return r.err[static_cast<size_t>(a)] > r.err[static_cast<size_t>(b)];
+    });
+    std::string worst;
+    for (int k = 0; k < 5; ++k) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%s %.2f  ",
+                    std::string(names[static_cast<size_t>(order[k])]).c_str(),
+                    r.err[static_cast<size_t>(order[k])]);
+      worst += buf;
+    }
+    std::printf("%-24s %7.2f %7.2f %7.2f %7.2f  %s\n", h.name.c_str(), quantile(r.err, 0.5),
+                quantile(r.err, 0.9), quantile(r.err, 1), r.seconds, worst.c_str());
+    std::printf(
+        "%-24s   frame: tilt %.1f° residual %.2f %% overlap %.0f %%; fit residual %.2f %% "
+        "overlap %.0f %% bend %.2f %%; %.2f + %.2f s\n",
+        "", r.proposal.frame.tiltDegrees, 100 * r.proposal.frame.residual,
+        100 * r.proposal.frame.faceOverlap, 100 * r.proposal.fitResidual,
+        100 * r.proposal.fitOverlap, 100 * r.proposal.bend, r.proposal.frameSeconds,
+        r.proposal.fitSeconds);
+    {
+      std::vector<double> rigid;
+      for (size_t i = 0; i < r.err.size(); ++i)
+        rigid.push_back(100 *
+                        (r.proposal.frame.toHead.apply(generic.landmarks.points[i].position) -
+                         h.truth.points[i].position)
+                            .norm() /
+                        h.height);
+      const calibrate::Similarity& T = r.proposal.frame.toHead;
+      // The best similarity from the generic's points to the true ones: what no rigid stage
+      // can beat (the generic's and the head's shapes and point definitions differ).
+      const calibrate::Similarity P =
+          calibrate::fitSimilarity(generic.landmarks.positions(), h.truth.positions());
+      std::vector<double> best;
+      for (size_t i = 0; i < r.err.size(); ++i)
+        best.push_back(
+            100 *
+            (P.apply(generic.landmarks.points[i].position) - h.truth.points[i].position).norm() /
+            h.height);
+      std::printf(
+          "%-24s   Procrustes of the points: median %.2f max %.2f; scale %.4f t %.3f %.3f %.3f; "
+          "rotation from the found %.1f°\n",
+          "", quantile(best, 0.5), quantile(best, 1), P.scale, P.t.x(), P.t.y(), P.t.z(),
+          std::acos(std::clamp(((P.R.transpose() * T.R).trace() - 1) / 2, -1.0, 1.0)) * 180 / M_PI);
+      std::printf("%-24s   rigid only: median %.2f max %.2f; scale %.4f t %.3f %.3f %.3f\n", "",
+                  quantile(rigid, 0.5), quantile(rigid, 1), T.scale, T.t.x(), T.t.y(), T.t.z());
+    }
+    for (size_t i = 0; i < r.err.size(); ++i) {
+      perPoint[std::string(names[i])].push_back(r.err[i]);
+      all.push_back(r.err[i]);
+      if (h.name.rfind("unseen", 0) != 0) allShared.push_back(r.err[i]);
+    }
+  }
+  std::printf(
+      "\nall points, shared heads: median %.2f p90 %.2f max %.2f; all heads: median %.2f "
+      "p90 %.2f max %.2f; time max %.2f s\n",
+      quantile(allShared, 0.5), quantile(allShared, 0.9), quantile(allShared, 1),
+      quantile(all, 0.5), quantile(all, 0.9), quantile(all, 1), quantile(times, 1));
+  std::printf("\nper point (all heads): name median max\n");
+  for (const std::string_view n : names) {
+    const std::vector<double>& e = perPoint[std::string(n)];
+    std::printf("  %-5s %6.2f %6.2f\n", std::string(n).c_str(), quantile(e, 0.5), quantile(e, 1));
+  }
+
+  if (poses > 0) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<double> posed;
+    int refused = 0, runs = 0;
+    std::printf("\nunder random poses (rotation ≤ 30°, scale 0.01–100×, translation):\n");
+    for (const Head& h : heads) {
+      std::vector<double> errs;
+      for (int k = 0; k < poses; ++k) {
+        Eigen::Vector3d axis(u(rng), u(rng), u(rng));
+        axis.normalize();
+        const double angle = 30 * std::abs(u(rng)) * M_PI / 180;
+        const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+        const double s = std::pow(10.0, 2 * u(rng));
+        const Eigen::Vector3d t = 50 * s * h.height * Eigen::Vector3d(u(rng), u(rng), u(rng));
+        th::Mesh m = h.mesh;
+        for (int i = 0; i < m.V.rows(); ++i)
+          m.V.row(i) = (s * (R * h.mesh.V.row(i).transpose()) + t).transpose();
+        const Run r = run(h, m, generic, R, s, t);
+        ++runs;
+        if (!r.refusal.empty()) {
+          ++refused;
+          std::printf("  %s pose %d (%.0f°, ×%.3g) REFUSED: %s\n", h.name.c_str(), k,
+                      angle * 180 / M_PI, s, r.refusal.c_str());
+          continue;
+        }
+        errs.insert(errs.end(), r.err.begin(), r.err.end());
+        std::printf("  %-24s %4.0f° ×%-8.3g median %.2f p90 %.2f max %.2f  %.2f s\n",
+                    h.name.c_str(), angle * 180 / M_PI, s, quantile(r.err, 0.5),
+                    quantile(r.err, 0.9), quantile(r.err, 1), r.seconds);
+      }
+      posed.insert(posed.end(), errs.begin(), errs.end());
+    }
+    std::printf("posed, all: median %.2f p90 %.2f max %.2f; %d of %d refused\n",
+                quantile(posed, 0.5), quantile(posed, 0.9), quantile(posed, 1), refused, runs);
+  }
+  return 0;
+}

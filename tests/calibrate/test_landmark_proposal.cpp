@@ -1,0 +1,233 @@
+// Automatic landmarks (calibrate/landmark_proposal.h, issue 19): accuracy on shared heads and on
+// a warped, re-triangulated generic, invariance to pose and units, and refusal of what is not a
+// head. The bench (tests/bench/bench_landmarks) measures all six shared heads.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "calibrate/fit.h"
+#include "calibrate/landmark_proposal.h"
+#include "common/json_file.h"
+#include "common/obj_io.h"
+#include "face/face.h"
+#include "test_support.h"
+
+namespace {
+namespace fs = std::filesystem;
+
+const face::Face& genericFace() {
+  static const face::Face g = face::loadFace(face::defaultFacePath());
+  return g;
+}
+
+std::vector<double> errorsPercent(const calibrate::LandmarkProposal& p,
+                                  const calibrate::Landmarks& truth, double height,
+                                  const calibrate::Similarity& pose = {}) {
+  std::vector<double> e;
+  for (size_t i = 0; i < p.points.size(); ++i)
+    e.push_back(100 * (pose.inverse(p.points[i].position) - truth.points[i].position).norm() /
+                height);
+  return e;
+}
+
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+th::Mesh posed(const th::Mesh& m, const calibrate::Similarity& T) {
+  th::Mesh out = m;
+  for (int i = 0; i < m.V.rows(); ++i) out.V.row(i) = T.apply(m.V.row(i).transpose()).transpose();
+  return out;
+}
+
+// ---- Shapes that are not heads ----------------------------------------------------------
+
+th::Mesh uvSphere(double r, int rings, int segments) {
+  th::Mesh m;
+  m.V.resize((rings - 1) * segments + 2, 3);
+  m.V.row(0) << 0, r, 0;
+  int k = 1;
+  for (int i = 1; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const double th = std::numbers::pi * i / rings, ph = 2 * std::numbers::pi * j / segments;
+      m.V.row(k++) << r * std::sin(th) * std::cos(ph), r * std::cos(th),
+          r * std::sin(th) * std::sin(ph);
+    }
+  m.V.row(k) << 0, -r, 0;
+  std::vector<Eigen::Vector3i> F;
+  const auto at = [&](int i, int j) { return 1 + (i - 1) * segments + (j % segments); };
+  for (int j = 0; j < segments; ++j) F.push_back({0, at(1, j + 1), at(1, j)});
+  for (int i = 1; i + 1 < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      F.push_back({at(i, j), at(i, j + 1), at(i + 1, j)});
+      F.push_back({at(i, j + 1), at(i + 1, j + 1), at(i + 1, j)});
+    }
+  for (int j = 0; j < segments; ++j) F.push_back({k, at(rings - 1, j), at(rings - 1, j + 1)});
+  m.F.resize(static_cast<Eigen::Index>(F.size()), 3);
+  for (size_t f = 0; f < F.size(); ++f) m.F.row(static_cast<Eigen::Index>(f)) = F[f].transpose();
+  return m;
+}
+
+th::Mesh torus(double R, double r, int n, int m) {
+  th::Mesh t;
+  t.V.resize(n * m, 3);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      const double u = 2 * std::numbers::pi * i / n, v = 2 * std::numbers::pi * j / m;
+      t.V.row(i * m + j) << (R + r * std::cos(v)) * std::cos(u), r * std::sin(v),
+          (R + r * std::cos(v)) * std::sin(u);
+    }
+  t.F.resize(2 * n * m, 3);
+  int f = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) {
+      const int a = i * m + j, b = ((i + 1) % n) * m + j, c = ((i + 1) % n) * m + (j + 1) % m,
+                d = i * m + (j + 1) % m;
+      t.F.row(f++) << a, d, c;
+      t.F.row(f++) << a, c, b;
+    }
+  return t;
+}
+
+// A box subdivided into a grid per side (so it has enough samples everywhere).
+th::Mesh box(const Eigen::Vector3d& half, int n) {
+  th::Mesh m = uvSphere(1, n, 4 * n);
+  // Squash the sphere's points onto the cube (same topology, flat sides, sharp edges).
+  for (int i = 0; i < m.V.rows(); ++i) {
+    Eigen::Vector3d p = m.V.row(i).transpose();
+    p /= p.cwiseAbs().maxCoeff();
+    m.V.row(i) = p.cwiseProduct(half).transpose();
+  }
+  return m;
+}
+
+// The part of a mesh whose faces' centroids satisfy keep(centroid).
+template <class Keep>
+th::Mesh cut(const th::Mesh& m, Keep keep) {
+  std::vector<int> faces;
+  for (int f = 0; f < m.F.rows(); ++f) {
+    const Eigen::Vector3d c =
+        (m.V.row(m.F(f, 0)) + m.V.row(m.F(f, 1)) + m.V.row(m.F(f, 2))).transpose() / 3;
+    if (keep(c)) faces.push_back(f);
+  }
+  th::Mesh out;
+  out.V = m.V;
+  out.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t i = 0; i < faces.size(); ++i)
+    out.F.row(static_cast<Eigen::Index>(i)) = m.F.row(faces[i]);
+  return out;
+}
+
+void expectRefused(const th::Mesh& m, const std::string& what) {
+  const face::Face& g = genericFace();
+  const calibrate::LandmarkProposal p = calibrate::proposeLandmarks(m, g.mesh, g.landmarks);
+  std::printf("%s: overlap %.2f residual %.3f tilt %.1f fit overlap %.2f bend %.3f -> %s\n",
+              what.c_str(), p.frame.faceOverlap, p.frame.residual, p.frame.tiltDegrees,
+              p.fitOverlap, p.bend, p.refusal.c_str());
+  EXPECT_FALSE(p.refusal.empty()) << what << " was taken for a head";
+  EXPECT_TRUE(p.points.empty()) << what;
+}
+
+}  // namespace
+
+TEST(LandmarkProposal, RefusesShapesThatAreNotHeads) {
+  const face::Face& g = genericFace();
+  const double h = calibrate::headHeight(g.mesh.V, g.landmarks);
+  expectRefused(uvSphere(0.55 * h, 40, 80), "sphere");
+  expectRefused(torus(0.45 * h, 0.2 * h, 80, 40), "torus");
+  expectRefused(box(Eigen::Vector3d(0.4, 0.6, 0.5) * h, 30), "box");
+  // The generic's own back of the head (everything behind the ears) and a fragment (the nose).
+  expectRefused(cut(g.mesh, [](const Eigen::Vector3d& c) { return c.z() < -2; }), "back of a head");
+  const Eigen::Vector3d nose = g.landmarks.find("9.3")->position;
+  expectRefused(cut(g.mesh, [&](const Eigen::Vector3d& c) { return (c - nose).norm() < 0.12 * h; }),
+                "nose fragment");
+}
+
+namespace {
+// The generic under a smooth, known warp (wider, shorter, a longer nose): a head whose true
+// points are known exactly.
+th::Mesh warpedGeneric(calibrate::Landmarks* truth) {
+  const face::Face& g = genericFace();
+  const double h = calibrate::headHeight(g.mesh.V, g.landmarks);
+  const Eigen::Vector3d nose = g.landmarks.find("9.3")->position;
+  th::Mesh m = g.mesh;
+  for (int i = 0; i < m.V.rows(); ++i) {
+    const Eigen::Vector3d p = m.V.row(i).transpose();
+    Eigen::Vector3d q = Eigen::Vector3d(1.08, 0.94, 1.03).cwiseProduct(p);
+    q.z() += 0.03 * h * std::exp(-(p - nose).squaredNorm() / std::pow(0.08 * h, 2));
+    m.V.row(i) = q.transpose();
+  }
+  *truth = g.landmarks;
+  for (calibrate::Landmark& l : truth->points) l.position = m.V.row(l.vertex).transpose();
+  return m;
+}
+}  // namespace
+
+TEST(LandmarkProposal, FindsTheWarpedGenericsPointsInAnyPoseAndUnits) {
+  const face::Face& g = genericFace();
+  calibrate::Landmarks truth;
+  const th::Mesh head = warpedGeneric(&truth);
+  const double h = calibrate::headHeight(head.V, truth);
+  const calibrate::LandmarkProposal p = calibrate::proposeLandmarks(head, g.mesh, g.landmarks);
+  ASSERT_TRUE(p.refusal.empty()) << p.refusal;
+  const std::vector<double> e = errorsPercent(p, truth, h);
+  const double median = quantile(e, 0.5), max = quantile(e, 1);
+  std::printf("warped generic: median %.2f max %.2f %% of the head height\n", median, max);
+  // Measured 0.85 / 2.85.
+  EXPECT_LT(median, 1.3);
+  EXPECT_LT(max, 4.0);
+  for (const calibrate::ProposedLandmark& l : p.points) {
+    EXPECT_GE(l.confidence, 0);
+    EXPECT_LE(l.confidence, 1);
+  }
+  // Rotations up to 30° about skewed axes, units from 1/100 to 100×, far translations: the
+  // same points (issue: within 10 % of the unposed figures; measured: median +0.33, max +0.55
+  // at worst, so not yet within 10 %; asserted with margin).
+  const struct {
+    double degrees, scale;
+    Eigen::Vector3d axis, t;
+  } poses[] = {{30, 0.01, {1, 0.3, 0}, {5, -3, 2}},
+               {-25, 100, {0.2, 1, 0.4}, {-2e4, 1e3, 7e3}},
+               {28, 1, {0.3, 0.2, 1}, {0, 0, 0}}};
+  for (const auto& pose : poses) {
+    calibrate::Similarity T;
+    T.R = Eigen::AngleAxisd(pose.degrees * std::numbers::pi / 180, pose.axis.normalized())
+              .toRotationMatrix();
+    T.scale = pose.scale;
+    T.t = pose.t;
+    const calibrate::LandmarkProposal q =
+        calibrate::proposeLandmarks(posed(head, T), g.mesh, g.landmarks);
+    ASSERT_TRUE(q.refusal.empty()) << pose.degrees << "°: " << q.refusal;
+    const std::vector<double> eq = errorsPercent(q, truth, h, T);
+    std::printf("  %.0f° ×%g: median %.2f max %.2f\n", pose.degrees, pose.scale, quantile(eq, 0.5),
+                quantile(eq, 1));
+    EXPECT_LT(quantile(eq, 0.5), median + 0.5) << pose.degrees << "° ×" << pose.scale;
+    EXPECT_LT(quantile(eq, 1), max + 1.0) << pose.degrees << "° ×" << pose.scale;
+  }
+}
+
+TEST(LandmarkProposal, SharedHeadsWithinLooseBounds) {
+  TH_REQUIRE_SHARED(heads, "heads");
+  const face::Face& g = genericFace();
+  // Two of the six (the smallest meshes, so the test stays fast); the bench covers all.
+  for (const std::string name : {"makehuman_base", "lee_perry_smith"}) {
+    const th::Mesh head = th::readObj(heads / (name + ".obj"));
+    const fs::path lm = heads / (name + ".landmarks.json");
+    const calibrate::Landmarks truth = calibrate::readLandmarks(lm, head);
+    const double h = th::readJsonFile(lm).at("head_height_top_to_2.1").get<double>();
+    const calibrate::LandmarkProposal p = calibrate::proposeLandmarks(head, g.mesh, g.landmarks);
+    ASSERT_TRUE(p.refusal.empty()) << name << ": " << p.refusal;
+    const std::vector<double> e = errorsPercent(p, truth, h);
+    std::printf("%s: median %.2f p90 %.2f max %.2f %% of the head height\n", name.c_str(),
+                quantile(e, 0.5), quantile(e, 0.9), quantile(e, 1));
+    // Measured (docs/landmarks.md): median 3.8–4.8, max 10–14. Far from the issue's targets
+    // (1 / 2.5 / 5 %); these bounds catch a regression, not success.
+    EXPECT_LT(quantile(e, 0.5), 6.0) << name;
+    EXPECT_LT(quantile(e, 1), 17.0) << name;
+    EXPECT_NEAR(p.headHeight, h, 0.15 * h) << name;
+  }
+}
