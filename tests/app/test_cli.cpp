@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -95,3 +96,93 @@ TEST(Cli, FaceInfoOnTheSeedFace) {
 }
 
 }  // namespace
+
+namespace {
+// A UV sphere as OBJ text (radius r): not a head.
+std::string sphereObj(double r) {
+  std::string s;
+  const int rings = 24, segments = 48;
+  const double pi = 3.141592653589793;
+  s += "v 0 " + std::to_string(r) + " 0\n";
+  for (int i = 1; i < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      const double t = pi * i / rings, p = 2 * pi * j / segments;
+      s += "v " + std::to_string(r * std::sin(t) * std::cos(p)) + " " +
+           std::to_string(r * std::cos(t)) + " " + std::to_string(r * std::sin(t) * std::sin(p)) +
+           "\n";
+    }
+  s += "v 0 " + std::to_string(-r) + " 0\n";
+  const auto at = [&](int i, int j) { return 2 + (i - 1) * segments + (j % segments); };
+  const int last = 2 + (rings - 1) * segments;
+  for (int j = 0; j < segments; ++j)
+    s += "f 1 " + std::to_string(at(1, j + 1)) + " " + std::to_string(at(1, j)) + "\n";
+  for (int i = 1; i + 1 < rings; ++i)
+    for (int j = 0; j < segments; ++j) {
+      s += "f " + std::to_string(at(i, j)) + " " + std::to_string(at(i, j + 1)) + " " +
+           std::to_string(at(i + 1, j)) + "\n";
+      s += "f " + std::to_string(at(i, j + 1)) + " " + std::to_string(at(i + 1, j + 1)) + " " +
+           std::to_string(at(i + 1, j)) + "\n";
+    }
+  for (int j = 0; j < segments; ++j)
+    s += "f " + std::to_string(last) + " " + std::to_string(at(rings - 1, j)) + " " +
+         std::to_string(at(rings - 1, j + 1)) + "\n";
+  return s;
+}
+}  // namespace
+
+TEST(Cli, LandmarksRefusesWhatIsNotAHeadAndBadFilesByName) {
+  const auto dir = th::test::freshTempDir("cli_landmarks_bad");
+  std::ofstream(dir / "ball.obj") << sphereObj(10);
+  CliResult r = runCli("landmarks --input " + (dir / "ball.obj").string() + " --out " +
+                       (dir / "ball.json").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("no face found"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ball.obj"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "ball.json"));
+  // Missing and malformed files are named; nothing is written.
+  r = runCli("landmarks --input " + (dir / "missing.obj").string() + " --out " +
+             (dir / "m.json").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("missing.obj"), std::string::npos) << r.output;
+  std::ofstream(dir / "junk.obj") << "v 1 2\nf 1 2 x\n";
+  r = runCli("landmarks --input " + (dir / "junk.obj").string() + " --out " +
+             (dir / "j.json").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("junk.obj"), std::string::npos) << r.output;
+  std::ofstream(dir / "empty.obj") << "";
+  r = runCli("landmarks --input " + (dir / "empty.obj").string() + " --out " +
+             (dir / "e.json").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.output.find("empty.obj"), std::string::npos) << r.output;
+  for (const char* f : {"m.json", "j.json", "e.json"})
+    EXPECT_FALSE(std::filesystem::exists(dir / f)) << f;
+}
+
+TEST(Cli, LandmarksProposesAFileTheFitReadsAndFitAutoRecordsIt) {
+  const auto dir = th::test::freshTempDir("cli_landmarks_auto");
+  // The built-in generic's own mesh as the head: a head the proposal must find.
+  const std::filesystem::path head =
+      th::test::binaryDir() / "content" / "default-face" / "generic_head.obj";
+  if (!std::filesystem::exists(head)) GTEST_SKIP() << "no built-in face at " << head;
+  CliResult r =
+      runCli("landmarks --input " + head.string() + " --out " + (dir / "L.json").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json j = th::readJsonFile(dir / "L.json");
+  EXPECT_EQ(j["method"], "auto");
+  ASSERT_EQ(j["landmarks"].size(), 64u);
+  for (size_t i = 0; i < 56; ++i) {
+    const auto& p = j["landmarks"][i];
+    EXPECT_EQ(p["method"], "auto");
+    EXPECT_GE(p["confidence"].get<double>(), 0);
+    EXPECT_LE(p["confidence"].get<double>(), 1);
+  }
+  EXPECT_EQ(j["landmarks"][56]["name"], "12.1");
+  r = runCli("fit --input " + head.string() + " --landmarks auto --out " + (dir / "fit").string() +
+             " --resolution 16 --no-texture-transfer --no-measure --quiet --cache-dir " +
+             (dir / "cache").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(std::filesystem::exists(dir / "fit" / "proposed_landmarks.json"));
+  const nlohmann::json rep = th::readJsonFile(dir / "fit" / "report.json");
+  ASSERT_TRUE(rep.contains("landmarks_proposal"));
+  EXPECT_EQ(rep["landmarks_proposal"]["method"], "auto");
+}
