@@ -34,7 +34,8 @@ struct ProposalOptions {
   double maxFrameResidual = 0.05;  // the alignment's truncated RMS
   double maxTiltDegrees = 45;      // the rotation found, from the expected frame
   double maxBend = 0.05;           // RMS of the face points' non-rigid moves (common part removed)
-  double minFitOverlap = 0.2;  // after the non-rigid fit, face vertices on the head (heads 0.30–0.58)
+  double minFitOverlap =
+      0.2;  // after the non-rigid fit, face vertices on the head (heads 0.30–0.58)
   // Benches only: skip the frame search and start the non-rigid fit from this similarity.
   std::optional<Similarity> knownFrame;
 };
