@@ -2,14 +2,18 @@
 // the project has not seen (the default face warped by other strengths, re-triangulated).
 // Not a test: prints a table, run by hand on a quiet machine.
 //
-//   bench_fit_heads [--generic FACE] [--heads a,b,...] [--no-check] [--no-unseen] [--unseen S,...]
+//   bench_fit_heads [--generic FACE|default] [--heads a,b,...] [--no-check] [--no-unseen] [--unseen
+//   S,...]
 //   [--out DIR]
 //                   [--worst-landmarks N] [name=value ...]
 //                   (refined options, e.g. refine.smoothness=1e-2)
 //
 // Per head and method: fit→input and input→fit mean/max, two-sided Hausdorff (% of the head
 // height, top of head to 2.1, calibrate/measure.h), landmark error, triangles inverted w.r.t. the
-// generic's rest pose, and the method's fit time (warm binding cache, measurement excluded).
+// generic's rest pose, and the method's fit time (warm binding cache, measurement excluded);
+// then fit→input over the generic's outer skin alone and the inner parts' edges through the
+// fitted skin (report.json quality.outer_skin, quality.inner_parts: both equal the whole mesh's
+// and 0 for a generic that declares no parts, as the seed's).
 // Under each row: where input→fit comes from (report.json → quality.b_to_a_split): samples
 // past the fitted face's open border, behind its skin, and in front of it (share of the samples
 // and of the sum, maxima).
@@ -260,6 +264,8 @@ void setOption(calibrate::FitOptions& o, const std::string& key, double v) {
 struct Row {
   double f2iMean, f2iMax, i2fMean, i2fMax, hausdorff, landmark, seconds;
   int inverted;
+  double outerMean, outerMax;  // fit→input over the generic's outer skin (face_parts.h)
+  int crossing;                // inner parts' edges through the fitted skin, all parts
 };
 Row rowOf(const nlohmann::json& rep) {
   const auto& q = rep["quality"];
@@ -273,7 +279,14 @@ Row rowOf(const nlohmann::json& rep) {
           q["hausdorff_percent_of_height"].get<double>(),
           q["landmark_max_percent_of_height"].get<double>(),
           rep["timings_s"]["fit_total"].get<double>(),
-          q["inverted_triangles"].get<int>()};
+          q["inverted_triangles"].get<int>(),
+          q["outer_skin"]["a_to_b"]["percent_of_height"]["mean"].get<double>(),
+          q["outer_skin"]["a_to_b"]["percent_of_height"]["max"].get<double>(),
+          [&] {
+            int n = 0;
+            for (const auto& part : q["inner_parts"]) n += part["edges_crossing_skin"].get<int>();
+            return n;
+          }()};
 }
 
 }  // namespace
@@ -294,6 +307,7 @@ int main(int argc, char** argv) {
       const std::string a = argv[i];
       if (a == "--generic" && i + 1 < argc) {
         generic = argv[++i];
+        if (generic == "default") generic = face::defaultFacePath();
       } else if (a == "--heads" && i + 1 < argc) {
         names.clear();
         std::stringstream ss(argv[++i]);
@@ -327,8 +341,9 @@ int main(int argc, char** argv) {
     std::printf(
         "generic %s; %% of head height (top of head to 2.1); times: fit with a warm cache\n",
         generic.string().c_str());
-    std::printf("%-22s %-7s %14s %14s %6s %7s %5s %6s", "head", "method", "fit→in mean/max",
-                "in→fit mean/max", "Haus.", "landm.", "inv", "time");
+    std::printf("%-22s %-7s %14s %14s %6s %7s %5s %6s %14s %5s", "head", "method",
+                "fit→in mean/max", "in→fit mean/max", "Haus.", "landm.", "inv", "time",
+                "outer mean/max", "cross");
     if (check) std::printf(" | %14s %14s %8s", "indep. f→i", "indep. i→f", "bvh-diff");
     std::printf("\n");
     for (const Head& h : heads) {
@@ -349,9 +364,10 @@ int main(int argc, char** argv) {
         face::fitFace(r);  // warms the cache
         const nlohmann::json rep = face::fitFace(r).toJson();
         const Row row = rowOf(rep);
-        std::printf("%-22s %-7s %6.3f/%6.2f  %6.3f/%6.2f  %6.2f %7.4f %5d %5.2fs", h.name.c_str(),
-                    isRefined ? "refined" : "paper", row.f2iMean, row.f2iMax, row.i2fMean,
-                    row.i2fMax, row.hausdorff, row.landmark, row.inverted, row.seconds);
+        std::printf("%-22s %-7s %6.3f/%6.2f  %6.3f/%6.2f  %6.2f %7.4f %5d %5.2fs %6.3f/%6.2f  %5d",
+                    h.name.c_str(), isRefined ? "refined" : "paper", row.f2iMean, row.f2iMax,
+                    row.i2fMean, row.i2fMax, row.hausdorff, row.landmark, row.inverted, row.seconds,
+                    row.outerMean, row.outerMax, row.crossing);
         if (isRefined) {
           std::printf(" (refine %.2fs", rep["timings_s"]["refine"].get<double>());
           if (rep["refine"].contains("stage_seconds")) {
