@@ -1,8 +1,6 @@
 #include "face/part_containment.h"
 
-#include <algorithm>
-#include <utility>
-
+#include "calibrate/part_seating.h"
 #include "calibrate/triangle_bvh.h"
 
 namespace face {
@@ -27,22 +25,9 @@ std::vector<PartCrossings> partCrossings(const th::MatX3d& V, const th::MatX3i& 
   for (const FacePart& p : parts.parts) {
     if (p.kind == PartKind::Skin || p.kind == PartKind::Marker) continue;
     const int lo = p.firstVertex, hi = p.firstVertex + p.vertexCount;
-    std::vector<std::pair<int, int>> edges;
-    for (int f = 0; f < F.rows(); ++f) {
-      if (F(f, 0) < lo || F(f, 0) >= hi) continue;
-      for (int c = 0; c < 3; ++c) {
-        const int a = F(f, c), b = F(f, (c + 1) % 3);
-        edges.emplace_back(std::min(a, b), std::max(a, b));
-      }
-    }
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    PartCrossings r{p.name, p.kind, static_cast<int>(edges.size()), 0};
-    for (const auto& [a, b] : edges) {
-      const Eigen::Vector3d pa = V.row(a).transpose(), pb = V.row(b).transpose();
-      if (!skin.intersect(pa, pb - pa, 0.0, 1.0).empty()) ++r.crossing;
-    }
-    out.push_back(std::move(r));
+    const auto edges = calibrate::edgesOf(F, [&](int v) { return v >= lo && v < hi; });
+    out.push_back(
+        {p.name, p.kind, static_cast<int>(edges.size()), calibrate::edgesCrossing(skin, V, edges)});
   }
   return out;
 }
