@@ -21,6 +21,7 @@ add_library(th_calibrate STATIC
   src/head_frame.cpp
   src/hole_caps.cpp
   src/landmark_proposal.cpp
+  src/landmark_rules.cpp
   src/landmark_slide.cpp
   src/landmarks.cpp
   src/layer_potentials.cpp

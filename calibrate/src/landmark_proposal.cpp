@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "calibrate/fit.h"
+#include "calibrate/landmark_rules.h"
 #include "calibrate/parallel.h"
 #include "common/stopwatch.h"
 
@@ -152,23 +153,51 @@ LandmarkProposal proposeLandmarks(const th::Mesh& head, const th::Mesh& generic,
     return out;
   }
 
-  out.points.resize(genericLandmarks.points.size());
-  parallelFor(static_cast<long long>(vertexOf.size()), [&](long long i) {
-    ProposedLandmark& p = out.points[static_cast<size_t>(i)];
-    p.name = genericLandmarks.points[static_cast<size_t>(i)].name;
-    const int v = vertexOf[static_cast<size_t>(i)];
-    const Eigen::Vector3d carried = out.frame.toHead.apply(fit.V.row(v).transpose());
-    const SurfacePoint sp = target.bvh().closest(carried);
-    p.position = sp.point;
-    int best = 0;
-    for (int k = 1; k < 3; ++k)
-      if (sp.barycentric[k] > sp.barycentric[best]) best = k;
-    p.vertex = head.F(sp.face, best);
-    p.gap = sp.distance / out.headHeight;
-    p.drift = (fit.V.row(v) - fit.Vprevious.row(v)).norm() / H;
-    // 1 % of the head height of gap or drift costs a third of the confidence.
-    p.confidence = std::exp(-(p.gap + p.drift) / 0.025);
-  });
+  const auto carry = [&](const NonrigidResult& r) {
+    out.points.assign(genericLandmarks.points.size(), {});
+    parallelFor(static_cast<long long>(vertexOf.size()), [&](long long i) {
+      ProposedLandmark& p = out.points[static_cast<size_t>(i)];
+      p.name = genericLandmarks.points[static_cast<size_t>(i)].name;
+      const int v = vertexOf[static_cast<size_t>(i)];
+      const Eigen::Vector3d carried = out.frame.toHead.apply(r.V.row(v).transpose());
+      const SurfacePoint sp = target.bvh().closest(carried);
+      p.position = sp.point;
+      int best = 0;
+      for (int k = 1; k < 3; ++k)
+        if (sp.barycentric[k] > sp.barycentric[best]) best = k;
+      p.vertex = head.F(sp.face, best);
+      p.gap = sp.distance / out.headHeight;
+      p.drift = (r.V.row(v) - r.Vprevious.row(v)).norm() / H;
+      // 1 % of the head height of gap or drift costs a third of the confidence.
+      p.confidence = std::exp(-(p.gap + p.drift) / 0.025);
+    });
+  };
+  carry(fit);
+  if (o.rules) {
+    std::vector<Eigen::Vector3d> carried;
+    std::vector<std::string> names;
+    for (const ProposedLandmark& p : out.points) {
+      carried.push_back(p.position);
+      names.push_back(p.name);
+    }
+    const std::vector<RuleAnchor> anchors =
+        findRuleAnchors(head, out.frame.toHead, carried, names, genericLandmarks.positions(),
+                        out.headHeight);
+    if (o.anchoredFit && !anchors.empty()) {
+      std::vector<NonrigidAnchor> na;
+      for (const RuleAnchor& a : anchors)
+        na.push_back({vertexOf[static_cast<size_t>(a.index)],
+                      out.frame.toHead.inverse(a.position)});
+      carry(fitNonrigid(generic.V, skinF, target, out.frame.toHead, o.nonrigid, na));
+    }
+    for (const RuleAnchor& a : anchors) {
+      ProposedLandmark& p = out.points[static_cast<size_t>(a.index)];
+      p.position = a.position;
+      p.vertex = a.vertex;
+      p.rule = a.rule;
+      p.gap = 0;
+    }
+  }
   out.fitSeconds = th::secondsSince(t);
   return out;
 }

@@ -79,7 +79,8 @@ double dropFar(std::vector<Pair>& pairs, double factor, double floor) {
 }  // namespace
 
 NonrigidResult fitNonrigid(const th::MatX3d& V, const th::MatX3i& skinF, const AlignTarget& head,
-                           const Similarity& toHead, const NonrigidOptions& o) {
+                           const Similarity& toHead, const NonrigidOptions& o,
+                           const std::vector<NonrigidAnchor>& anchors) {
   NonrigidResult result;
   result.V = V;
   result.Vprevious = V;
@@ -225,6 +226,21 @@ NonrigidResult fitNonrigid(const th::MatX3d& V, const th::MatX3i& skinF, const A
       };
       for (const Pair& p : fwd) accumulate(p, 1);
       for (const Pair& p : bwd) accumulate(p, wb);
+      if (!anchors.empty()) {
+        const double wa = o.anchorWeight * static_cast<double>(nf) / anchors.size();
+        for (const NonrigidAnchor& a : anchors) {
+          const VertexNodes& vn = vertexNodes[static_cast<size_t>(a.vertex)];
+          const Eigen::Vector3d r = a.target - V.row(a.vertex).transpose();
+          for (int k = 0; k < vn.count; ++k) {
+            const int jk = vn.node[static_cast<size_t>(k)];
+            const double wk = vn.weight[static_cast<size_t>(k)];
+            for (int l = 0; l < vn.count; ++l)
+              A.block<3, 3>(3 * jk, 3 * vn.node[static_cast<size_t>(l)]) +=
+                  wa * wk * vn.weight[static_cast<size_t>(l)] * Eigen::Matrix3d::Identity();
+            b.segment<3>(3 * jk) += wa * wk * r;
+          }
+        }
+      }
       const double lambda = stiffness[stage] * static_cast<double>(nf) / N;
       for (const auto& [j, l] : edges)
         for (int a = 0; a < 3; ++a) {

@@ -93,6 +93,12 @@ int main(int argc, char** argv) {
       seed = static_cast<unsigned>(std::stoul(next()));
     else if (a == "--no-unseen")
       unseen = false;
+    else if (a == "--no-rules")
+      gOptions.rules = false;
+    else if (a == "--no-anchored-fit")
+      gOptions.anchoredFit = false;
+    else if (a == "--anchor-weight")
+      gOptions.nonrigid.anchorWeight = std::stod(next());
     else if (a == "--oracle-frame")
       oracle = true;  // start from the true points' Procrustes
     else if (a == "--no-refuse") {
@@ -178,6 +184,16 @@ int main(int argc, char** argv) {
         100 * r.proposal.frame.faceOverlap, 100 * r.proposal.fitResidual,
         100 * r.proposal.fitOverlap, 100 * r.proposal.bend, r.proposal.frameSeconds,
         r.proposal.fitSeconds);
+    {
+      std::string ruled;
+      for (size_t i = 0; i < r.err.size(); ++i)
+        if (!r.proposal.points[i].rule.empty()) {
+          char buf[64];
+          std::snprintf(buf, sizeof buf, " %s %.2f", r.proposal.points[i].name.c_str(), r.err[i]);
+          ruled += buf;
+        }
+      std::printf("%-24s   found on the geometry:%s\n", "", ruled.c_str());
+    }
     {
       std::vector<double> rigid;
       for (size_t i = 0; i < r.err.size(); ++i)

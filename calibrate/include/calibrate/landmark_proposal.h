@@ -36,6 +36,10 @@ struct ProposalOptions {
   double maxBend = 0.05;           // RMS of the face points' non-rigid moves (common part removed)
   double minFitOverlap =
       0.2;  // after the non-rigid fit, face vertices on the head (heads 0.30–0.58)
+  // Stage 3 (landmark_rules.h): points found on the geometry replace the carried ones, and
+  // the non-rigid fit is run again with them as anchors so that their neighbours follow.
+  bool rules = true;
+  bool anchoredFit = true;
   // Benches only: skip the frame search and start the non-rigid fit from this similarity.
   std::optional<Similarity> knownFrame;
 };
@@ -47,6 +51,7 @@ struct ProposedLandmark {
   double confidence = 0;
   double gap = 0;    // carried point → head, fraction of the head height
   double drift = 0;  // its move over the last stiffness stage, same unit
+  std::string rule;  // the geometric rule that placed it (landmark_rules.h); empty: the fit
 };
 
 struct LandmarkProposal {

@@ -34,6 +34,15 @@ struct NonrigidOptions {
   int backwardSamples = 4000;
   double normalAgreement = 0.5;  // cosine below which a pair is dropped
   double outlierFactor = 4;      // pairs beyond this × the median distance are dropped
+  // Anchors (found on the head's geometry, landmark_rules.h) as soft point-to-point
+  // constraints: all of them together weigh this share of the data pairs.
+  double anchorWeight = 0.5;
+};
+
+// A generic vertex that should reach `target` (generic frame).
+struct NonrigidAnchor {
+  int vertex = -1;
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
 };
 
 struct NonrigidResult {
@@ -44,6 +53,7 @@ struct NonrigidResult {
 };
 
 NonrigidResult fitNonrigid(const th::MatX3d& V, const th::MatX3i& skinF, const AlignTarget& head,
-                           const Similarity& toHead, const NonrigidOptions& options = {});
+                           const Similarity& toHead, const NonrigidOptions& options = {},
+                           const std::vector<NonrigidAnchor>& anchors = {});
 
 }  // namespace calibrate
