@@ -184,6 +184,45 @@ LandmarkProposal proposeLandmarks(const th::Mesh& head, const th::Mesh& generic,
         findRuleAnchors(head, out.frame.toHead, carried, names, genericLandmarks.positions(),
                         out.headHeight);
     if (o.anchoredFit && !anchors.empty()) {
+      // The frame again, from the anchors alone: the ICP's similarity is pulled by the neck and
+      // scalp, which no two heads share (up to 10° of tilt on the shared heads).
+      // Each eye ring counts as one point (its centroid), so that the eyes do not outweigh the
+      // nose and the ears.
+      std::vector<Eigen::Vector3d> ga, ha;
+      Eigen::Vector3d ring[2][2] = {{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()},
+                                    {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}};
+      int ringCount[2] = {0, 0};
+      for (const RuleAnchor& a : anchors) {
+        const Eigen::Vector3d g = generic.V.row(vertexOf[static_cast<size_t>(a.index)]);
+        if (a.rule.rfind("eye-opening", 0) == 0) {
+          const int side = genericLandmarks.points[static_cast<size_t>(a.index)].position.x() > 0;
+          ring[side][0] += g;
+          ring[side][1] += a.position;
+          ++ringCount[side];
+        } else {
+          ga.push_back(g);
+          ha.push_back(a.position);
+        }
+      }
+      for (int side = 0; side < 2; ++side)
+        if (ringCount[side] > 0) {
+          ga.push_back(ring[side][0] / ringCount[side]);
+          ha.push_back(ring[side][1] / ringCount[side]);
+        }
+      if (o.anchorFrame && ga.size() >= 6) {
+        th::MatX3d A(static_cast<Eigen::Index>(ga.size()), 3), B(A.rows(), 3);
+        for (size_t k = 0; k < ga.size(); ++k) {
+          A.row(static_cast<Eigen::Index>(k)) = ga[k].transpose();
+          B.row(static_cast<Eigen::Index>(k)) = ha[k].transpose();
+        }
+        Similarity S = fitSimilarity(A, B);
+        if (o.anchorFrameKeepsScale) {
+          S.scale = out.frame.toHead.scale;
+          S.t = B.colwise().mean().transpose() - S.scale * (S.R * A.colwise().mean().transpose());
+        }
+        out.frame.toHead = S;
+        out.headHeight = out.frame.toHead.scale * H;
+      }
       std::vector<NonrigidAnchor> na;
       for (const RuleAnchor& a : anchors)
         na.push_back({vertexOf[static_cast<size_t>(a.index)],

@@ -3,7 +3,8 @@
 // prints tables, run by hand on a quiet machine.
 //
 //   bench_landmarks [--generic FACE] [--heads a,b,...] [--poses N] [--seed S] [--no-unseen]
-//                   [--no-refuse]
+//                   [--no-refuse] [--no-rules] [--no-anchored-fit] [--no-anchor-frame]
+//                   [--anchor-frame-scale] [--anchor-weight W]
 //
 // Per head: per-point error median / p90 / max as % of the head height (top of head to 2.1, the
 // file's head_height_top_to_2.1), the worst points, wall time. Then per point over all heads
@@ -95,6 +96,10 @@ int main(int argc, char** argv) {
       unseen = false;
     else if (a == "--no-rules")
       gOptions.rules = false;
+    else if (a == "--anchor-frame-scale")
+      gOptions.anchorFrameKeepsScale = false;
+    else if (a == "--no-anchor-frame")
+      gOptions.anchorFrame = false;
     else if (a == "--no-anchored-fit")
       gOptions.anchoredFit = false;
     else if (a == "--anchor-weight")

@@ -40,6 +40,8 @@ struct ProposalOptions {
   // the non-rigid fit is run again with them as anchors so that their neighbours follow.
   bool rules = true;
   bool anchoredFit = true;
+  bool anchorFrame = true;
+  bool anchorFrameKeepsScale = true;  // rotation and translation only (scale: the ICP's)  // the similarity refitted to the anchors before that fit
   // Benches only: skip the frame search and start the non-rigid fit from this similarity.
   std::optional<Similarity> knownFrame;
 };
