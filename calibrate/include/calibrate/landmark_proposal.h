@@ -40,8 +40,11 @@ struct ProposalOptions {
   // the non-rigid fit is run again with them as anchors so that their neighbours follow.
   bool rules = true;
   bool anchoredFit = true;
+  // Before that fit, the frame's rotation and translation are refitted to the anchors (each
+  // eye ring counting as one point); the scale stays the ICP's unless !anchorFrameKeepsScale
+  // (the anchors' scale was worse: docs/landmarks.md).
   bool anchorFrame = true;
-  bool anchorFrameKeepsScale = true;  // rotation and translation only (scale: the ICP's)  // the similarity refitted to the anchors before that fit
+  bool anchorFrameKeepsScale = true;
   // Benches only: skip the frame search and start the non-rigid fit from this similarity.
   std::optional<Similarity> knownFrame;
 };
