@@ -10,6 +10,7 @@
 // zooms. Keys: N/P (Tab) next/previous point · M mirror mode · Delete/Backspace clear the
 // current point · Z undo · Y redo · S save · H head · F fitted · C cage · D distance colours ·
 // R reset view · Esc/Q quit.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -169,7 +170,28 @@ int runWindow(EditSession& session, const EditArgs& a) {
   EditView view;
   view.width = viewer.width();
   view.height = viewer.height();
-  std::string current = session.nextUnplaced().empty() ? "2.1" : session.nextUnplaced();
+  const auto names = calibrate::requiredLandmarkNames();
+  auto indexOf = [&](const std::string& n) {
+    for (size_t i = 0; i < names.size(); ++i)
+      if (names[i] == n) return static_cast<int>(i);
+    return 0;
+  };
+  // From a proposal: the least confident point first, N/P step through them in that order.
+  const std::vector<std::string> review = session.reviewOrder();
+  std::string current = !review.empty()                  ? review.front()
+                        : session.nextUnplaced().empty() ? "2.1"
+                                                         : session.nextUnplaced();
+  const auto step = [&](const std::string& from, int by) {
+    const std::vector<std::string> order = session.reviewOrder();
+    const auto it = std::find(order.begin(), order.end(), from);
+    if (it != order.end() && order.size() > 1) {
+      const long k =
+          (static_cast<long>(it - order.begin()) + by + static_cast<long>(order.size())) %
+          static_cast<long>(order.size());
+      return order[static_cast<size_t>(k)];
+    }
+    return std::string(names[static_cast<size_t>((indexOf(from) + 56 + by) % 56)]);
+  };
   bool mirror = false;
   std::string message = "click on the head to place the point";
   DragPreview preview;
@@ -178,12 +200,6 @@ int runWindow(EditSession& session, const EditArgs& a) {
   bool dirtyMesh = true;
   long uploadedKey = -100;
   size_t nextSynthetic = 0;
-  const auto names = calibrate::requiredLandmarkNames();
-  auto indexOf = [&](const std::string& n) {
-    for (size_t i = 0; i < names.size(); ++i)
-      if (names[i] == n) return static_cast<int>(i);
-    return 0;
-  };
   auto apply = [&](const nlohmann::json& action) {
     bool viewOnly = false;
     const ActionResult r = applyAction(session, scene, view, action, &viewOnly);
@@ -234,11 +250,11 @@ int runWindow(EditSession& session, const EditArgs& a) {
           break;
         case engine::Key::N:
         case engine::Key::Tab:
-          current = std::string(names[static_cast<size_t>((indexOf(current) + 1) % 56)]);
+          current = step(current, 1);
           dirtyMesh = true;
           break;
         case engine::Key::P:
-          current = std::string(names[static_cast<size_t>((indexOf(current) + 55) % 56)]);
+          current = step(current, -1);
           dirtyMesh = true;
           break;
         case engine::Key::Delete:
@@ -341,7 +357,9 @@ void registerEditCommand(CLI::App& cli) {
       "Mark the 56 points on a head, preview and correct the fit live (window or --script)");
   auto a = std::make_shared<EditArgs>();  // owned by the callback
   cmd->add_option("--input", a->input, "input head (OBJ, glTF or GLB)")->required();
-  cmd->add_option("--landmarks", a->landmarks, "landmarks JSON to resume from (may be partial)");
+  cmd->add_option("--landmarks", a->landmarks,
+                  "landmarks JSON to resume from (may be partial); 'none': start with no point "
+                  "(default: start from the automatic proposal, least confident first)");
   cmd->add_option("--generic", a->generic,
                   "generic face folder (default: the built-in generic face)");
   cmd->add_option("--out", a->out, "output folder (autosave, saves)")->required();
@@ -392,7 +410,8 @@ void registerEditCommand(CLI::App& cli) {
     if (!a->script.empty()) actions = readEditScript(a->script);
     EditConfig c;
     c.input = a->input;
-    if (!a->landmarks.empty()) c.landmarks = a->landmarks;
+    if (!a->landmarks.empty() && a->landmarks != "none") c.landmarks = a->landmarks;
+    c.propose = a->landmarks.empty();
     c.generic = face::faceOrDefault(a->generic, "--generic");
     c.out = a->out;
     if (!a->topology.empty()) c.cageTopology = a->topology;
@@ -404,6 +423,16 @@ void registerEditCommand(CLI::App& cli) {
         a->method == "refined" ? calibrate::FitMethod::Refined : calibrate::FitMethod::Paper;
     c.progress = !a->quiet;
     EditSession session(c);
+    if (!session.proposalNote().empty()) {
+      std::cout << "edit: " << session.proposalNote() << "\n";
+      const std::vector<std::string> review = session.reviewOrder();
+      if (!review.empty()) {
+        std::cout << "edit: least confident:";
+        for (size_t i = 0; i < std::min<size_t>(8, review.size()); ++i)
+          std::cout << " " << review[i];
+        std::cout << "\n";
+      }
+    }
     int rc = 0;
     if (!actions.empty() || a->headless) rc = runScript(session, *a, actions);
     if (!a->headless && rc == 0) rc = runWindow(session, *a);

@@ -66,9 +66,9 @@ ActionResult applyAction(EditSession& session, const EditScene& scene, EditView&
       const std::string target = a.name.empty() ? session.nextUnplaced() : a.name;
       ActionResult r;
       if (a.vertex) {
-        r = session.place(target, Mark{*a.vertex, Eigen::Vector3d::Zero()});
+        r = session.place(target, Mark{*a.vertex, Eigen::Vector3d::Zero(), "", -1});
       } else if (a.position) {
-        r = session.place(target, Mark{-1, *a.position});
+        r = session.place(target, Mark{-1, *a.position, "", -1});
       } else {
         const engine::Ray ray = engine::screenRay(editCamera(scene, session, view), (*a.pixel)[0],
                                                   (*a.pixel)[1], view.width, view.height);

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "calibrate/cage_edit.h"
+#include "calibrate/landmark_proposal.h"
 #include "calibrate/triangle_bvh.h"
 #include "common/error.h"
 #include "common/gltf_io.h"
@@ -52,6 +53,7 @@ struct EditSession::Impl {
   State state;
   std::vector<State> undo, redo;
   std::string lastError;
+  std::string proposalNote;
   int version = 0;
 };
 
@@ -96,7 +98,61 @@ EditSession::EditSession(const EditConfig& config) : m_impl(std::make_unique<Imp
     const ActionResult r = commit(std::move(st), "resumed");
     if (!r.ok) throw th::InputError(config.landmarks->string(), 0, r.message);
     s.undo.clear();
+  } else if (config.propose) {
+    const calibrate::LandmarkProposal p =
+        calibrate::proposeLandmarks(s.head, s.generic.mesh, s.generic.landmarks);
+    if (!p.refusal.empty()) {
+      s.proposalNote =
+          "no automatic proposal (no face found: " + p.refusal + "): mark the points by hand";
+      return;
+    }
+    State st;
+    for (size_t i = 0; i < p.points.size() && i < st.marks.size(); ++i) {
+      const calibrate::ProposedLandmark& l = p.points[i];
+      Mark m;
+      m.position = l.position;
+      // A point the rules put on a vertex stays snapped; the fit's lie on faces.
+      if (l.vertex >= 0 && (s.head.V.row(l.vertex).transpose() - l.position).norm() == 0)
+        m.vertex = l.vertex;
+      m.method = "auto";
+      m.confidence = std::clamp(l.confidence, 0.0, 1.0);
+      st.marks[i] = m;
+    }
+    const State all = st;
+    ActionResult r = commit(std::move(st), "proposed");
+    if (r.ok) {
+      s.proposalNote = "started from the automatic proposal: check the least confident first";
+    } else {
+      // The cage folds: the least confident point is left for the user to place.
+      State fewer = all;
+      size_t worst = 0;
+      for (size_t i = 1; i < fewer.marks.size(); ++i)
+        if (fewer.marks[i]->confidence < fewer.marks[worst]->confidence) worst = i;
+      fewer.marks[worst].reset();
+      commit(std::move(fewer), "proposed");
+      s.proposalNote = "the proposal folds the cage (" + r.message + "); " +
+                       std::string(calibrate::requiredLandmarkNames()[worst]) +
+                       ", its least confident point, is left for you to place";
+    }
+    s.undo.clear();
   }
+}
+
+std::vector<std::string> EditSession::reviewOrder() const {
+  const auto names = calibrate::requiredLandmarkNames();
+  std::vector<size_t> order;
+  for (size_t i = 0; i < m_impl->state.marks.size(); ++i)
+    if (m_impl->state.marks[i] && m_impl->state.marks[i]->method == "auto") order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return m_impl->state.marks[a]->confidence < m_impl->state.marks[b]->confidence;
+  });
+  std::vector<std::string> out;
+  for (const size_t i : order) out.push_back(std::string(names[i]));
+  return out;
+}
+
+const std::string& EditSession::proposalNote() const {
+  return m_impl->proposalNote;
 }
 
 EditSession::~EditSession() = default;
@@ -348,7 +404,7 @@ ActionResult EditSession::placeMirror(const std::string& name) {
   const calibrate::SurfacePoint sp = s.bvh->closest(q);
   Eigen::Index corner = 0;
   sp.barycentric.maxCoeff(&corner);
-  return place(partner, Mark{s.head.F(sp.face, corner), Eigen::Vector3d::Zero()});
+  return place(partner, Mark{s.head.F(sp.face, corner), Eigen::Vector3d::Zero(), "", -1});
 }
 
 ActionResult EditSession::dragCage(int vertex, const Eigen::Vector3d& delta, bool symmetric) {
@@ -460,11 +516,30 @@ ActionResult EditSession::save(const fs::path& dirIn) {
 
 void writePartialLandmarks(const fs::path& path, const std::vector<std::optional<Mark>>& marks,
                            const std::string& meshName) {
-  std::vector<calibrate::Landmark> placed;
+  // calibrate::writeLandmarkPoints' layout, plus each point's method.
+  nlohmann::json doc;
+  doc["mesh"] = meshName;
+  doc["index_base"] = 0;
+  doc["order"] = "the 56 required feature points in CreateCage order";
+  nlohmann::json list = nlohmann::json::array();
   const auto names = calibrate::requiredLandmarkNames();
-  for (size_t i = 0; i < marks.size() && i < names.size(); ++i)
-    if (marks[i]) placed.push_back({std::string(names[i]), marks[i]->vertex, marks[i]->position});
-  calibrate::writeLandmarkPoints(path, placed, meshName);
+  for (size_t i = 0; i < marks.size() && i < names.size(); ++i) {
+    if (!marks[i]) continue;
+    const Mark& m = *marks[i];
+    nlohmann::json item;
+    item["name"] = std::string(names[i]);
+    if (m.vertex >= 0) item["vertex"] = m.vertex;
+    item["position"] = {m.position.x(), m.position.y(), m.position.z()};
+    if (m.method == "auto") {
+      item["method"] = "auto";
+      item["confidence"] = m.confidence;
+    } else {
+      item["method"] = "manual";
+    }
+    list.push_back(item);
+  }
+  doc["landmarks"] = list;
+  th::writeJsonFile(path, doc);
 }
 
 std::vector<std::optional<Mark>> readPartialLandmarks(const fs::path& path, const th::Mesh& mesh) {
@@ -473,7 +548,21 @@ std::vector<std::optional<Mark>> readPartialLandmarks(const fs::path& path, cons
       calibrate::readPartialLandmarks(path, mesh);
   std::vector<std::optional<Mark>> marks(read.size());
   for (size_t i = 0; i < read.size(); ++i)
-    if (read[i]) marks[i] = Mark{read[i]->vertex, read[i]->position};
+    if (read[i]) marks[i] = Mark{read[i]->vertex, read[i]->position, "", -1};
+  // Untouched proposed points stay "auto" with their confidence (the file is valid by now).
+  const nlohmann::json doc = th::readJsonFile(path);
+  if (doc.contains("landmarks") && doc["landmarks"].is_array())
+    for (const nlohmann::json& item : doc["landmarks"]) {
+      if (!item.is_object() || !item.contains("name") || !item["name"].is_string()) continue;
+      const int i = landmarkIndex(item["name"].get<std::string>());
+      if (i < 0 || !marks[static_cast<size_t>(i)]) continue;
+      if (item.value("method", nlohmann::json()) == "auto" && item.contains("confidence") &&
+          item["confidence"].is_number()) {
+        marks[static_cast<size_t>(i)]->method = "auto";
+        marks[static_cast<size_t>(i)]->confidence =
+            std::clamp(item["confidence"].get<double>(), 0.0, 1.0);
+      }
+    }
   return marks;
 }
 

@@ -30,8 +30,12 @@
 namespace app {
 
 struct EditConfig {
-  std::filesystem::path input;                        // head OBJ
-  std::optional<std::filesystem::path> landmarks;     // resume from (partial files allowed)
+  std::filesystem::path input;                     // head OBJ
+  std::optional<std::filesystem::path> landmarks;  // resume from (partial files allowed)
+  // Without `landmarks`: start from the automatic proposal (calibrate/landmark_proposal.h);
+  // a head it finds no face on, or whose proposal folds the cage, starts (nearly) empty and
+  // proposalNote() says why.
+  bool propose = false;
   std::filesystem::path generic;                      // face folder or face.json
   std::filesystem::path out;                          // output folder (autosave goes here too)
   std::optional<std::filesystem::path> cageTopology;  // as `fit --cage-topology`
@@ -47,9 +51,16 @@ struct ActionResult {
 };
 
 // One mark: a head vertex (snapped, position = that vertex) or a free surface point (vertex -1).
+// method "auto" (with its confidence in [0, 1]) for a proposed point the user has not touched;
+// empty for one the user placed or moved (saved as "manual").
 struct Mark {
+  Mark() = default;
+  Mark(int v, const Eigen::Vector3d& p, std::string m = {}, double c = -1)
+      : vertex(v), position(p), method(std::move(m)), confidence(c) {}
   int vertex = -1;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  std::string method;
+  double confidence = -1;
 };
 
 // A cage drag in progress (window mode): shown live, committed as one action on release.
@@ -124,6 +135,10 @@ class EditSession {
   int undoDepth() const;
   int redoDepth() const;
   const std::string& lastError() const;
+  // The proposed points still untouched, least confident first (the order to check them in);
+  // empty when the session did not start from a proposal.
+  std::vector<std::string> reviewOrder() const;
+  const std::string& proposalNote() const;  // how the proposal went (empty: none was made)
 
   struct State;
 
@@ -134,12 +149,14 @@ class EditSession {
   std::unique_ptr<Impl> m_impl;
 };
 
-// The landmarks JSON layout (calibrate::writeLandmarks) with only the placed points.
+// The landmarks JSON layout (calibrate::writeLandmarks) with only the placed points, each with
+// its "method" ("auto" and "confidence" for untouched proposed points, else "manual").
 void writePartialLandmarks(const std::filesystem::path& path,
                            const std::vector<std::optional<Mark>>& marks,
                            const std::string& meshName);
 // Reads a landmarks file that may lack points: each entry is checked as readLandmarks does
-// (known name, no duplicates, vertex in range, position near its vertex or on the surface).
+// (known name, no duplicates, vertex in range, position near its vertex or on the surface);
+// "method": "auto" and "confidence" are kept, any other method reads as manual.
 std::vector<std::optional<Mark>> readPartialLandmarks(const std::filesystem::path& path,
                                                       const th::Mesh& mesh);
 

@@ -180,9 +180,8 @@ LandmarkProposal proposeLandmarks(const th::Mesh& head, const th::Mesh& generic,
       carried.push_back(p.position);
       names.push_back(p.name);
     }
-    const std::vector<RuleAnchor> anchors =
-        findRuleAnchors(head, out.frame.toHead, carried, names, genericLandmarks.positions(),
-                        out.headHeight);
+    const std::vector<RuleAnchor> anchors = findRuleAnchors(
+        head, out.frame.toHead, carried, names, genericLandmarks.positions(), out.headHeight);
     if (o.anchoredFit && !anchors.empty()) {
       // The frame again, from the anchors alone: the ICP's similarity is pulled by the neck and
       // scalp, which no two heads share (up to 10° of tilt on the shared heads).
@@ -225,8 +224,8 @@ LandmarkProposal proposeLandmarks(const th::Mesh& head, const th::Mesh& generic,
       }
       std::vector<NonrigidAnchor> na;
       for (const RuleAnchor& a : anchors)
-        na.push_back({vertexOf[static_cast<size_t>(a.index)],
-                      out.frame.toHead.inverse(a.position)});
+        na.push_back(
+            {vertexOf[static_cast<size_t>(a.index)], out.frame.toHead.inverse(a.position)});
       carry(fitNonrigid(generic.V, skinF, target, out.frame.toHead, o.nonrigid, na));
     }
     for (const RuleAnchor& a : anchors) {

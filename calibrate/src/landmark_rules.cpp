@@ -46,7 +46,6 @@ std::vector<std::vector<int>> boundaryLoops(const th::MatX3i& F, int vertexCount
   return loops;
 }
 
-
 // The front profile: the head's most forward point (largest z) per height bin of the cut at
 // x = x0, bins of `step` from yLo; NaN where the cut has no point.
 struct Profile {
@@ -141,10 +140,10 @@ void midlineRules(const th::MatX3d& Vg, const th::MatX3i& F, const std::vector<E
   };
   const auto between = [&](int a, int b, double f) { return p.y(a) + f * (p.y(b) - p.y(a)); };
   snap(i93, p.y(pron), "midsagittal profile: pronasale (most forward)");
-  if (nasion >= 0) snap(i912, between(nasion, pron, 0.53), "midsagittal profile: 53 % nasion → pronasale");
+  if (nasion >= 0)
+    snap(i912, between(nasion, pron, 0.53), "midsagittal profile: 53 % nasion → pronasale");
   // The lips' and chin's profile rules (stomion, 8.1, 8.2, pogonion, gnathion) were tried and
   // were worse than the fit on the shared heads (docs/landmarks.md): not used.
-
 }
 
 }  // namespace
@@ -207,7 +206,8 @@ std::vector<RuleAnchor> findRuleAnchors(const th::Mesh& head, const Similarity& 
       }
       m /= static_cast<double>(L.size());
       const double d = (m - centre).norm();
-      if (label[static_cast<size_t>(L[0])] == 0 && L.size() >= 8 && b - a > 0.5 * span && b - a < 1.8 * span && d < bestD)
+      if (label[static_cast<size_t>(L[0])] == 0 && L.size() >= 8 && b - a > 0.5 * span &&
+          b - a < 1.8 * span && d < bestD)
         bestD = d, best = &L;
     }
     if (!best) continue;
@@ -348,7 +348,8 @@ std::vector<RuleAnchor> findRuleAnchors(const th::Mesh& head, const Similarity& 
     if (biggest.size() < 5) continue;
     // Near the carried points only (they are within ~0.14 of the height on the shared heads).
     int top = -1, lobe = -1;
-    const Eigen::Vector3d cTop = c[static_cast<size_t>(iTop)], cLobe = c[static_cast<size_t>(iLobe)];
+    const Eigen::Vector3d cTop = c[static_cast<size_t>(iTop)],
+                          cLobe = c[static_cast<size_t>(iLobe)];
     for (const int v : biggest) {
       const double ny = orient * normals(v, 1);
       const Eigen::Vector3d p = Vg.row(v).transpose();

@@ -5,6 +5,7 @@
 // needed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -54,11 +55,15 @@ void writeScript(const fs::path& path, const nlohmann::json& actions) {
   std::ofstream(path) << nlohmann::json{{"actions", actions}}.dump(1);
 }
 
+// Without --landmarks edit starts from the automatic proposal; these tests place the points
+// themselves, so they start empty ("none") unless they name a file.
 std::string editCommand(const fs::path& head, const fs::path& out, const fs::path& script,
                         const std::string& extra = "") {
+  const std::string start =
+      extra.find("--landmarks") == std::string::npos ? " --landmarks none " : " ";
   return "timeout 300 " + kExe + " edit --input '" + head.string() + "' --out '" + out.string() +
          "' --script '" + script.string() + "' --headless --quiet --cache-dir '" +
-         cacheDir().string() + "' " + extra;
+         cacheDir().string() + "'" + start + extra;
 }
 
 const char* kFolderFiles[] = {"mesh.obj",         "face.fdp",       "landmarks.json",
@@ -259,6 +264,79 @@ TEST(EditScript, UnreadableFilesGiveClearErrors) {
   EXPECT_NE(r.output.find("landmarks[0].vertex"), std::string::npos) << r.output;
 }
 
+// Without --landmarks the session starts from the proposal: all 56 placed as "auto" with their
+// confidence, offered least confident first; a point the user moves is saved as "manual", the
+// others keep "auto" and their confidence, and a resumed autosave keeps both.
+TEST(EditScript, StartsFromTheProposalAndMarksMovedPointsManual) {
+  const DefaultHead d;
+  const fs::path tmp = th::test::freshTempDir("edit_proposal");
+  // Move 10.6 onto the generic's own 10.6 vertex (the head is the generic itself).
+  nlohmann::json doc;
+  std::ifstream(d.landmarks) >> doc;
+  int vertex = -1;
+  for (const auto& l : doc["landmarks"])
+    if (l["name"] == "10.6") vertex = l["vertex"].get<int>();
+  ASSERT_GE(vertex, 0);
+  writeScript(tmp / "move.json",
+              nlohmann::json::array({{{"action", "place"}, {"name", "10.6"}, {"vertex", vertex}},
+                                     {{"action", "save"}}}));
+  const std::string cmd =
+      "timeout 300 " + kExe + " edit --input '" + d.head.string() + "' --out '" +
+      (tmp / "out").string() + "' --script '" + (tmp / "move.json").string() +
+      "' --headless --quiet --method paper --cache-dir '" + cacheDir().string() + "'";
+  const auto r = runCommand(cmd);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("started from the automatic proposal"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("least confident:"), std::string::npos) << r.output;
+  nlohmann::json saved;
+  std::ifstream(tmp / "out" / "input_landmarks.json") >> saved;
+  ASSERT_EQ(saved["landmarks"].size(), 56u);
+  int manual = 0;
+  for (const auto& l : saved["landmarks"]) {
+    if (l["name"] == "10.6") {
+      EXPECT_EQ(l["method"], "manual");
+      EXPECT_FALSE(l.contains("confidence"));
+      EXPECT_EQ(l["vertex"], vertex);
+      ++manual;
+    } else {
+      EXPECT_EQ(l["method"], "auto") << l["name"];
+      ASSERT_TRUE(l.contains("confidence")) << l["name"];
+      EXPECT_GE(l["confidence"].get<double>(), 0.0);
+      EXPECT_LE(l["confidence"].get<double>(), 1.0);
+    }
+  }
+  EXPECT_EQ(manual, 1);
+
+  // In-process, resumed from that save: 55 left to review, in rising confidence.
+  app::EditConfig config;
+  config.input = d.head;
+  config.landmarks = tmp / "out" / "input_landmarks.json";
+  config.generic = face::defaultFacePath();
+  config.out = tmp / "resumed";
+  config.cacheDir = cacheDir();
+  config.options.method = calibrate::FitMethod::Paper;
+  app::EditSession s(config);
+  const std::vector<std::string> order = s.reviewOrder();
+  ASSERT_EQ(order.size(), 55u);
+  EXPECT_EQ(std::find(order.begin(), order.end(), "10.6"), order.end());
+  double previous = -1;
+  for (const std::string& n : order) {
+    const auto names = calibrate::requiredLandmarkNames();
+    const size_t i = static_cast<size_t>(std::find(names.begin(), names.end(), n) - names.begin());
+    EXPECT_GE(s.marks()[i]->confidence, previous) << n;
+    previous = s.marks()[i]->confidence;
+  }
+  // Moving the least confident one takes it off the list.
+  const size_t first =
+      static_cast<size_t>(std::find(calibrate::requiredLandmarkNames().begin(),
+                                    calibrate::requiredLandmarkNames().end(), order.front()) -
+                          calibrate::requiredLandmarkNames().begin());
+  Eigen::Vector3d moved = s.marks()[first]->position;
+  ASSERT_TRUE(s.place(order.front(), {-1, moved}).ok);
+  EXPECT_EQ(s.reviewOrder().size(), 54u);
+  EXPECT_TRUE(s.marks()[first]->method.empty());
+}
+
 TEST(EditSession, ResumesPartialMarksUndoRedoAndRejectsBadDrags) {
   const DefaultHead d;
   const fs::path tmp = th::test::freshTempDir("edit_session");
@@ -281,10 +359,10 @@ TEST(EditSession, ResumesPartialMarksUndoRedoAndRejectsBadDrags) {
   EXPECT_FALSE(s.save().ok);
   EXPECT_FALSE(s.dragCage(0, Eigen::Vector3d(0, 0, 1), false).ok);
   // Two points on one vertex are refused.
-  const app::ActionResult dup = s.place("3.5", {s.marks()[0]->vertex, {}});
+  const app::ActionResult dup = s.place("3.5", {s.marks()[0]->vertex, Eigen::Vector3d::Zero()});
   EXPECT_FALSE(dup.ok);
   EXPECT_NE(dup.message.find("share vertex"), std::string::npos) << dup.message;
-  ASSERT_TRUE(s.place("", {missingVertex, {}}).ok);
+  ASSERT_TRUE(s.place("", {missingVertex, Eigen::Vector3d::Zero()}).ok);
   ASSERT_TRUE(s.hasFit());
   const th::MatX3d fitted0 = s.fitted();
   // A drag that pulls a cage vertex through the head folds the cage: refused, nothing changes.
