@@ -46,4 +46,6 @@ target_compile_definitions(bench_say PRIVATE TH_TALKINGHEAD_EXE="$<TARGET_FILE:t
 add_dependencies(bench_say talkinghead)
 add_executable(bench_landmarks bench_landmarks.cpp)
 target_link_libraries(bench_landmarks PRIVATE th_app th_calibrate th_warnings)
-target_compile_definitions(bench_landmarks PRIVATE TH_SHARED_DIR="${TH_SHARED_DIR}")
+target_compile_definitions(bench_landmarks PRIVATE TH_SHARED_DIR="${TH_SHARED_DIR}"
+  TH_TALKINGHEAD_EXE="$<TARGET_FILE:talkinghead>")
+add_dependencies(bench_landmarks talkinghead)

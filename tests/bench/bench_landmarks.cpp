@@ -4,17 +4,22 @@
 //
 //   bench_landmarks [--generic FACE] [--heads a,b,...] [--poses N] [--seed S] [--no-unseen]
 //                   [--no-refuse] [--no-rules] [--no-anchored-fit] [--no-anchor-frame]
-//                   [--anchor-frame-scale] [--anchor-weight W]
+//                   [--anchor-frame-scale] [--anchor-weight W] [--fit DIR]
 //
 // Per head: per-point error median / p90 / max as % of the head height (top of head to 2.1, the
 // file's head_height_top_to_2.1), the worst points, wall time. Then per point over all heads
 // (median, max), and, with --poses N > 0, the same heads under N random poses each (rotation
 // within ±30° about a random axis, scale 0.01–100×, translation), errors measured after undoing
-// the pose.
+// the pose. With --fit DIR, each shared head is also fitted twice with `talkinghead fit` (into
+// DIR/<head>/{hand,auto}): from its marks and from `--landmarks auto`, and the outer-skin
+// fit→input mean distance (report.json quality.outer_skin.a_to_b.percent_of_height.mean), its
+// ratio and the inverted triangles are printed.
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <random>
 #include <sstream>
@@ -79,6 +84,7 @@ int main(int argc, char** argv) {
                               "ict_identity_s1,ict_identity_s7,ict_neutral,lee_perry_smith,"
                               "makehuman_base,standardizeme_example";
   int poses = 0;
+  std::string fitDir;
   unsigned seed = 19;
   bool unseen = true, oracle = false;
   for (int i = 1; i < argc; ++i) {
@@ -94,6 +100,8 @@ int main(int argc, char** argv) {
       seed = static_cast<unsigned>(std::stoul(next()));
     else if (a == "--no-unseen")
       unseen = false;
+    else if (a == "--fit")
+      fitDir = next();
     else if (a == "--no-rules")
       gOptions.rules = false;
     else if (a == "--anchor-frame-scale")
@@ -241,6 +249,40 @@ int main(int argc, char** argv) {
   for (const std::string_view n : names) {
     const std::vector<double>& e = perPoint[std::string(n)];
     std::printf("  %-5s %6.2f %6.2f\n", std::string(n).c_str(), quantile(e, 0.5), quantile(e, 1));
+  }
+
+  if (!fitDir.empty()) {
+    std::printf(
+        "\nfit from the proposal vs from the marks (outer skin fit→input mean, %% of the "
+        "head height; inverted triangles):\n");
+    std::printf("  %-24s %9s %9s %7s %9s %9s\n", "head", "marks", "proposal", "ratio", "inv.marks",
+                "inv.prop");
+    std::vector<double> ratios;
+    for (const Head& h : heads) {
+      if (h.name.rfind("unseen", 0) == 0) continue;
+      const fs::path obj = kShared / "data" / "heads" / (h.name + ".obj");
+      const fs::path lm = kShared / "data" / "heads" / (h.name + ".landmarks.json");
+      double mean[2] = {-1, -1};
+      long inverted[2] = {-1, -1};
+      for (int k = 0; k < 2; ++k) {
+        const fs::path out = fs::path(fitDir) / h.name / (k == 0 ? "hand" : "auto");
+        const std::string cmd = std::string(TH_TALKINGHEAD_EXE) + " fit --quiet --input '" +
+                                obj.string() + "' --landmarks " +
+                                (k == 0 ? "'" + lm.string() + "'" : std::string("auto")) +
+                                " --out '" + out.string() + "' > /dev/null 2>&1";
+        if (std::system(cmd.c_str()) != 0 || !fs::exists(out / "report.json")) continue;
+        const nlohmann::json rep = th::readJsonFile(out / "report.json");
+        mean[k] =
+            rep.at("quality").at("outer_skin").at("a_to_b").at("percent_of_height").at("mean");
+        inverted[k] = rep.at("quality").at("inverted_triangles");
+      }
+      const double ratio = mean[0] > 0 && mean[1] >= 0 ? mean[1] / mean[0] : -1;
+      if (ratio >= 0) ratios.push_back(ratio);
+      std::printf("  %-24s %9.3f %9.3f %7.2f %9ld %9ld\n", h.name.c_str(), mean[0], mean[1], ratio,
+                  inverted[0], inverted[1]);
+    }
+    std::printf("  ratio median %.2f max %.2f (target ≤ 1.2)\n", quantile(ratios, 0.5),
+                quantile(ratios, 1));
   }
 
   if (poses > 0) {
