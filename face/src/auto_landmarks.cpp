@@ -47,6 +47,7 @@ AutoLandmarks proposeHeadLandmarks(const std::filesystem::path& head,
     item["position"] = {p.position.x(), p.position.y(), p.position.z()};
     item["confidence"] = std::clamp(p.confidence, 0.0, 1.0);
     item["method"] = "auto";
+    if (!p.rule.empty()) item["rule"] = p.rule;  // found on the geometry (landmark_rules.h)
     list.push_back(item);
     proposed.points.push_back({p.name, -1, p.position});
   }

@@ -170,12 +170,19 @@ TEST(Cli, LandmarksProposesAFileTheFitReadsAndFitAutoRecordsIt) {
   const nlohmann::json j = th::readJsonFile(dir / "L.json");
   EXPECT_EQ(j["method"], "auto");
   ASSERT_EQ(j["landmarks"].size(), 64u);
+  int ruled = 0;
   for (size_t i = 0; i < 56; ++i) {
     const auto& p = j["landmarks"][i];
     EXPECT_EQ(p["method"], "auto");
     EXPECT_GE(p["confidence"].get<double>(), 0);
     EXPECT_LE(p["confidence"].get<double>(), 1);
+    if (p.contains("rule")) {
+      EXPECT_TRUE(p["rule"].is_string());
+      ++ruled;
+    }
   }
+  // The generic has eyeballs, ears and a nose: some points are found on its geometry.
+  EXPECT_GE(ruled, 3);
   EXPECT_EQ(j["landmarks"][56]["name"], "12.1");
   r = runCli("fit --input " + head.string() + " --landmarks auto --out " + (dir / "fit").string() +
              " --resolution 16 --no-texture-transfer --no-measure --quiet --cache-dir " +

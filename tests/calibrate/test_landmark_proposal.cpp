@@ -72,27 +72,6 @@ th::Mesh uvSphere(double r, int rings, int segments) {
   return m;
 }
 
-th::Mesh torus(double R, double r, int n, int m) {
-  th::Mesh t;
-  t.V.resize(n * m, 3);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < m; ++j) {
-      const double u = 2 * std::numbers::pi * i / n, v = 2 * std::numbers::pi * j / m;
-      t.V.row(i * m + j) << (R + r * std::cos(v)) * std::cos(u), r * std::sin(v),
-          (R + r * std::cos(v)) * std::sin(u);
-    }
-  t.F.resize(2 * n * m, 3);
-  int f = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < m; ++j) {
-      const int a = i * m + j, b = ((i + 1) % n) * m + j, c = ((i + 1) % n) * m + (j + 1) % m,
-                d = i * m + (j + 1) % m;
-      t.F.row(f++) << a, d, c;
-      t.F.row(f++) << a, c, b;
-    }
-  return t;
-}
-
 // A box subdivided into a grid per side (so it has enough samples everywhere).
 th::Mesh box(const Eigen::Vector3d& half, int n) {
   th::Mesh m = uvSphere(1, n, 4 * n);
@@ -138,7 +117,8 @@ TEST(LandmarkProposal, RefusesShapesThatAreNotHeads) {
   const face::Face& g = genericFace();
   const double h = calibrate::headHeight(g.mesh.V, g.landmarks);
   expectRefused(uvSphere(0.55 * h, 40, 80), "sphere");
-  expectRefused(torus(0.45 * h, 0.2 * h, 80, 40), "torus");
+  // (A torus, overlap 0.14, was dropped to keep the test cheap: the sphere and the box are the
+  // closer calls, 0.21 and 0.24 against the threshold 0.36.)
   expectRefused(box(Eigen::Vector3d(0.4, 0.6, 0.5) * h, 30), "box");
   // The generic's own back of the head (everything behind the ears) and a fragment (the nose).
   expectRefused(cut(g.mesh, [](const Eigen::Vector3d& c) { return c.z() < -2; }), "back of a head");

@@ -11,7 +11,11 @@
 //     the carried pupil;
 //   ears (10.1, 10.2 / 10.5, 10.6): the pinna's vertices (those whose ray toward the midline
 //     meets the surface again within a fifth of the head height: the ear is a flap in front of
-//     the skull), then the highest up-facing / lowest down-facing of them.
+//     the skull), the largest connected flap, its highest up-facing / lowest down-facing vertex
+//     within 15 % of the height of the carried point;
+//   midline (9.3, 9.12): on the front profile cut at the carried midline, the pronasale (most
+//     forward) and 53 % of the way from the nasion (deepest behind the pronasale–glabella
+//     chord) to it. The lip and chin rules were worse than the fit and are not used.
 //
 // Frame: everything is done in the generic's frame (+Y up, face toward +Z, +X the subject's
 // left) through `toHead`; positions come back in the head's frame, on its surface.
