@@ -249,6 +249,8 @@ ActionResult EditSession::commit(State next, const std::string& message) {
           s.bound.binding, s.generic.mesh, s.generic.landmarks, head, lm, s.bound.topology,
           s.config.options, s.config.input.string(),
           face::cavityMask(s.generic.manifest.parts, s.generic.mesh.vertexCount())));
+      // As `fit` does: the parts kept clear in animation too (same folder, byte for byte).
+      face::seatPartsForAnimation(*fit, s.generic, lm, s.config.options, s.config.input.string());
       const calibrate::Cage& c = fit->inputCage;
       if (calibrate::landmarksFoldCage(c))
         return {false, "these landmarks fold the cage (" + std::to_string(c.foldsRemaining) +

@@ -6,6 +6,7 @@ add_library(th_face STATIC
   src/face.cpp
   src/face_parts.cpp
   src/part_containment.cpp
+  src/animation_containment.cpp
   src/gltf_face.cpp
   src/fitted_face_folder.cpp
   src/fit_face.cpp

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 
 namespace calibrate {
@@ -274,6 +275,256 @@ std::vector<PartSeat> seatInnerParts(th::MatX3d& V, const th::MatX3i& F, const t
     const th::MatX3d after = V;
     const TriangleBvh all(after, skinF);
     seat.crossingAfter = edgesCrossing(all, placed, edges);
+    out.push_back(seat);
+  }
+  return out;
+}
+
+std::vector<PartSeat> seatForPoses(th::MatX3d& V, const th::MatX3i& F, const th::MatX3d& modelled,
+                                   const std::vector<int>& label, const Eigen::Vector3d& forward,
+                                   const std::vector<bool>& cavity,
+                                   const std::vector<th::MatX3d>& offsets,
+                                   const SeatOptions& options) {
+  std::vector<Eigen::Index> skinFaces, seenFaces;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    if (label[static_cast<size_t>(F(f, 0))] != 0) continue;
+    skinFaces.push_back(f);
+    if (cavity.empty() ||
+        !(cavity[static_cast<size_t>(F(f, 0))] && cavity[static_cast<size_t>(F(f, 1))] &&
+          cavity[static_cast<size_t>(F(f, 2))]))
+      seenFaces.push_back(f);
+  }
+  const auto rowsOf = [&](const std::vector<Eigen::Index>& faces) {
+    th::MatX3i rows(static_cast<Eigen::Index>(faces.size()), 3);
+    for (size_t i = 0; i < faces.size(); ++i)
+      rows.row(static_cast<Eigen::Index>(i)) = F.row(faces[i]);
+    return rows;
+  };
+  const th::MatX3i skinF = rowsOf(skinFaces), seenF = rowsOf(seenFaces);
+
+  // Pose 0 is neutral. The posed skins and their BVHs are made when first asked for and again
+  // after hidden walls move (the BVH reads positions at query time). A round part's skin in a
+  // pose is what a viewer sees plus the hidden walls that pose moves (a lid's inner side
+  // closing over the eyeball): the still walls are pushed out at neutral instead.
+  const size_t poses = offsets.size() + 1;
+  std::vector<std::vector<Eigen::Index>> movingWalls(poses);  // hidden faces a pose moves
+  // Where each pose moves anything: a part far from it cannot cross in that pose.
+  std::vector<Eigen::RowVector3d> movedLo(poses), movedHi(poses);
+  std::vector<double> movedMax(poses, 0.0);
+  for (size_t k = 1; k < poses; ++k) {
+    const Eigen::VectorXd d = offsets[k - 1].rowwise().norm();
+    movedLo[k] = Eigen::RowVector3d::Constant(HUGE_VAL);
+    movedHi[k] = -movedLo[k];
+    movedMax[k] = d.size() ? d.maxCoeff() : 0.0;
+    for (Eigen::Index v = 0; v < V.rows(); ++v)
+      if (d(v) > 1e-3 * movedMax[k]) {
+        movedLo[k] = movedLo[k].cwiseMin(V.row(v));
+        movedHi[k] = movedHi[k].cwiseMax(V.row(v));
+      }
+    for (Eigen::Index f : skinFaces)
+      if (!cavity.empty() && cavity[static_cast<size_t>(F(f, 0))] &&
+          cavity[static_cast<size_t>(F(f, 1))] && cavity[static_cast<size_t>(F(f, 2))] &&
+          (d(F(f, 0)) > 0 || d(F(f, 1)) > 0 || d(F(f, 2)) > 0))
+        movingWalls[k].push_back(f);
+  }
+  int parts = 0;
+  for (int l : label) parts = std::max(parts, l + 1);
+  std::vector<std::vector<int>> members(static_cast<size_t>(parts));
+  for (size_t v = 0; v < label.size(); ++v)
+    members[static_cast<size_t>(label[v])].push_back(static_cast<int>(v));
+
+  std::vector<PartSeat> out;
+  for (int part = 1; part < parts; ++part) {
+    const std::vector<int>& vs = members[static_cast<size_t>(part)];
+    if (vs.size() < 3) continue;
+    std::vector<int> local(label.size(), -1);
+    th::MatX3d rest(static_cast<Eigen::Index>(vs.size()), 3);
+    for (size_t i = 0; i < vs.size(); ++i) {
+      local[static_cast<size_t>(vs[i])] = static_cast<int>(i);
+      rest.row(static_cast<Eigen::Index>(i)) = V.row(vs[i]);
+    }
+    std::vector<std::pair<int, int>> edges =
+        edgesOf(F, [&](int v) { return label[static_cast<size_t>(v)] == part; });
+    for (auto& [a, b] : edges) a = local[static_cast<size_t>(a)], b = local[static_cast<size_t>(b)];
+    std::vector<th::MatX3d> moved(poses);  // the part's own displacement per pose
+    for (size_t k = 1; k < poses; ++k) {
+      moved[k].resize(rest.rows(), 3);
+      for (size_t i = 0; i < vs.size(); ++i)
+        moved[k].row(static_cast<Eigen::Index>(i)) = offsets[k - 1].row(vs[i]);
+    }
+    const Eigen::RowVector3d centre = rest.colwise().mean();
+    const Eigen::ArrayXd radius0 = (rest.rowwise() - centre).rowwise().norm().array();
+    const bool round =
+        !cavity.empty() && radius0.minCoeff() > 0 && radius0.maxCoeff() < 1.15 * radius0.minCoeff();
+    // Poses that move something within reach of the part (its box grown by the pose's largest
+    // move, its farthest retreat and a quarter of its diagonal, more than a skin triangle's
+    // size): the others leave it as clear as neutral does.
+    std::vector<size_t> near = {0};
+    {
+      const Eigen::RowVector3d lo = rest.colwise().minCoeff(), hi = rest.colwise().maxCoeff();
+      const double reach = (hi - lo).norm();
+      for (size_t k = 1; k < poses; ++k) {
+        const double grow = (0.25 + options.maxRetreat) * reach + movedMax[k];
+        if (((movedLo[k].array() - grow) <= hi.array()).all() &&
+            ((movedHi[k].array() + grow) >= lo.array()).all())
+          near.push_back(k);
+      }
+    }
+    // The skin triangles within reach of the part in any near pose (both may move toward each
+    // other), and per pose BVHs over just those: a whole-skin BVH per pose costs more than all
+    // the crossing tests.
+    double grow = (0.25 + options.maxRetreat) *
+                  (rest.colwise().maxCoeff() - rest.colwise().minCoeff()).norm();
+    {
+      double move = 0;
+      for (size_t k : near) move = std::max(move, movedMax[k]);
+      grow += 2 * move;
+    }
+    const Eigen::RowVector3d reachLo = rest.colwise().minCoeff().array() - grow,
+                             reachHi = rest.colwise().maxCoeff().array() + grow;
+    std::vector<bool> nearFace(static_cast<size_t>(F.rows()), false);
+    std::vector<Eigen::Index> localAll, localSeen;
+    for (Eigen::Index f : skinFaces) {
+      Eigen::RowVector3d lo = V.row(F(f, 0)), hi = lo;
+      for (int c = 1; c < 3; ++c) {
+        lo = lo.cwiseMin(V.row(F(f, c)));
+        hi = hi.cwiseMax(V.row(F(f, c)));
+      }
+      if ((hi.array() < reachLo.array()).any() || (lo.array() > reachHi.array()).any()) continue;
+      nearFace[static_cast<size_t>(f)] = true;
+      localAll.push_back(f);
+    }
+    for (Eigen::Index f : seenFaces)
+      if (nearFace[static_cast<size_t>(f)]) localSeen.push_back(f);
+    std::vector<Eigen::Index> localMoving = localSeen;  // plus the hidden walls a pose moves
+    {
+      std::vector<bool> added(static_cast<size_t>(F.rows()), false);
+      for (size_t k : near)
+        for (Eigen::Index f : movingWalls[k])
+          if (nearFace[static_cast<size_t>(f)] && !added[static_cast<size_t>(f)]) {
+            added[static_cast<size_t>(f)] = true;
+            localMoving.push_back(f);
+          }
+    }
+    const th::MatX3i allF = rowsOf(localAll), seenNeutralF = rowsOf(localSeen),
+                     seenPosedF = rowsOf(localMoving);
+    // One buffer holds the pose asked for last; the trees over it are built once, at neutral,
+    // and refitted when the pose changes.
+    constexpr size_t kNone = std::numeric_limits<size_t>::max();
+    th::MatX3d buffer = V;
+    size_t bufferPose = 0, allAt = 0, seenAt = 0;
+    TriangleBvh allBvh(buffer, allF), seenBvh(buffer, seenPosedF);
+    std::optional<TriangleBvh> seenNeutral(std::in_place, V, seenNeutralF);
+    const auto bvh = [&](size_t k, bool seen) -> const TriangleBvh& {
+      if (seen && k == 0) return *seenNeutral;
+      if (bufferPose != k) {
+        if (k == 0)
+          buffer = V;
+        else
+          buffer.noalias() = V + offsets[k - 1];
+        bufferPose = k;
+      }
+      TriangleBvh& b = seen ? seenBvh : allBvh;
+      size_t& at = seen ? seenAt : allAt;
+      if (at != k) {
+        b.refit();
+        at = k;
+      }
+      return b;
+    };
+    const auto invalidate = [&] {  // V's walls moved
+      bufferPose = allAt = seenAt = kNone;
+      seenNeutral->refit();
+    };
+    // Crossing edges of the part placed at `P` in pose k, counted up to `cap`.
+    th::MatX3d posedPart(rest.rows(), 3);
+    const auto crossing = [&](size_t k, const th::MatX3d& P, bool seen, int cap) {
+      posedPart = k == 0 ? P : th::MatX3d(P + moved[k]);
+      const TriangleBvh& skin = bvh(k, seen);
+      int n = 0;
+      for (const auto& [a, b] : edges) {
+        const Eigen::Vector3d pa = posedPart.row(a).transpose(), pb = posedPart.row(b).transpose();
+        if (!skin.intersect(pa, pb - pa, 0.0, 1.0).empty() && ++n >= cap) break;
+      }
+      return n;
+    };
+    // Crossing edges per near pose (all skin), and how many poses cross and the worst count.
+    std::vector<int> counts(near.size());
+    const auto record = [&](const th::MatX3d& P, int& posesCrossing, int& worst) {
+      posesCrossing = worst = 0;
+      for (size_t i = 0; i < near.size(); ++i) {
+        counts[i] = crossing(near[i], P, false, std::numeric_limits<int>::max());
+        posesCrossing += counts[i] > 0;
+        worst = std::max(worst, counts[i]);
+      }
+    };
+
+    PartSeat seat;
+    seat.label = part;
+    seat.edges = static_cast<int>(edges.size());
+    record(rest, seat.posesCrossingBefore, seat.crossingBefore);
+    std::vector<size_t> active;
+    for (size_t i = 0; i < near.size(); ++i)
+      if ((round ? crossing(near[i], rest, true, 1) : counts[i]) > 0) active.push_back(near[i]);
+    th::MatX3d placed = rest;
+    if (!active.empty()) {
+      const double diagonal = (rest.colwise().maxCoeff() - rest.colwise().minCoeff()).norm();
+      const Eigen::RowVector3d back = -forward.normalized().transpose();
+      struct Trial {
+        double cost, retreat, scale;
+      };
+      std::vector<Trial> trials;
+      for (double sc : options.scales)
+        for (int k = 0; k <= options.retreatSteps; ++k) {
+          const double f = options.maxRetreat * k / options.retreatSteps;
+          trials.push_back({f + (1 - sc), f * diagonal, sc});
+        }
+      std::stable_sort(trials.begin(), trials.end(),
+                       [](const Trial& a, const Trial& b) { return a.cost < b.cost; });
+      th::MatX3d trial(rest.rows(), 3);
+      const auto at = [&](const Trial& t) {
+        trial = ((rest.rowwise() - centre) * t.scale).rowwise() + (centre + t.retreat * back);
+      };
+      // The cheapest trial clear in every near pose. A pose a trial fails in goes first for the
+      // next one (it is likely to fail there too), so most trials cost a few edges.
+      std::vector<size_t> order = active;
+      for (size_t k : near)
+        if (std::find(order.begin(), order.end(), k) == order.end()) order.push_back(k);
+      bool clear = false;
+      for (const Trial& t : trials) {
+        at(t);
+        clear = true;
+        for (size_t i = 0; i < order.size(); ++i)
+          if (crossing(order[i], trial, round, 1) > 0) {
+            std::rotate(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(i),
+                        order.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+            clear = false;
+            break;
+          }
+        if (clear) {
+          placed = trial;
+          seat.retreat = t.retreat;
+          seat.scale = t.scale;
+          break;
+        }
+      }
+      // None is: the part stays where the neutral seat put it. A smaller or deeper part that
+      // still crosses in some pose is no better to look at, and the report says it crosses.
+    }
+    // Hidden walls that the part now crosses at neutral are pushed out, as seatInnerParts does.
+    if (round && crossing(0, placed, false, 1) > 0) {
+      seat.wallsPushed = pushWallsOut(V, F, modelled, label, cavity, placed, options.socketGap);
+      invalidate();
+      if (crossing(0, placed, false, 1) > 0) {
+        const TriangleBvh whole(V, skinF);
+        const Placement p = clearOf(whole, placed, edges, forward, options, false);
+        placed = p.placed;
+        seat.scale *= p.scale;
+      }
+    }
+    // The posed skins index skin triangles only: the part's own rows need no rebuild.
+    for (size_t i = 0; i < vs.size(); ++i) V.row(vs[i]) = placed.row(static_cast<Eigen::Index>(i));
+    record(placed, seat.posesCrossingAfter, seat.crossingAfter);
     out.push_back(seat);
   }
   return out;

@@ -98,6 +98,30 @@ int TriangleBvh::build(int first, int count) {
   return index;
 }
 
+void TriangleBvh::refit() {
+  // Children are stored after their parent: back to front, every child is done before it.
+  for (size_t i = m_nodes.size(); i-- > 0;) {
+    Node& n = m_nodes[i];
+    if (n.left < 0) {
+      Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+      Eigen::Vector3d hi = -lo;
+      for (int j = n.first; j < n.first + n.count; ++j)
+        for (int k = 0; k < 3; ++k) {
+          const Eigen::Vector3d p = m_V.row(m_F(m_order[static_cast<size_t>(j)], k)).transpose();
+          lo = lo.cwiseMin(p);
+          hi = hi.cwiseMax(p);
+        }
+      n.lo = lo;
+      n.hi = hi;
+    } else {
+      const Node& a = m_nodes[static_cast<size_t>(n.left)];
+      const Node& b = m_nodes[static_cast<size_t>(n.right)];
+      n.lo = a.lo.cwiseMin(b.lo);
+      n.hi = a.hi.cwiseMax(b.hi);
+    }
+  }
+}
+
 SurfacePoint TriangleBvh::closest(const Eigen::Vector3d& q, int hintFace) const {
   SurfacePoint best;
   double best2 = std::numeric_limits<double>::infinity();

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "calibrate/measure.h"
+#include "calibrate/part_seating.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/gltf_io.h"
@@ -17,9 +18,11 @@
 #include "common/obj_io.h"
 #include "common/staged_folder.h"
 #include "common/stopwatch.h"
+#include "face/animation_containment.h"
 #include "face/face.h"
 #include "face/fit_report.h"
 #include "face/texture_transfer.h"
+#include "faps/face_fapu.h"
 #include "faps/face_rig.h"
 
 namespace face {
@@ -112,6 +115,42 @@ BoundGeneric bindGenericFace(const Face& generic, const std::optional<fs::path>&
   return out;
 }
 
+void seatPartsForAnimation(calibrate::FitResult& fit, const Face& generic,
+                           const calibrate::Landmarks& inputLandmarks,
+                           const calibrate::FitOptions& options, const std::string& inputName) {
+  if (options.method != calibrate::FitMethod::Refined || !options.seatParts ||
+      generic.manifest.parts.empty())
+    return;
+  // The fitted face as writeFittedFaceFolder writes it: the generic's FDP and parts, its
+  // landmarks at the fitted vertices, the FAPU measured on it.
+  faps::FeaturePoints marked;
+  for (const calibrate::Landmark& l : generic.landmarks.points)
+    if (l.vertex >= 0) marked[l.name] = fit.V.row(l.vertex).transpose();
+  const faps::FaceFapu measured =
+      faps::measureFaceFapu(fit.V, generic.fdp, std::move(marked), inputName);
+  const faps::FaceRig rig = faps::buildFaceRig(fit.V, generic.mesh.F, generic.fdp, measured.points,
+                                               measured.fapu, generic.manifest.fdp.string());
+  std::vector<th::MatX3d> offsets;
+  th::MatX3d posed;
+  for (const FapValues& v : seatingPoses()) {
+    rig.deform(v, posed);
+    offsets.push_back(posed - rig.neutral);
+  }
+  // One label per inner part (markers included: nothing crosses them, so they stay).
+  std::vector<int> label(static_cast<size_t>(fit.V.rows()), 0);
+  int next = 0;
+  for (const FacePart& p : generic.manifest.parts.parts) {
+    if (p.kind == PartKind::Skin) continue;
+    ++next;
+    for (int v = p.firstVertex; v < p.firstVertex + p.vertexCount; ++v)
+      label[static_cast<size_t>(v)] = next;
+  }
+  fit.poseSeats = calibrate::seatForPoses(
+      fit.V, generic.mesh.F, generic.mesh.V, label, calibrate::faceForward(inputLandmarks),
+      cavityMask(generic.manifest.parts, generic.mesh.vertexCount()), offsets, options.seat);
+  fit.deformed = fit.V;
+}
+
 FitReport fitFace(const FitRequest& req) {
   // The output folder first: a read-only file system, /proc or a file in the way fail now, not
   // after the fit; everything is written into a staging folder swapped in at the end.
@@ -168,6 +207,11 @@ FitReport fitFace(const FitRequest& req) {
   timings["input_cage"] = fit.cageSeconds;
   timings["deform_and_rescale"] = fit.deformSeconds;
   if (req.options.method == calibrate::FitMethod::Refined) timings["refine"] = fit.refineSeconds;
+  checkpoint();
+
+  t = Clock::now();
+  seatPartsForAnimation(fit, generic, inputLandmarks, req.options, req.input.string());
+  if (!fit.poseSeats.empty()) timings["seat_poses"] = th::secondsSince(t);
   checkpoint();
 
   t = Clock::now();

@@ -116,6 +116,20 @@ nlohmann::json FitReport::toJson() const {
                        {"retreat", seat.retreat},
                        {"scale", seat.scale}});
     out["refine"]["seat_parts"] = seats;
+    if (!fit.poseSeats.empty()) {
+      nlohmann::json posed = nlohmann::json::array();
+      for (const calibrate::PartSeat& seat : fit.poseSeats)
+        posed.push_back({{"component", seat.label},
+                         {"edges", seat.edges},
+                         {"poses_crossing_before", seat.posesCrossingBefore},
+                         {"poses_crossing_after", seat.posesCrossingAfter},
+                         {"worst_edges_crossing_before", seat.crossingBefore},
+                         {"worst_edges_crossing_after", seat.crossingAfter},
+                         {"retreat", seat.retreat},
+                         {"scale", seat.scale},
+                         {"walls_pushed", seat.wallsPushed}});
+      out["refine"]["seat_poses"] = posed;
+    }
     out["refine"]["untangle"] = {{"inverted_before", fit.untangle.before},
                                  {"moves", fit.untangle.moves},
                                  {"inverted_after", fit.untangle.remaining}};

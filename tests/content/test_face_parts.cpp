@@ -1,13 +1,18 @@
 // The face folder's parts and regions (face/face_parts.h): the default face declares what each
 // vertex is, the declaration round-trips and survives `fit`, bad declarations name their field;
 // and on shared heads the fitted default face keeps every inner part behind its skin with the
-// outer skin on the head (report.json's quality.outer_skin and inner_parts).
+// outer skin on the head (report.json's quality.outer_skin and inner_parts), at neutral and
+// in sampled frames of FAP streams played on the CPU rig (face/animation_containment.h).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <iostream>
+#include <utility>
+#include <vector>
 
 #include "common/error.h"
 #include "common/json_file.h"
+#include "face/animation_containment.h"
 #include "face/face.h"
 #include "face/part_containment.h"
 #include "test_support.h"
@@ -117,6 +122,33 @@ TEST(FaceParts, BadDeclarationsNameTheirField) {
   }
 }
 
+// The fitted face animated: lids close (vreng_eyes blinks), the jaw opens and the lips move
+// (vreng_jag, xface_anger) and the demo, every few frames (about 30 per stream, a second in
+// all): no inner part's edge crosses the skin in any of them.
+void expectClearInAnimation(const face::Face& fitted, const std::string& head) {
+  std::vector<std::pair<fs::path, int>> streams = {
+      {th::test::sourceDir() / "content" / "faps" / "demo.fap", 5}};
+  if (const fs::path faps = th::test::sharedData("faps"); !faps.empty()) {
+    streams.emplace_back(faps / "vreng_eyes.fap", 2);
+    streams.emplace_back(faps / "vreng_jag.fap", 6);
+    streams.emplace_back(faps / "xface_anger.fap", 4);
+  } else {
+    std::cout << "[ NOTE     ] ../shared/data/faps absent: " << head
+              << " animated with content/faps/demo.fap only\n";
+  }
+  const faps::FaceRig rig = face::buildRig(fitted);
+  for (const auto& [file, stride] : streams) {
+    const face::AnimationCrossings c = face::animationCrossings(
+        rig, fitted.mesh.F, fitted.manifest.parts, face::streamFrameValues(file), stride);
+    EXPECT_GT(c.framesMeasured, 0) << file;
+    for (const face::PartAnimationCrossings& p : c.parts)
+      EXPECT_EQ(p.worst, 0) << head << " playing " << file.filename().string() << ": " << p.name
+                            << " crosses the skin in " << p.framesCrossing << " of "
+                            << c.framesMeasured << " frames measured (worst: frame " << p.worstFrame
+                            << ")";
+  }
+}
+
 // A shared head fitted with the default face: the parts survive the fit, no inner part crosses
 // the skin, the outer skin lies on the head (loose versions of issue 16's targets: the bench
 // prints the figures for all six heads).
@@ -148,6 +180,7 @@ void expectSeatedFit(const std::string& head) {
             q["a_to_b"]["percent_of_height"]["max"].get<double>())
       << head;
   for (const nlohmann::json& p : q["inner_parts"]) EXPECT_EQ(p["edges_crossing_skin"], 0) << p;
+  expectClearInAnimation(fitted, head);
 }
 
 TEST(FacePartsFit, LeePerrySmithsClosedEyesKeepTheEyeballsBehindTheLids) {

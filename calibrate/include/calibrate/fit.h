@@ -155,6 +155,9 @@ struct FitResult {
   SlideResult slide;            // its V left empty
   int partsPlaced = 0;          // parts translated onto their feature point
   std::vector<PartSeat> seats;  // refined with seatParts: one per inner part
+  // face::fitFace, refined with seatParts on a face with parts: the parts kept clear in the
+  // poses of face::seatingPoses (calibrate::seatForPoses), one per inner part.
+  std::vector<PartSeat> poseSeats;
   double refineSeconds = 0;
   // Refined only: wall seconds of each stage, in the order they ran (report.json's
   // refine.stage_seconds), so a slow head shows where its time went.

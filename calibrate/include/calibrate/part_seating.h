@@ -65,6 +65,8 @@ struct PartSeat {
   int wallsPushed = 0;    // cavity vertices moved out of a round part
   double centred = 0;     // a round part's move to its socket's centre, model units
   bool anchored = false;  // placed from landmarks (PartAnchor)
+  // seatForPoses: the poses (neutral included) in which some edge crossed, before and after.
+  int posesCrossingBefore = 0, posesCrossingAfter = 0;
 };
 
 // Seats every part (label ≠ 0, ≥ 3 vertices) of V in place; returns one record per part. An
@@ -76,6 +78,22 @@ std::vector<PartSeat> seatInnerParts(th::MatX3d& V, const th::MatX3i& F, const t
                                      const std::vector<bool>& cavity = {},
                                      const std::vector<PartAnchor>& anchors = {},
                                      const SeatOptions& options = {});
+
+// Seated parts kept clear in animation: the same retreat/shrink search as seatInnerParts, a
+// trial accepted only when no edge crosses the skin in the neutral pose nor in any pose of
+// `offsets` (each #V×3: a pose's displacement of every vertex from V, e.g. the rig's deform of
+// a closed-lid or open-jaw frame minus its neutral; a part's displacement is taken as unchanged
+// by the part's own rigid move). Where no trial clears every pose the part stays as it was
+// (crossingAfter says so). Parts are not re-placed (no anchor, no socket centring): this
+// runs after seatInnerParts. A round part's hidden walls are then pushed out as there. Skin
+// counted: what a viewer sees for a round part (its walls move), all skin for the others.
+// Why: a lid closing by translation passes through the eyeball's front and an opening jaw
+// carries the lower teeth through the lip, although both are clear at neutral.
+std::vector<PartSeat> seatForPoses(th::MatX3d& V, const th::MatX3i& F, const th::MatX3d& modelled,
+                                   const std::vector<int>& label, const Eigen::Vector3d& forward,
+                                   const std::vector<bool>& cavity,
+                                   const std::vector<th::MatX3d>& offsets,
+                                   const SeatOptions& options = {});
 
 template <class Pred>
 std::vector<std::pair<int, int>> edgesOf(const th::MatX3i& F, Pred in) {

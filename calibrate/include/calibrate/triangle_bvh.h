@@ -44,6 +44,11 @@ class TriangleBvh {
   std::vector<RayHit> intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                                 double tMin, double tMax, double edgeTolerance = 0) const;
 
+  // After the referenced vertices moved (same F): the boxes recomputed, the tree kept. Queries
+  // stay exact; they only slow down when the moves reorder the triangles a lot. Why: one pose
+  // after another of an animated mesh costs a pass over the triangles, not a rebuild.
+  void refit();
+
   const th::MatX3d& vertices() const { return m_V; }
   const th::MatX3i& faces() const { return m_F; }
 

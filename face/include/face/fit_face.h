@@ -63,6 +63,16 @@ BoundGeneric bindGenericFace(const Face& generic,
                              const std::filesystem::path& cacheDir,
                              const calibrate::FitOptions& options, bool showProgress);
 
+// The refined fit's last stage where the generic declares parts: the fitted face's own rig
+// (its FAPU measured on it, as the written folder has it) poses it in seatingPoses()
+// (animation_containment.h), and calibrate::seatForPoses keeps every inner part clear of the
+// skin in all of them; fit.V (and fit.deformed) updated, fit.poseSeats its record. Used by
+// `fit` and `edit`, so both write the same face. Nothing for the paper method, seatParts off or
+// a generic without parts. inputName names the head in FAPU errors.
+void seatPartsForAnimation(calibrate::FitResult& fit, const Face& generic,
+                           const calibrate::Landmarks& inputLandmarks,
+                           const calibrate::FitOptions& options, const std::string& inputName);
+
 // Returns the report (also written to out/report.json). Throws th::InputError on bad input.
 // The folder is written transactionally (th::StagedFolder): `out` must be absent, empty or a
 // face folder (face.json), its writability is checked before any work, and it is replaced only
