@@ -22,7 +22,7 @@ struct FitArgs {
   std::string generic, input, landmarks, out, topology, cacheDir, rescale = "axis";
   bool noCache = false, paperOffset = false, noMeasure = false, quiet = false, compare = false;
   std::string method = "refined";
-  bool noProjection = false, noTextureTransfer = false;
+  bool noProjection = false, noTextureTransfer = false, seatAnimation = false;
   int textureSize = 2048;
   double smoothness = calibrate::RefineOptions{}.smoothness;
   int resolution = calibrate::HarmonicOptions{}.resolution;
@@ -66,6 +66,9 @@ void registerFitCommand(CLI::App& cli) {
   cmd->add_option("--smoothness", a->smoothness, "refined: cage smoothness weight α (scale-free)")
       ->check(FiniteRange(0.0, 1e3));
   cmd->add_flag("--no-projection", a->noProjection, "refined: skip the final surface projection");
+  cmd->add_flag("--seat-animation", a->seatAnimation,
+                "refined: also keep the inner parts clear of the skin in the rig's poses "
+                "(blink, jaw, lips, visemes, expressions); docs/fitted-face.md");
   cmd->add_flag("--compare", a->compare, "refined: also measure the paper's result in report.json");
   cmd->add_flag("--no-measure", a->noMeasure, "skip the fit-quality measurement");
   cmd->add_option("--texture-size", a->textureSize,
@@ -96,6 +99,7 @@ void registerFitCommand(CLI::App& cli) {
         a->method == "paper" ? calibrate::FitMethod::Paper : calibrate::FitMethod::Refined;
     r.compare = a->compare;
     r.options.projectToSurface = !a->noProjection;
+    r.options.seatForAnimation = a->seatAnimation;
     r.options.refine.smoothness = a->smoothness;
     r.measure = !a->noMeasure;
     r.progress = !a->quiet;

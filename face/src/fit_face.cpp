@@ -119,7 +119,7 @@ void seatPartsForAnimation(calibrate::FitResult& fit, const Face& generic,
                            const calibrate::Landmarks& inputLandmarks,
                            const calibrate::FitOptions& options, const std::string& inputName) {
   if (options.method != calibrate::FitMethod::Refined || !options.seatParts ||
-      generic.manifest.parts.empty())
+      !options.seatForAnimation || generic.manifest.parts.empty())
     return;
   // The fitted face as writeFittedFaceFolder writes it: the generic's FDP and parts, its
   // landmarks at the fitted vertices, the FAPU measured on it.

@@ -1,11 +1,12 @@
 // Inner parts through the skin while the fitted default face animates (issue 16): each shared
-// head is fitted with `talkinghead fit` (the default face, the CLI's defaults), then every
+// head is fitted with `talkinghead fit --seat-animation` (the default face), then every
 // shared stream and the demo are played on the CPU reference rig; per head × stream it prints,
 // for each inner part, the worst frame's crossing edges and the frames with any crossing.
 //
 //   bench_part_animation [--heads a,b (or generic: the default face unfitted)] [--streams x,y]
 //   [--stride N] [--out DIR] [--reuse]
 //     --stride N  measure every Nth frame (and the last); default 1 (every frame)
+//     --no-seat-animation  fit without `--seat-animation` (the default fit; the "before")
 //     --reuse     keep DIR/<head> when it is already a fitted face folder (no refit)
 //     --poses     also, per head, each of face::seatingPoses that still crosses
 //     --per-fap   also, per head, each FAP alone at the largest and smallest value the streams
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
     std::vector<fs::path> streams;
     int stride = 1;
     bool reuse = false, perFap = false, poses = false;
+    std::string seat = " --seat-animation";
     fs::path out = fs::temp_directory_path() / "bench_part_animation";
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
@@ -51,6 +53,8 @@ int main(int argc, char** argv) {
         out = argv[++i];
       } else if (a == "--reuse") {
         reuse = true;
+      } else if (a == "--no-seat-animation") {
+        seat.clear();
       } else if (a == "--poses") {
         poses = true;
       } else if (a == "--per-fap") {

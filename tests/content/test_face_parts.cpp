@@ -159,7 +159,7 @@ void expectSeatedFit(const std::string& head) {
   const std::string cmd = std::string(TH_TALKINGHEAD_EXE) + " fit --input " + obj.string() +
                           " --landmarks " +
                           th::test::sharedData("heads/" + head + ".landmarks.json").string() +
-                          " --out " + (out / "fitted").string() + " --cache-dir " +
+                          " --out " + (out / "fitted").string() + " --seat-animation --cache-dir " +
                           (th::test::binaryDir() / "test_tmp" / "default_face_fit_cache").string() +
                           " --quiet > /dev/null 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;

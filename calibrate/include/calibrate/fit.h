@@ -79,6 +79,11 @@ struct FitOptions {
   // through lips) moved back, or shrunk, until they clear it (part_seating.h).
   bool seatParts = true;
   SeatOptions seat;
+  // face::fitFace / edit, after seatParts: the parts also kept clear in the rig's seating poses
+  // (face::seatPartsForAnimation). Off by default: the generic's own lids and jaw push its
+  // parts through the skin, so the search retreats them far (the default face fitted to a warp
+  // of itself: eyeballs 0.54, lower teeth 2 units back; docs/fitted-face.md).
+  bool seatForAnimation = false;
   // refined, after the slide: three tightening rounds with the feature points held firmly
   // (landmark weight 1000 against 1 per data vertex), which bring the skin the slide's faded
   // re-projection left off back onto the input (rounds = 0: off). Their untangling may still

@@ -67,8 +67,9 @@ BoundGeneric bindGenericFace(const Face& generic,
 // (its FAPU measured on it, as the written folder has it) poses it in seatingPoses()
 // (animation_containment.h), and calibrate::seatForPoses keeps every inner part clear of the
 // skin in all of them; fit.V (and fit.deformed) updated, fit.poseSeats its record. Used by
-// `fit` and `edit`, so both write the same face. Nothing for the paper method, seatParts off or
-// a generic without parts. inputName names the head in FAPU errors.
+// `fit` and `edit`, so both write the same face. Nothing for the paper method, seatParts or
+// seatForAnimation off (the default; `fit --seat-animation`) or a generic without parts. inputName
+// names the head in FAPU errors.
 void seatPartsForAnimation(calibrate::FitResult& fit, const Face& generic,
                            const calibrate::Landmarks& inputLandmarks,
                            const calibrate::FitOptions& options, const std::string& inputName);
