@@ -44,6 +44,11 @@ add_executable(bench_say bench_say.cpp)
 target_link_libraries(bench_say PRIVATE th_app th_speech th_warnings)
 target_compile_definitions(bench_say PRIVATE TH_TALKINGHEAD_EXE="$<TARGET_FILE:talkinghead>")
 add_dependencies(bench_say talkinghead)
+add_executable(bench_part_animation bench_part_animation.cpp)
+target_link_libraries(bench_part_animation PRIVATE th_face th_warnings)
+target_compile_definitions(bench_part_animation PRIVATE TH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TH_SHARED_DIR="${TH_SHARED_DIR}"
+  TH_TALKINGHEAD_EXE="$<TARGET_FILE:talkinghead>")
+add_dependencies(bench_part_animation talkinghead)
 add_executable(bench_landmarks bench_landmarks.cpp)
 target_link_libraries(bench_landmarks PRIVATE th_app th_calibrate th_warnings)
 target_compile_definitions(bench_landmarks PRIVATE TH_SHARED_DIR="${TH_SHARED_DIR}"

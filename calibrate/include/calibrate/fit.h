@@ -79,6 +79,11 @@ struct FitOptions {
   // through lips) moved back, or shrunk, until they clear it (part_seating.h).
   bool seatParts = true;
   SeatOptions seat;
+  // face::fitFace / edit, after seatParts: the parts also kept clear in the rig's seating poses
+  // (face::seatPartsForAnimation). Off by default: the generic's own lids and jaw push its
+  // parts through the skin, so the search retreats them far (the default face fitted to a warp
+  // of itself: eyeballs 0.54, lower teeth 2 units back; docs/fitted-face.md).
+  bool seatForAnimation = false;
   // refined, after the slide: three tightening rounds with the feature points held firmly
   // (landmark weight 1000 against 1 per data vertex), which bring the skin the slide's faded
   // re-projection left off back onto the input (rounds = 0: off). Their untangling may still
@@ -155,6 +160,9 @@ struct FitResult {
   SlideResult slide;            // its V left empty
   int partsPlaced = 0;          // parts translated onto their feature point
   std::vector<PartSeat> seats;  // refined with seatParts: one per inner part
+  // face::fitFace, refined with seatParts on a face with parts: the parts kept clear in the
+  // poses of face::seatingPoses (calibrate::seatForPoses), one per inner part.
+  std::vector<PartSeat> poseSeats;
   double refineSeconds = 0;
   // Refined only: wall seconds of each stage, in the order they ran (report.json's
   // refine.stage_seconds), so a slow head shows where its time went.
