@@ -99,8 +99,8 @@ EditSession::EditSession(const EditConfig& config) : m_impl(std::make_unique<Imp
     if (!r.ok) throw th::InputError(config.landmarks->string(), 0, r.message);
     s.undo.clear();
   } else if (config.propose) {
-    const calibrate::LandmarkProposal p =
-        calibrate::proposeLandmarks(s.head, s.generic.mesh, s.generic.landmarks);
+    const calibrate::LandmarkProposal p = calibrate::proposeLandmarks(
+        s.head, s.generic.mesh, s.generic.landmarks, face::proposalOptions(s.generic));
     if (!p.refusal.empty()) {
       s.proposalNote =
           "no automatic proposal (no face found: " + p.refusal + "): mark the points by hand";

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "calibrate/fit.h"
 #include "calibrate/landmark_rules.h"
@@ -153,13 +154,29 @@ LandmarkProposal proposeLandmarks(const th::Mesh& head, const th::Mesh& generic,
     return out;
   }
 
+  // Each point rides on a generic skin point: its landmark vertex, or the closest skin point
+  // to its `carriedFrom` position (barycentric on a skin triangle).
+  if (!o.carriedFrom.empty() && o.carriedFrom.size() != vertexOf.size())
+    throw std::logic_error("ProposalOptions::carriedFrom: one position per landmark");
+  std::vector<SurfacePoint> carriedOn(vertexOf.size());
+  for (size_t i = 0; i < carriedOn.size(); ++i)
+    if (!o.carriedFrom.empty() && o.carriedFrom[i])
+      carriedOn[i] = skin.bvh().closest(*o.carriedFrom[i]);
+  const auto carriedPoint = [&](const th::MatX3d& V, size_t i) -> Eigen::Vector3d {
+    const SurfacePoint& sp = carriedOn[i];
+    if (sp.face < 0) return V.row(vertexOf[i]).transpose();
+    Eigen::Vector3d q = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) q += sp.barycentric[k] * V.row(skinF(sp.face, k)).transpose();
+    return q;
+  };
   const auto carry = [&](const NonrigidResult& r) {
     out.points.assign(genericLandmarks.points.size(), {});
+    out.fitted = r.V;
     parallelFor(static_cast<long long>(vertexOf.size()), [&](long long i) {
-      ProposedLandmark& p = out.points[static_cast<size_t>(i)];
-      p.name = genericLandmarks.points[static_cast<size_t>(i)].name;
-      const int v = vertexOf[static_cast<size_t>(i)];
-      const Eigen::Vector3d carried = out.frame.toHead.apply(r.V.row(v).transpose());
+      const size_t u = static_cast<size_t>(i);
+      ProposedLandmark& p = out.points[u];
+      p.name = genericLandmarks.points[u].name;
+      const Eigen::Vector3d carried = out.frame.toHead.apply(carriedPoint(r.V, u));
       const SurfacePoint sp = target.bvh().closest(carried);
       p.position = sp.point;
       int best = 0;
@@ -167,7 +184,7 @@ LandmarkProposal proposeLandmarks(const th::Mesh& head, const th::Mesh& generic,
         if (sp.barycentric[k] > sp.barycentric[best]) best = k;
       p.vertex = head.F(sp.face, best);
       p.gap = sp.distance / out.headHeight;
-      p.drift = (r.V.row(v) - r.Vprevious.row(v)).norm() / H;
+      p.drift = (carriedPoint(r.V, u) - carriedPoint(r.Vprevious, u)).norm() / H;
       // 1 % of the head height of gap or drift costs a third of the confidence.
       p.confidence = std::exp(-(p.gap + p.drift) / 0.025);
     });
@@ -236,6 +253,7 @@ LandmarkProposal proposeLandmarks(const th::Mesh& head, const th::Mesh& generic,
       p.gap = 0;
     }
   }
+  out.skinFaces = skinF;
   out.fitSeconds = th::secondsSince(t);
   return out;
 }

@@ -7,6 +7,7 @@
 
 #include "build_surfaces.h"
 #include "calibrate/landmarks.h"
+#include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/json_file.h"
 #include "common/obj_io.h"
@@ -98,8 +99,8 @@ face::PartKind partKind(int part) {
 
 int main(int argc, char** argv) {
   try {
-    if (argc != 2) {
-      std::cerr << "usage: th_make_default_face OUT_DIR\n";
+    if (argc != 2 && argc != 3) {
+      std::cerr << "usage: th_make_default_face OUT_DIR [PROPOSAL_JSON]\n";
       return 2;
     }
     const fs::path out = argv[1];
@@ -183,6 +184,12 @@ int main(int argc, char** argv) {
     manifest.fdp = out / "generic_head.fdp";
     manifest.landmarks = out / "generic_head.landmarks.json";
     manifest.texture = out / "skin.png";
+    if (argc == 3) {
+      // Where automatic landmarks are carried from (content/README.md "Proposal points"): a
+      // table learned by bench_landmarks --learn, copied as is; loadFace checks it on the mesh.
+      manifest.proposal = out / "proposal.landmarks.json";
+      th::copyFileAtomically(argv[2], *manifest.proposal);
+    }
     int first = 0;
     for (size_t i = 0; i < parts.size(); ++i) {
       manifest.parts.parts.push_back(

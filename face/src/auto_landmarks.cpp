@@ -19,7 +19,7 @@ AutoLandmarks proposeHeadLandmarks(const std::filesystem::path& head,
     throw th::InputError(head.string(), 0, "no face found: the mesh has no triangles");
   AutoLandmarks a;
   const auto t = th::Clock::now();
-  a.proposal = calibrate::proposeLandmarks(mesh, g.mesh, g.landmarks, options);
+  a.proposal = calibrate::proposeLandmarks(mesh, g.mesh, g.landmarks, proposalOptions(g, options));
   a.seconds = th::secondsSince(t);
   if (!a.proposal.refusal.empty())
     throw th::InputError(head.string(), 0, "no face found: " + a.proposal.refusal);

@@ -47,6 +47,7 @@ FaceManifest parseFaceManifest(const std::string& text, const fs::path& manifest
   m.fdp = pathField("fdp");
   m.landmarks = pathField("landmarks");
   if (doc.contains("texture") && !doc["texture"].is_null()) m.texture = pathField("texture");
+  if (doc.contains("proposal") && !doc["proposal"].is_null()) m.proposal = pathField("proposal");
   m.name = doc.contains("name") ? th::requireString(doc["name"], file, "name")
                                 : manifestPath.parent_path().filename().string();
   m.parts = parseFaceParts(doc, file);
@@ -55,6 +56,8 @@ FaceManifest parseFaceManifest(const std::string& text, const fs::path& manifest
     if (!fs::exists(p, ec)) throw InputError(file, 0, "file not found: " + p.string(), key);
   if (m.texture && !fs::exists(*m.texture, ec))
     throw InputError(file, 0, "file not found: " + m.texture->string(), "texture");
+  if (m.proposal && !fs::exists(*m.proposal, ec))
+    throw InputError(file, 0, "file not found: " + m.proposal->string(), "proposal");
   return m;
 }
 
@@ -88,6 +91,7 @@ void writeFaceManifest(const fs::path& folder, const FaceManifest& m, const nloh
   doc["fdp"] = rel(m.fdp);
   doc["landmarks"] = rel(m.landmarks);
   if (m.texture) doc["texture"] = rel(*m.texture);
+  if (m.proposal) doc["proposal"] = rel(*m.proposal);
   writeFaceParts(doc, m.parts);
   th::writeJsonFile(folder / "face.json", doc);
 }
@@ -103,6 +107,12 @@ Face loadFace(const fs::path& folderOrManifest) {
     face.landmarks = calibrate::readLandmarks(face.manifest.landmarks, face.mesh);
     checkFaceParts(face.manifest.parts, face.mesh.vertexCount(),
                    face.manifest.manifestPath.string());
+    if (face.manifest.proposal) {
+      // Checked as marks are (on the surface, left/right order); errors name the file.
+      for (const std::optional<calibrate::Landmark>& l :
+           calibrate::readPartialLandmarks(*face.manifest.proposal, face.mesh))
+        face.proposal.push_back(l ? std::optional(l->position) : std::nullopt);
+    }
   }
   faps::FeaturePoints marked;
   for (const calibrate::Landmark& l : face.landmarks.points) marked[l.name] = l.position;
@@ -112,6 +122,11 @@ Face loadFace(const fs::path& folderOrManifest) {
   face.fapu = measured.fapu;
   face.fapuReport = std::move(measured.report);
   return face;
+}
+
+calibrate::ProposalOptions proposalOptions(const Face& face, calibrate::ProposalOptions options) {
+  options.carriedFrom = face.proposal;
+  return options;
 }
 
 faps::FaceRig buildRig(const Face& face, const faps::RigOptions& options) {

@@ -4,7 +4,8 @@
 //
 //   bench_landmarks [--generic FACE] [--heads a,b,...] [--poses N] [--seed S] [--no-unseen]
 //                   [--no-refuse] [--no-rules] [--no-anchored-fit] [--no-anchor-frame]
-//                   [--anchor-frame-scale] [--anchor-weight W] [--fit DIR]
+//                   [--anchor-frame-scale] [--anchor-weight W] [--fit DIR] [--learn OUT]
+//                   [--no-proposal-table]
 //
 // Per head: per-point error median / p90 / max as % of the head height (top of head to 2.1, the
 // file's head_height_top_to_2.1), the worst points, wall time. Then per point over all heads
@@ -14,6 +15,14 @@
 // DIR/<head>/{hand,auto}): from its marks and from `--landmarks auto`, and the outer-skin
 // fit→input mean distance (report.json quality.outer_skin.a_to_b.percent_of_height.mean), its
 // ratio and the inverted triangles are printed.
+//
+// With --learn OUT: where on the generic the shared heads' marks sit. Each shared head is
+// proposed from the generic's landmark vertices; each true point, taken into the generic's
+// frame, is projected onto the fitted generic and read back on the generic at rest (the same
+// triangle and barycentric). The mean over the heads is the point's `carriedFrom`
+// (landmark_proposal.h). Printed: every head proposed again from the mean over the *other*
+// heads (leave one out), against the proposal from the landmark vertices; OUT (a landmarks file
+// of positions on the generic, the face folder's `proposal`, face.h) gets the mean over all.
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -28,6 +37,7 @@
 
 #include "calibrate/fit.h"
 #include "calibrate/landmark_proposal.h"
+#include "calibrate/triangle_bvh.h"
 #include "common/json_file.h"
 #include "common/obj_io.h"
 #include "common/stopwatch.h"
@@ -77,6 +87,177 @@ Run run(const Head& h, const th::Mesh& mesh, const face::Face& generic, const Ei
   return r;
 }
 
+// The true points on the generic at rest, read through the head's proposal (see --learn).
+std::vector<Eigen::Vector3d> truthOnGeneric(const Head& h, const face::Face& generic,
+                                            const calibrate::LandmarkProposal& p) {
+  // On the outer skin only: a mark must not be read back from the mouth bag or a socket.
+  const std::vector<face::VertexKind> kind =
+      face::vertexKinds(generic.manifest.parts, generic.mesh.vertexCount());
+  std::vector<int> outer;
+  for (int f = 0; f < p.skinFaces.rows(); ++f) {
+    bool all = true;
+    for (int k = 0; k < 3; ++k)
+      all = all && kind[static_cast<size_t>(p.skinFaces(f, k))] == face::VertexKind::OuterSkin;
+    if (all) outer.push_back(f);
+  }
+  th::MatX3i F(static_cast<Eigen::Index>(outer.size()), 3);
+  for (size_t i = 0; i < outer.size(); ++i)
+    F.row(static_cast<Eigen::Index>(i)) = p.skinFaces.row(outer[i]);
+  const calibrate::TriangleBvh fitted(p.fitted, F);
+  std::vector<Eigen::Vector3d> out;
+  for (const calibrate::Landmark& l : h.truth.points) {
+    const calibrate::SurfacePoint sp = fitted.closest(p.frame.toHead.inverse(l.position));
+    Eigen::Vector3d q = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k)
+      q += sp.barycentric[k] * generic.mesh.V.row(F(sp.face, k)).transpose();
+    out.push_back(q);
+  }
+  return out;
+}
+
+void printSummary(const char* label, const std::vector<double>& e) {
+  std::printf("%-34s median %.2f p90 %.2f max %.2f\n", label, quantile(e, 0.5), quantile(e, 0.9),
+              quantile(e, 1));
+}
+
+// The heads the shipped table is learned from: those whose licence lets derived figures go
+// into the repository (ICT-FaceKit MIT, MakeHuman CC0, Lee Perry-Smith CC BY 3.0, credited in
+// content/README.md). standardizeme_example (non-commercial) is never learned from, so its
+// figures are held out by construction.
+bool learnable(const std::string& name) {
+  return name.rfind("ict_", 0) == 0 || name == "makehuman_base" || name == "lee_perry_smith";
+}
+
+int learn(const std::vector<Head>& heads, const face::Face& generic, const std::string& outPath) {
+  const std::vector<std::optional<Eigen::Vector3d>> shipped = gOptions.carriedFrom;
+  gOptions.carriedFrom.clear();
+  struct Sample {
+    const Head* head;
+    int source;  // heads of one source (equal vertex and triangle counts: the ICT identities)
+    bool train;
+    std::vector<Eigen::Vector3d> onGeneric;
+    std::vector<double> plainErr;
+  };
+  std::vector<Sample> samples;
+  const auto names = calibrate::requiredLandmarkNames();
+  const size_t P = names.size();
+  // A point is learned when every training head's mark of it came from the fit of the seed
+  // generic alone ("fit"; the ICT identities say "same vertex as ict_neutral"): its definition is
+  // that generic's proportions, which the generic here need not share. Anatomical points (found
+  // by a rule or by hand on any head) keep the generic's own vertex.
+  std::vector<bool> learned(P, true);
+  for (const Head& h : heads) {
+    if (h.name.rfind("unseen", 0) == 0) continue;
+    Run r = run(h, h.mesh, generic, Eigen::Matrix3d::Identity(), 1, Eigen::Vector3d::Zero());
+    if (!r.refusal.empty()) {
+      std::printf("%-24s REFUSED: %s (left out)\n", h.name.c_str(), r.refusal.c_str());
+      continue;
+    }
+    Sample sm{&h, static_cast<int>(samples.size()), learnable(h.name),
+              truthOnGeneric(h, generic, r.proposal), r.err};
+    for (const Sample& o : samples)
+      if (o.head->mesh.vertexCount() == h.mesh.vertexCount() &&
+          o.head->mesh.F.rows() == h.mesh.F.rows())
+        sm.source = o.source;
+    if (sm.train) {
+      const fs::path lm = kShared / "data" / "heads" / (h.name + ".landmarks.json");
+      const nlohmann::json doc = th::readJsonFile(lm);
+      for (const nlohmann::json& item : doc.at("landmarks")) {
+        const std::string method = item.value("method", "");
+        if (method == "fit" || method.rfind("same vertex", 0) == 0) continue;
+        const auto it = std::find(names.begin(), names.end(), item.at("name").get<std::string>());
+        if (it != names.end()) learned[static_cast<size_t>(it - names.begin())] = false;
+      }
+    }
+    samples.push_back(std::move(sm));
+  }
+  // The mean over the training sources (each source's heads averaged first) without `skip`'s.
+  const auto learnWithout = [&](int skip) {
+    std::vector<std::optional<Eigen::Vector3d>> m(P);
+    for (size_t i = 0; i < P; ++i) {
+      if (!learned[i]) continue;
+      std::map<int, std::pair<Eigen::Vector3d, int>> bySource;
+      for (const Sample& sm : samples) {
+        if (!sm.train || sm.source == skip) continue;
+        auto& [sum, count] =
+            bySource.try_emplace(sm.source, Eigen::Vector3d::Zero(), 0).first->second;
+        sum += sm.onGeneric[i];
+        ++count;
+      }
+      if (bySource.empty()) continue;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (const auto& [src, sc] : bySource) mean += sc.first / sc.second;
+      m[i] = mean / static_cast<double>(bySource.size());
+    }
+    return m;
+  };
+  std::string list;
+  for (size_t i = 0; i < P; ++i)
+    if (learned[i]) list += " " + std::string(names[i]);
+  std::printf("learned points (marked by the seed generic's fit on every training head):%s\n",
+              list.c_str());
+  std::printf("each head proposed from points learned without its source (held out)\n");
+  std::printf("%-24s %22s   %22s   %22s\n", "head", "landmark vertices", "learned, held out",
+              "the face's table");
+  std::vector<double> before, after, withShipped;
+  std::map<std::string, std::vector<double>> perBefore, perAfter;
+  for (const Sample& sm : samples) {
+    gOptions.carriedFrom = learnWithout(sm.train ? sm.source : -1);
+    const Run r = run(*sm.head, sm.head->mesh, generic, Eigen::Matrix3d::Identity(), 1,
+                      Eigen::Vector3d::Zero());
+    Run s2;
+    if (!shipped.empty()) {
+      gOptions.carriedFrom = shipped;
+      s2 = run(*sm.head, sm.head->mesh, generic, Eigen::Matrix3d::Identity(), 1,
+               Eigen::Vector3d::Zero());
+    }
+    gOptions.carriedFrom.clear();
+    if (!r.refusal.empty()) {
+      std::printf("%-24s REFUSED: %s\n", sm.head->name.c_str(), r.refusal.c_str());
+      continue;
+    }
+    const std::vector<double>& b = sm.plainErr;
+    std::printf("%-24s %6.2f %6.2f %6.2f     %6.2f %6.2f %6.2f", sm.head->name.c_str(),
+                quantile(b, 0.5), quantile(b, 0.9), quantile(b, 1), quantile(r.err, 0.5),
+                quantile(r.err, 0.9), quantile(r.err, 1));
+    if (!s2.err.empty())
+      std::printf("     %6.2f %6.2f %6.2f", quantile(s2.err, 0.5), quantile(s2.err, 0.9),
+                  quantile(s2.err, 1));
+    std::printf("\n");
+    before.insert(before.end(), b.begin(), b.end());
+    after.insert(after.end(), r.err.begin(), r.err.end());
+    withShipped.insert(withShipped.end(), s2.err.begin(), s2.err.end());
+    for (size_t i = 0; i < P; ++i) {
+      perBefore[std::string(names[i])].push_back(b[i]);
+      perAfter[std::string(names[i])].push_back(r.err[i]);
+    }
+  }
+  printSummary("all, from the landmark vertices:", before);
+  printSummary("all, learned, held out:", after);
+  if (!withShipped.empty()) printSummary("all, the face's table:", withShipped);
+  std::printf("\nper point: name  median/max from the vertices  median/max learned (held out)\n");
+  for (size_t i = 0; i < P; ++i) {
+    const std::string nm(names[i]);
+    std::printf("  %-5s %6.2f %6.2f   %6.2f %6.2f%s\n", nm.c_str(), quantile(perBefore[nm], 0.5),
+                quantile(perBefore[nm], 1), quantile(perAfter[nm], 0.5), quantile(perAfter[nm], 1),
+                learned[i] ? "  learned" : "");
+  }
+  const std::vector<std::optional<Eigen::Vector3d>> all = learnWithout(-1);
+  std::vector<calibrate::MarkedLandmark> points;
+  int trainSources = 0;
+  for (size_t k = 0; k < samples.size(); ++k)
+    trainSources += samples[k].train && samples[k].source == static_cast<int>(k);
+  for (size_t i = 0; i < P; ++i)
+    if (all[i])
+      points.push_back({{std::string(names[i]), -1, *all[i]},
+                        "learned: mean over " + std::to_string(trainSources) +
+                            " sources of the shared heads (bench_landmarks --learn)",
+                        -1});
+  calibrate::writeMarkedLandmarks(outPath, points, generic.manifest.mesh.filename().string());
+  std::printf("\nwrote %s\n", outPath.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -84,9 +265,9 @@ int main(int argc, char** argv) {
                               "ict_identity_s1,ict_identity_s7,ict_neutral,lee_perry_smith,"
                               "makehuman_base,standardizeme_example";
   int poses = 0;
-  std::string fitDir;
+  std::string fitDir, learnOut;
   unsigned seed = 19;
-  bool unseen = true, oracle = false;
+  bool unseen = true, oracle = false, noTable = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
@@ -102,6 +283,10 @@ int main(int argc, char** argv) {
       unseen = false;
     else if (a == "--fit")
       fitDir = next();
+    else if (a == "--learn")
+      learnOut = next();
+    else if (a == "--no-proposal-table")
+      noTable = true;  // carry every point from its landmark vertex
     else if (a == "--no-rules")
       gOptions.rules = false;
     else if (a == "--anchor-frame-scale")
@@ -125,6 +310,7 @@ int main(int argc, char** argv) {
     }
   }
   const face::Face generic = face::loadFace(face::faceOrDefault(genericArg, "--generic"));
+  if (!noTable) gOptions.carriedFrom = generic.proposal;
   std::vector<Head> heads;
   std::stringstream ss(headsArg);
   for (std::string name; std::getline(ss, name, ',');) {
@@ -151,14 +337,24 @@ int main(int argc, char** argv) {
       warped.V = app::warpHead(generic.mesh.V, strength);
       h.mesh = app::retriangulate(warped);
       h.truth = generic.landmarks;
-      for (calibrate::Landmark& l : h.truth.points) {
+      const calibrate::TriangleBvh rest(generic.mesh.V, generic.mesh.F);
+      for (size_t i = 0; i < h.truth.points.size(); ++i) {
+        calibrate::Landmark& l = h.truth.points[i];
         l.position = warped.V.row(l.vertex).transpose();
         l.vertex = -1;
+        if (i < gOptions.carriedFrom.size() && gOptions.carriedFrom[i]) {
+          // A point the face's table carries from elsewhere: that surface point, warped.
+          const calibrate::SurfacePoint sp = rest.closest(*gOptions.carriedFrom[i]);
+          l.position.setZero();
+          for (int k = 0; k < 3; ++k)
+            l.position += sp.barycentric[k] * warped.V.row(generic.mesh.F(sp.face, k)).transpose();
+        }
       }
       h.height = calibrate::headHeight(warped.V, h.truth);
       heads.push_back(std::move(h));
     }
 
+  if (!learnOut.empty()) return learn(heads, generic, learnOut);
   const auto names = calibrate::requiredLandmarkNames();
   std::map<std::string, std::vector<double>> perPoint;
   std::vector<double> all, allShared, times;

@@ -192,6 +192,31 @@ TEST(LandmarkProposal, FindsTheWarpedGenericsPointsInAnyPoseAndUnits) {
   }
 }
 
+// ProposalOptions::carriedFrom: a point carried from another point's place on the generic lands
+// where that point lands, whatever vertex it names (the warped generic, where both are known).
+TEST(LandmarkProposal, APointCarriedFromElsewhereFollowsThatPlace) {
+  const face::Face& g = genericFace();
+  calibrate::Landmarks truth;
+  const th::Mesh head = warpedGeneric(&truth);
+  const auto index = [&](const char* name) {
+    for (size_t i = 0; i < g.landmarks.points.size(); ++i)
+      if (g.landmarks.points[i].name == name) return i;
+    throw std::logic_error(name);
+  };
+  const size_t cheek = index("5.2"), cheekBone = index("5.4");
+  calibrate::ProposalOptions o;
+  o.carriedFrom.assign(g.landmarks.points.size(), std::nullopt);
+  o.carriedFrom[cheek] = g.landmarks.points[cheekBone].position;
+  const calibrate::LandmarkProposal p = calibrate::proposeLandmarks(head, g.mesh, g.landmarks, o);
+  ASSERT_TRUE(p.refusal.empty()) << p.refusal;
+  const double h = calibrate::headHeight(head.V, truth);
+  EXPECT_LT((p.points[cheek].position - p.points[cheekBone].position).norm(), 0.002 * h);
+  EXPECT_GT((p.points[cheek].position - truth.points[cheek].position).norm(), 0.02 * h);
+  // One entry per landmark or none: anything else is a programmer error.
+  o.carriedFrom.pop_back();
+  EXPECT_THROW(calibrate::proposeLandmarks(head, g.mesh, g.landmarks, o), std::logic_error);
+}
+
 TEST(LandmarkProposal, SharedHeadsWithinLooseBounds) {
   TH_REQUIRE_SHARED(heads, "heads");
   const face::Face& g = genericFace();
@@ -202,16 +227,24 @@ TEST(LandmarkProposal, SharedHeadsWithinLooseBounds) {
     const fs::path lm = heads / (name + ".landmarks.json");
     const calibrate::Landmarks truth = calibrate::readLandmarks(lm, head);
     const double h = th::readJsonFile(lm).at("head_height_top_to_2.1").get<double>();
-    const calibrate::LandmarkProposal p = calibrate::proposeLandmarks(head, g.mesh, g.landmarks);
+    // With the face's proposal table (the default face's: learned from the shared heads, this
+    // one among them; the bench prints the held-out figures).
+    const calibrate::LandmarkProposal p =
+        calibrate::proposeLandmarks(head, g.mesh, g.landmarks, face::proposalOptions(g));
     ASSERT_TRUE(p.refusal.empty()) << name << ": " << p.refusal;
     const std::vector<double> e = errorsPercent(p, truth, h);
     std::printf("%s: median %.2f p90 %.2f max %.2f %% of the head height\n", name.c_str(),
                 quantile(e, 0.5), quantile(e, 0.9), quantile(e, 1));
-    // Measured (docs/landmarks.md): median 1.13, p90 4.29, max 8.25 (before the rules of
-    // landmark_rules.h: 4.15 / 7.18 / 11.04). Not yet the 1 / 2.5 / 5 %.
-    EXPECT_LT(quantile(e, 0.5), 1.8) << name;
-    EXPECT_LT(quantile(e, 0.9), 6.0) << name;
-    EXPECT_LT(quantile(e, 1), 11.0) << name;
+    // Measured (docs/landmarks.md): median 0.79, p90 2.61, max 3.68 (from the landmark vertices
+    // alone 1.13 / 4.29 / 8.25; before the rules of landmark_rules.h 4.15 / 7.18 / 11.04).
+    EXPECT_LT(quantile(e, 0.5), 1.2) << name;
+    EXPECT_LT(quantile(e, 0.9), 3.5) << name;
+    EXPECT_LT(quantile(e, 1), 6.0) << name;
+    // The cheeks, carried from the table (5–8 % off from the vertices alone).
+    for (size_t i = 0; i < e.size(); ++i)
+      if (p.points[i].name.rfind("5.", 0) == 0) {
+        EXPECT_LT(e[i], 4.0) << name << " " << p.points[i].name;
+      }
     // The eye rings come from the eye openings: within 2 % each (measured ≤ 1.45).
     for (size_t i = 0; i < e.size(); ++i) {
       if (p.points[i].rule.rfind("eye-opening", 0) == 0) {

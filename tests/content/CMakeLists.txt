@@ -8,10 +8,12 @@ th_add_test(test_content
     test_fdp_build.cpp
     test_default_face_fit.cpp
     test_face_parts.cpp
+    test_default_face_proposal.cpp
   LIBS th_face th_faps th_calibrate th_common CLI)
 target_compile_definitions(test_content PRIVATE
   TH_DEFAULT_FACE_DIR="${TH_DEFAULT_FACE_DIR}"
-  TH_MAKE_DEFAULT_FACE_EXE="$<TARGET_FILE:th_make_default_face>")
+  TH_MAKE_DEFAULT_FACE_EXE="$<TARGET_FILE:th_make_default_face>"
+  TH_DEFAULT_FACE_PROPOSAL="${TH_DEFAULT_FACE_PROPOSAL}")
 add_dependencies(test_content th_default_face)
 
 if(TARGET th_engine)

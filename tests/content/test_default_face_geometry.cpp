@@ -182,11 +182,11 @@ TEST(DefaultFace, CarriesAllFeaturePointsButDocumentedOnes) {
 
 TEST(DefaultFace, GenerationIsDeterministic) {
   const auto dir = th::test::freshTempDir("default_face_regenerated");
-  const std::string cmd =
-      std::string(TH_MAKE_DEFAULT_FACE_EXE) + " " + dir.string() + " > /dev/null";
+  const std::string cmd = std::string(TH_MAKE_DEFAULT_FACE_EXE) + " " + dir.string() + " " +
+                          TH_DEFAULT_FACE_PROPOSAL + " > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   for (const char* f : {"generic_head.obj", "generic_head.fdp", "generic_head.landmarks.json",
-                        "skin.png", "face.json"})
+                        "skin.png", "face.json", "proposal.landmarks.json"})
     EXPECT_EQ(th::readWholeFile(dir / f),
               th::readWholeFile(std::filesystem::path(TH_DEFAULT_FACE_DIR) / f))
         << f;

@@ -45,6 +45,12 @@ struct ProposalOptions {
   // (the anchors' scale was worse: docs/landmarks.md).
   bool anchorFrame = true;
   bool anchorFrameKeepsScale = true;
+  // Where on the generic a point is carried from (generic units and frame, on or near its skin;
+  // taken at its closest skin point, it follows that triangle through the fit): empty, or one
+  // entry per landmark, nullopt keeping the landmark vertex. A face folder's `proposal` file
+  // gives them (face.h): for points the Standardize Me marks define only by the seed generic's
+  // proportions (cheeks, hairline, chin corners), where they sit on *this* generic.
+  std::vector<std::optional<Eigen::Vector3d>> carriedFrom;
   // Benches only: skip the frame search and start the non-rigid fit from this similarity.
   std::optional<Similarity> knownFrame;
 };
@@ -66,6 +72,10 @@ struct LandmarkProposal {
   double headHeight = 0;  // estimated, head units (the generic's scaled by the alignment)
   double fitResidual = 0, fitOverlap = 0, bend = 0;  // the non-rigid fit, scale-free
   double frameSeconds = 0, fitSeconds = 0;
+  // The generic's vertices after the last non-rigid fit (its frame, #V×3) and its skin
+  // triangles: what the points were carried on (benches learn `carriedFrom` from them).
+  th::MatX3d fitted;
+  th::MatX3i skinFaces;
 };
 
 LandmarkProposal proposeLandmarks(const th::Mesh& head, const th::Mesh& generic,

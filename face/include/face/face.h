@@ -8,6 +8,9 @@
 //     "fdp": "head.fdp",                 Xface xfdp
 //     "landmarks": "head.landmarks.json" the 56 cage feature points
 //     "texture": "skin.png",             (optional)
+//     "proposal": "proposal.json",       (optional) where `landmarks` proposes points from
+//                                        (calibrate/landmark_proposal.h carriedFrom): some of
+//                                        the 56 as positions on this mesh's skin
 //     "parts": [...], "regions": [...]   (optional) what each vertex is: face_parts.h
 //   }
 // `--model` accepts the folder or the manifest path itself.
@@ -17,6 +20,7 @@
 #include <optional>
 #include <string>
 
+#include "calibrate/landmark_proposal.h"
 #include "calibrate/landmarks.h"
 #include "common/mesh.h"
 #include "face/face_parts.h"
@@ -30,7 +34,7 @@ struct FaceManifest {
   std::filesystem::path manifestPath;
   std::string name;
   std::filesystem::path mesh, fdp, landmarks;  // resolved (absolute or relative to cwd)
-  std::optional<std::filesystem::path> texture;
+  std::optional<std::filesystem::path> texture, proposal;
   FaceParts parts;  // empty: every vertex is outer skin
 };
 
@@ -42,6 +46,8 @@ struct Face {
   faps::FeaturePoints points;  // FDP control vertices, then landmarks, then estimates (9.15)
   faps::Fapu fapu;
   faps::FapuReport fapuReport;
+  // The manifest's `proposal`, one slot per canonical landmark (empty: no file).
+  std::vector<std::optional<Eigen::Vector3d>> proposal;
 };
 
 FaceManifest readFaceManifest(const std::filesystem::path& folderOrManifest);
@@ -65,6 +71,11 @@ void writeFaceManifest(const std::filesystem::path& folder, const FaceManifest& 
 // Loads and validates every file and the parts against the mesh; throws th::InputError naming
 // the file and field.
 Face loadFace(const std::filesystem::path& folderOrManifest);
+
+// The automatic-landmark options for proposing points with this face as the generic: its
+// `proposal` positions as ProposalOptions::carriedFrom.
+calibrate::ProposalOptions proposalOptions(const Face& face,
+                                           calibrate::ProposalOptions options = {});
 
 // Builds the CPU reference rig for a loaded face.
 faps::FaceRig buildRig(const Face& face, const faps::RigOptions& options = {});
