@@ -5,7 +5,7 @@
 //   bench_landmarks [--generic FACE] [--heads a,b,...] [--poses N] [--seed S] [--no-unseen]
 //                   [--no-refuse] [--no-rules] [--no-anchored-fit] [--no-anchor-frame]
 //                   [--anchor-frame-scale] [--anchor-weight W] [--fit DIR] [--learn OUT]
-//                   [--no-proposal-table]
+//                   [--no-proposal-table] [--pose-detail] [--frame-refined N] [--frame-fine N]
 //
 // Per head: per-point error median / p90 / max as % of the head height (top of head to 2.1, the
 // file's head_height_top_to_2.1), the worst points, wall time. Then per point over all heads
@@ -267,7 +267,7 @@ int main(int argc, char** argv) {
   int poses = 0;
   std::string fitDir, learnOut;
   unsigned seed = 19;
-  bool unseen = true, oracle = false, noTable = false;
+  bool unseen = true, oracle = false, noTable = false, poseDetail = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
@@ -295,6 +295,12 @@ int main(int argc, char** argv) {
       gOptions.anchorFrame = false;
     else if (a == "--no-anchored-fit")
       gOptions.anchoredFit = false;
+    else if (a == "--pose-detail")
+      poseDetail = true;  // per pose: the points off by more than 5 %, and the fit's figures
+    else if (a == "--frame-refined")
+      gOptions.frame.refined = std::stoi(next());
+    else if (a == "--frame-fine")
+      gOptions.frame.fineSamples = std::stoi(next());
     else if (a == "--anchor-weight")
       gOptions.nonrigid.anchorWeight = std::stod(next());
     else if (a == "--oracle-frame")
@@ -508,9 +514,26 @@ int main(int argc, char** argv) {
           continue;
         }
         errs.insert(errs.end(), r.err.begin(), r.err.end());
-        std::printf("  %-24s %4.0f° ×%-8.3g median %.2f p90 %.2f max %.2f  %.2f s\n",
-                    h.name.c_str(), angle * 180 / M_PI, s, quantile(r.err, 0.5),
-                    quantile(r.err, 0.9), quantile(r.err, 1), r.seconds);
+        // The found frame against the pose: its rotation error, residual and overlap.
+        const double frameError =
+            std::acos(std::clamp(((R.transpose() * r.proposal.frame.toHead.R).trace() - 1) / 2,
+                                 -1.0, 1.0)) *
+            180 / M_PI;
+        std::printf(
+            "  %-24s %4.0f° ×%-8.3g median %.2f p90 %.2f max %.2f  %.2f s  (frame %.1f° from "
+            "the pose's, residual %.2f %%, overlap %.0f %%)\n",
+            h.name.c_str(), angle * 180 / M_PI, s, quantile(r.err, 0.5), quantile(r.err, 0.9),
+            quantile(r.err, 1), r.seconds, frameError, 100 * r.proposal.frame.residual,
+            100 * r.proposal.frame.faceOverlap);
+        if (poseDetail) {
+          for (size_t i = 0; i < r.err.size(); ++i)
+            if (r.err[i] > 5)
+              std::printf("      %s %.2f %s\n", r.proposal.points[i].name.c_str(), r.err[i],
+                          r.proposal.points[i].rule.c_str());
+          std::printf("      fit residual %.2f %% overlap %.0f %% bend %.2f %%\n",
+                      100 * r.proposal.fitResidual, 100 * r.proposal.fitOverlap,
+                      100 * r.proposal.bend);
+        }
       }
       posed.insert(posed.end(), errs.begin(), errs.end());
     }
