@@ -22,6 +22,7 @@ add_library(th_calibrate STATIC
   src/hole_caps.cpp
   src/landmark_proposal.cpp
   src/landmark_rules.cpp
+  src/lid_rim.cpp
   src/landmark_slide.cpp
   src/landmarks.cpp
   src/layer_potentials.cpp

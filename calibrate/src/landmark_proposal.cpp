@@ -180,8 +180,9 @@ LandmarkProposal proposeLandmarks(const th::Mesh& head, const th::Mesh& generic,
       carried.push_back(p.position);
       names.push_back(p.name);
     }
-    const std::vector<RuleAnchor> anchors = findRuleAnchors(
-        head, out.frame.toHead, carried, names, genericLandmarks.positions(), out.headHeight);
+    const std::vector<RuleAnchor> anchors =
+        findRuleAnchors(head, out.frame.toHead, carried, names, genericLandmarks.positions(),
+                        out.headHeight, o.lidRule);
     if (o.anchoredFit && !anchors.empty()) {
       // The frame again, from the anchors alone: the ICP's similarity is pulled by the neck and
       // scalp, which no two heads share (up to 10° of tilt on the shared heads).
@@ -193,7 +194,7 @@ LandmarkProposal proposeLandmarks(const th::Mesh& head, const th::Mesh& generic,
       int ringCount[2] = {0, 0};
       for (const RuleAnchor& a : anchors) {
         const Eigen::Vector3d g = generic.V.row(vertexOf[static_cast<size_t>(a.index)]);
-        if (a.rule.rfind("eye-opening", 0) == 0) {
+        if (a.eyeRing) {
           const int side = genericLandmarks.points[static_cast<size_t>(a.index)].position.x() > 0;
           ring[side][0] += g;
           ring[side][1] += a.position;

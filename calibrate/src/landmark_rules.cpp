@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <unordered_map>
 #include <unordered_set>
 
+#include "calibrate/lid_rim.h"
 #include "calibrate/triangle_bvh.h"
 
 namespace calibrate {
@@ -136,7 +138,7 @@ void midlineRules(const th::MatX3d& Vg, const th::MatX3i& F, const std::vector<E
     const Eigen::Vector3d q(x0, y, p.z[static_cast<size_t>(b)]);
     int v = 0;
     (Vg.rowwise() - q.transpose()).rowwise().squaredNorm().minCoeff(&v);
-    if ((Vg.row(v).transpose() - q).norm() < 0.03 * H) add(index, v, rule);
+    if ((Vg.row(v).transpose() - q).norm() < 0.03 * H) add(index, v, rule, false);
   };
   const auto between = [&](int a, int b, double f) { return p.y(a) + f * (p.y(b) - p.y(a)); };
   snap(i93, p.y(pron), "midsagittal profile: pronasale (most forward)");
@@ -151,7 +153,8 @@ void midlineRules(const th::MatX3d& Vg, const th::MatX3i& F, const std::vector<E
 std::vector<RuleAnchor> findRuleAnchors(const th::Mesh& head, const Similarity& toHead,
                                         const std::vector<Eigen::Vector3d>& carried,
                                         const std::vector<std::string>& names,
-                                        const th::MatX3d& genericPoints, double height) {
+                                        const th::MatX3d& genericPoints, double height,
+                                        bool lidRule) {
   std::vector<RuleAnchor> out;
   const int nv = static_cast<int>(head.V.rows());
   if (nv == 0 || carried.size() != names.size()) return out;
@@ -165,8 +168,9 @@ std::vector<RuleAnchor> findRuleAnchors(const th::Mesh& head, const Similarity& 
       if (names[i] == n) return static_cast<int>(i);
     return -1;
   };
-  const auto add = [&](int index, int vertex, const std::string& rule) {
+  const auto add = [&](int index, int vertex, const std::string& rule, bool eyeRing) {
     RuleAnchor a;
+    a.eyeRing = eyeRing;
     a.index = index;
     a.vertex = vertex;
     a.position = head.V.row(vertex).transpose();
@@ -174,9 +178,25 @@ std::vector<RuleAnchor> findRuleAnchors(const th::Mesh& head, const Similarity& 
     out.push_back(a);
   };
 
-  // Eye rings from the eye-opening loops of the skin (an eyeball shell's rim is not a lid).
   int componentCount = 0;
   const std::vector<int> label = th::connectedComponents(nv, head.F, &componentCount);
+  // Skin edges per vertex (the lid rule walks them; the ear rule's flaps are grown along them).
+  std::vector<int> skinFaces;
+  for (int f = 0; f < head.F.rows(); ++f)
+    if (label[static_cast<size_t>(head.F(f, 0))] == 0) skinFaces.push_back(f);
+  th::MatX3i skinF(static_cast<Eigen::Index>(skinFaces.size()), 3);
+  for (size_t k = 0; k < skinFaces.size(); ++k)
+    skinF.row(static_cast<Eigen::Index>(k)) = head.F.row(skinFaces[k]);
+  std::vector<std::vector<int>> adjacency(static_cast<size_t>(nv));
+  for (int f = 0; f < skinF.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      adjacency[static_cast<size_t>(skinF(f, k))].push_back(skinF(f, (k + 1) % 3)),
+          adjacency[static_cast<size_t>(skinF(f, (k + 1) % 3))].push_back(skinF(f, k));
+
+  // Eye rings: from the eye-opening loops of the skin (an eyeball shell's rim is not a lid);
+  // where the skin has no opening, from the lids seen from the front (lid_rim.h).
+  std::vector<char> pupilPlaced(names.size(), 0);
+  std::unique_ptr<TriangleBvh> wholeBvh;  // skin and parts: the lid rule's view from the front
   const std::vector<std::vector<int>> loops = boundaryLoops(head.F, nv);
   for (const int side : {1, -1}) {
     std::vector<int> ring;
@@ -194,6 +214,28 @@ std::vector<RuleAnchor> findRuleAnchors(const th::Mesh& head, const Similarity& 
     }
     centre /= static_cast<double>(ring.size());
     const double span = hi - lo;
+    // The generic's ring: corners at its x-extremes, the rest split by the corner line into the
+    // upper and the lower lid, each in x order; the r-th of n sits at (r + 1)/(n + 1) of the span.
+    int gMin = ring[0], gMax = ring[0];
+    for (const int i : ring) {
+      if (genericPoints(i, 0) < genericPoints(gMin, 0)) gMin = i;
+      if (genericPoints(i, 0) > genericPoints(gMax, 0)) gMax = i;
+    }
+    std::vector<int> lids[2];  // [0] upper, [1] lower
+    {
+      const Eigen::Vector3d g0 = genericPoints.row(gMin).transpose(),
+                            g1 = genericPoints.row(gMax).transpose();
+      for (const int i : ring) {
+        if (i == gMin || i == gMax) continue;
+        const double f = (genericPoints(i, 0) - g0.x()) / (g1.x() - g0.x());
+        const double yLine = g0.y() + f * (g1.y() - g0.y());
+        lids[genericPoints(i, 1) > yLine ? 0 : 1].push_back(i);
+      }
+      for (std::vector<int>& lid : lids)
+        std::sort(lid.begin(), lid.end(),
+                  [&](int a, int b) { return genericPoints(a, 0) < genericPoints(b, 0); });
+    }
+    const auto share = [](size_t r, size_t n) { return static_cast<double>(r + 1) / (n + 1); };
     const std::vector<int>* best = nullptr;
     double bestD = 0.1 * H;
     for (const std::vector<int>& L : loops) {
@@ -210,7 +252,43 @@ std::vector<RuleAnchor> findRuleAnchors(const th::Mesh& head, const Similarity& 
           b - a < 1.8 * span && d < bestD)
         bestD = d, best = &L;
     }
-    if (!best) continue;
+    if (!best && !lidRule) continue;
+    if (!best) {
+      if (!wholeBvh) wholeBvh = std::make_unique<TriangleBvh>(Vg, head.F);
+      LidRimInput in;
+      in.V = &Vg;
+      in.F = &head.F;
+      in.label = &label;
+      in.bvh = wholeBvh.get();
+      in.skinNeighbours = &adjacency;
+      in.centre = centre;
+      in.xLo = lo;
+      in.xHi = hi;
+      in.height = H;
+      for (int k = 0; k < 2; ++k)
+        for (size_t r = 0; r < lids[k].size(); ++r)
+          (k == 0 ? in.upperShares : in.lowerShares).push_back(share(r, lids[k].size()));
+      const LidRim rim = findLidRim(in);
+      if (!rim.found) continue;
+      const std::string what = rim.closed ? "lid closure line: " : "front-view lid rim: ";
+      add(gMin, rim.cornerLo, what + "corner (x-extreme)", true);
+      add(gMax, rim.cornerHi, what + "corner (x-extreme)", true);
+      for (int k = 0; k < 2; ++k)
+        for (size_t r = 0; r < lids[k].size(); ++r)
+          add(lids[k][r], (k == 0 ? rim.upper : rim.lower)[r],
+              what + (rim.closed ? (k == 0 ? "upper lid, one row above the line"
+                                           : "lower lid, just below the line")
+                                 : "lid at its share of the x span"),
+              true);
+      if (rim.pupil >= 0) {
+        const int i = indexOf(side > 0 ? "3.5" : "3.6");
+        if (i >= 0 && side * genericPoints(i, 0) > 0) {
+          add(i, rim.pupil, "lid closure line: pupil on the line at mid-eye", false);
+          pupilPlaced[static_cast<size_t>(i)] = 1;
+        }
+      }
+      continue;
+    }
     const std::vector<int>& L = *best;
     const int n = static_cast<int>(L.size());
     int iMin = 0, iMax = 0;
@@ -229,37 +307,22 @@ std::vector<RuleAnchor> findRuleAnchors(const th::Mesh& head, const Similarity& 
     };
     const std::vector<int>& upper = meanY(chainA) > meanY(chainB) ? chainA : chainB;
     const std::vector<int>& lower = &upper == &chainA ? chainB : chainA;
-    // The generic's ring: corners at its x-extremes, the rest split by the corner line.
-    int gMin = ring[0], gMax = ring[0];
-    for (const int i : ring) {
-      if (genericPoints(i, 0) < genericPoints(gMin, 0)) gMin = i;
-      if (genericPoints(i, 0) > genericPoints(gMax, 0)) gMax = i;
-    }
-    add(gMin, L[static_cast<size_t>(iMin)], "eye-opening loop: corner (x-extreme)");
-    add(gMax, L[static_cast<size_t>(iMax)], "eye-opening loop: corner (x-extreme)");
-    const Eigen::Vector3d g0 = genericPoints.row(gMin).transpose(),
-                          g1 = genericPoints.row(gMax).transpose();
-    for (const bool up : {true, false}) {
-      std::vector<int> lid;
-      for (const int i : ring) {
-        if (i == gMin || i == gMax) continue;
-        const double f = (genericPoints(i, 0) - g0.x()) / (g1.x() - g0.x());
-        const double yLine = g0.y() + f * (g1.y() - g0.y());
-        if ((genericPoints(i, 1) > yLine) == up) lid.push_back(i);
-      }
-      std::sort(lid.begin(), lid.end(),
-                [&](int a, int b) { return genericPoints(a, 0) < genericPoints(b, 0); });
-      const std::vector<int>& chain = up ? upper : lower;
+    add(gMin, L[static_cast<size_t>(iMin)], "eye-opening loop: corner (x-extreme)", true);
+    add(gMax, L[static_cast<size_t>(iMax)], "eye-opening loop: corner (x-extreme)", true);
+    for (int k = 0; k < 2; ++k) {
+      const std::vector<int>& lid = lids[k];
+      const std::vector<int>& chain = k == 0 ? upper : lower;
       if (chain.size() < 2) continue;
       for (size_t r = 0; r < lid.size(); ++r) {
-        const double target = x0 + (x1 - x0) * static_cast<double>(r + 1) / (lid.size() + 1);
+        const double target = x0 + (x1 - x0) * share(r, lid.size());
         int bestV = -1;
         double dx = std::numeric_limits<double>::infinity();
-        for (size_t k = 1; k < chain.size(); ++k) {
-          const double d = std::abs(Vg(chain[k], 0) - target);
-          if (d < dx) dx = d, bestV = chain[k];
+        for (size_t j = 1; j < chain.size(); ++j) {
+          const double d = std::abs(Vg(chain[j], 0) - target);
+          if (d < dx) dx = d, bestV = chain[j];
         }
-        if (bestV >= 0) add(lid[r], bestV, "eye-opening loop: lid at its share of the x span");
+        if (bestV >= 0)
+          add(lid[r], bestV, "eye-opening loop: lid at its share of the x span", true);
       }
     }
   }
@@ -276,7 +339,7 @@ std::vector<RuleAnchor> findRuleAnchors(const th::Mesh& head, const Similarity& 
     }
     for (const char* pupil : {"3.5", "3.6"}) {
       const int i = indexOf(pupil);
-      if (i < 0) continue;
+      if (i < 0 || pupilPlaced[static_cast<size_t>(i)]) continue;
       const Eigen::Vector3d p = c[static_cast<size_t>(i)];
       std::vector<char> near(static_cast<size_t>(componentCount), 0);
       for (int l = 1; l < componentCount; ++l)
@@ -288,19 +351,13 @@ std::vector<RuleAnchor> findRuleAnchors(const th::Mesh& head, const Similarity& 
         if (near[static_cast<size_t>(label[static_cast<size_t>(v)])] &&
             (bestV < 0 || Vg(v, 2) > Vg(bestV, 2)))
           bestV = v;
-      if (bestV >= 0) add(i, bestV, "frontmost vertex of the eyeball");
+      if (bestV >= 0) add(i, bestV, "frontmost vertex of the eyeball", false);
     }
   }
 
   // Ears: the pinna is what a ray toward the midline leaves and meets again (the skin alone:
   // eyeballs or teeth behind the face must not count). Of the flaps found, the largest
   // connected one is the ear.
-  std::vector<int> skinFaces;
-  for (int f = 0; f < head.F.rows(); ++f)
-    if (label[static_cast<size_t>(head.F(f, 0))] == 0) skinFaces.push_back(f);
-  th::MatX3i skinF(static_cast<Eigen::Index>(skinFaces.size()), 3);
-  for (size_t k = 0; k < skinFaces.size(); ++k)
-    skinF.row(static_cast<Eigen::Index>(k)) = head.F.row(skinFaces[k]);
   const TriangleBvh bvh(Vg, skinF);
   const th::MatX3d normals = th::vertexNormals(Vg, skinF);
   double orient = 0;  // +1 when the normals point outward
@@ -309,11 +366,6 @@ std::vector<RuleAnchor> findRuleAnchors(const th::Mesh& head, const Similarity& 
     for (int v = 0; v < nv; ++v) orient += normals.row(v).dot(Vg.row(v) - m.transpose());
     orient = orient < 0 ? -1 : 1;
   }
-  std::vector<std::vector<int>> adjacency(static_cast<size_t>(nv));
-  for (int f = 0; f < skinF.rows(); ++f)
-    for (int k = 0; k < 3; ++k)
-      adjacency[static_cast<size_t>(skinF(f, k))].push_back(skinF(f, (k + 1) % 3)),
-          adjacency[static_cast<size_t>(skinF(f, (k + 1) % 3))].push_back(skinF(f, k));
   for (const auto& [topName, lobeName] : {std::pair<const char*, const char*>{"10.1", "10.5"},
                                           std::pair<const char*, const char*>{"10.2", "10.6"}}) {
     const int iTop = indexOf(topName), iLobe = indexOf(lobeName);
@@ -356,8 +408,8 @@ std::vector<RuleAnchor> findRuleAnchors(const th::Mesh& head, const Similarity& 
       if (ny > 0 && (p - cTop).norm() < 0.15 * H && (top < 0 || p.y() > Vg(top, 1))) top = v;
       if (ny < 0 && (p - cLobe).norm() < 0.15 * H && (lobe < 0 || p.y() < Vg(lobe, 1))) lobe = v;
     }
-    if (top >= 0) add(iTop, top, "ear rule: highest up-facing vertex of the pinna");
-    if (lobe >= 0) add(iLobe, lobe, "ear rule: lowest down-facing vertex of the pinna");
+    if (top >= 0) add(iTop, top, "ear rule: highest up-facing vertex of the pinna", false);
+    if (lobe >= 0) add(iLobe, lobe, "ear rule: lowest down-facing vertex of the pinna", false);
   }
 
   // Midline points from the front profile, cut at the midline the carried points give.

@@ -3,7 +3,8 @@
 // prints tables, run by hand on a quiet machine.
 //
 //   bench_landmarks [--generic FACE] [--heads a,b,...] [--poses N] [--seed S] [--no-unseen]
-//                   [--no-refuse] [--no-rules] [--no-anchored-fit] [--no-anchor-frame]
+//                   [--no-refuse] [--no-rules] [--no-lid-rule] [--no-anchored-fit]
+//                   [--no-anchor-frame]
 //                   [--anchor-frame-scale] [--anchor-weight W] [--fit DIR]
 //
 // Per head: per-point error median / p90 / max as % of the head height (top of head to 2.1, the
@@ -104,6 +105,8 @@ int main(int argc, char** argv) {
       fitDir = next();
     else if (a == "--no-rules")
       gOptions.rules = false;
+    else if (a == "--no-lid-rule")
+      gOptions.lidRule = false;
     else if (a == "--anchor-frame-scale")
       gOptions.anchorFrameKeepsScale = false;
     else if (a == "--no-anchor-frame")
@@ -206,6 +209,14 @@ int main(int argc, char** argv) {
           ruled += buf;
         }
       std::printf("%-24s   found on the geometry:%s\n", "", ruled.c_str());
+      std::string eyes;
+      for (size_t i = 0; i < r.err.size(); ++i)
+        if (r.proposal.points[i].name.rfind("3.", 0) == 0) {
+          char buf[64];
+          std::snprintf(buf, sizeof buf, " %s %.2f", r.proposal.points[i].name.c_str(), r.err[i]);
+          eyes += buf;
+        }
+      std::printf("%-24s   eye points:%s\n", "", eyes.c_str());
     }
     {
       std::vector<double> rigid;

@@ -39,6 +39,9 @@ struct ProposalOptions {
   // Stage 3 (landmark_rules.h): points found on the geometry replace the carried ones, and
   // the non-rigid fit is run again with them as anchors so that their neighbours follow.
   bool rules = true;
+  // The lid rule (lid_rim.h) for eyes without an opening in the skin; off: those rings are
+  // left to the fit (benches: the before/after of docs/landmarks.md).
+  bool lidRule = true;
   bool anchoredFit = true;
   // Before that fit, the frame's rotation and translation are refitted to the anchors (each
   // eye ring counting as one point); the scale stays the ICP's unless !anchorFrameKeepsScale

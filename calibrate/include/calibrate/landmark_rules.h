@@ -7,6 +7,9 @@
 //   eye ring (3.1–3.4, 3.7–3.12, 3.92–3.99): the eye-opening boundary loop nearest the carried
 //     ring, of a ring's size: corners at its x-extremes, lid points on its upper/lower chain at
 //     25/50/75 % of the corner-to-corner x span (by their rank in x in the generic's ring);
+//     where the skin has no eye opening, the lids seen from the front (lid_rim.h): the rim of
+//     the skin hidden behind them, as an aperture around a visible eyeball (MakeHuman) or as
+//     the closure line of closed lids (Lee Perry-Smith), the pupil then on the line at mid-eye;
 //   pupils (3.5, 3.6): the frontmost vertex of a small separate component (an eyeball) near
 //     the carried pupil;
 //   ears (10.1, 10.2 / 10.5, 10.6): the pinna's vertices (those whose ray toward the midline
@@ -33,14 +36,17 @@ struct RuleAnchor {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // head frame, a head vertex
   int vertex = -1;                                     // that vertex
   std::string rule;                                    // which rule placed it
+  bool eyeRing = false;  // one of an eye ring's points (the anchored frame counts a ring once)
 };
 
 // head: the input mesh (its frame and units). carried: the 56 fitted points in the head's
 // frame (canonical order, `names` alongside); genericRing: the generic's 56 points in its own
 // frame (for the ring's order along x). height: the head height in head units (> 0).
+// lidRule: where the skin has no eye opening, try the lids seen from the front (lid_rim.h).
 std::vector<RuleAnchor> findRuleAnchors(const th::Mesh& head, const Similarity& toHead,
                                         const std::vector<Eigen::Vector3d>& carried,
                                         const std::vector<std::string>& names,
-                                        const th::MatX3d& genericPoints, double height);
+                                        const th::MatX3d& genericPoints, double height,
+                                        bool lidRule = true);
 
 }  // namespace calibrate
