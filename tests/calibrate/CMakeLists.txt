@@ -10,6 +10,7 @@ th_add_test(test_calibrate
     test_landmark_proposal.cpp
     test_landmark_slide.cpp
     test_landmarks.cpp
+    test_lid_rim.cpp
     test_measure.cpp
     test_texture_bake.cpp
     test_refined_fit.cpp

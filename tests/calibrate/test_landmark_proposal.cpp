@@ -221,3 +221,48 @@ TEST(LandmarkProposal, SharedHeadsWithinLooseBounds) {
     EXPECT_NEAR(p.headHeight, h, 0.15 * h) << name;
   }
 }
+
+TEST(LandmarkProposal, EyesWithoutAnOpeningFromTheLids) {
+  TH_REQUIRE_SHARED(heads, "heads");
+  const face::Face& g = genericFace();
+  // The two heads whose eyes have no opening in the skin (lid_rim.h): Lee Perry-Smith's closed
+  // lids (the closure-line convention) and MakeHuman's eyeballs seen through an aperture of a
+  // closed skin (the rim around the visible eyeball).
+  const struct {
+    const char* name;
+    const char* rule;  // the rule the ring must come from
+    double each, median;
+  } cases[] = {
+      // Measured (docs/landmarks.md): ring ≤ 1.61, pupils ≤ 2.28, median 0.2; before the lid
+      // rule (the fit): 3.2–9.1 each, median 6.
+      {"lee_perry_smith", "lid closure line", 3.0, 1.0},
+      // Measured: ring ≤ 0.31 (the pupils, 1.8 and 2.35, are the eyeball rule's); before: the
+      // ring 0.1–2.1, median 1.0.
+      {"makehuman_base", "front-view lid rim", 1.0, 0.5},
+  };
+  for (const auto& c : cases) {
+    const th::Mesh head = th::readObj(heads / (std::string(c.name) + ".obj"));
+    const fs::path lm = heads / (std::string(c.name) + ".landmarks.json");
+    const calibrate::Landmarks truth = calibrate::readLandmarks(lm, head);
+    const double h = th::readJsonFile(lm).at("head_height_top_to_2.1").get<double>();
+    const calibrate::LandmarkProposal p = calibrate::proposeLandmarks(head, g.mesh, g.landmarks);
+    ASSERT_TRUE(p.refusal.empty()) << c.name << ": " << p.refusal;
+    const std::vector<double> e = errorsPercent(p, truth, h);
+    std::vector<double> ring;
+    for (size_t i = 0; i < e.size(); ++i) {
+      const std::string& n = p.points[i].name;
+      if (n.rfind("3.", 0) != 0) continue;
+      std::printf("%s %s %.2f (%s)\n", c.name, n.c_str(), e[i], p.points[i].rule.c_str());
+      if (n == "3.5" || n == "3.6") {
+        EXPECT_LT(e[i], 3.0) << c.name << " " << n;
+        continue;
+      }
+      ring.push_back(e[i]);
+      EXPECT_EQ(p.points[i].rule.rfind(c.rule, 0), 0u)
+          << c.name << " " << n << ": " << p.points[i].rule;
+      EXPECT_LT(e[i], c.each) << c.name << " " << n;
+    }
+    EXPECT_EQ(ring.size(), 16u);
+    EXPECT_LT(quantile(ring, 0.5), c.median) << c.name;
+  }
+}
