@@ -326,6 +326,11 @@ int main(int argc, char** argv) {
         std::printf("  %-24s %4.0f° ×%-8.3g median %.2f p90 %.2f max %.2f  %.2f s\n",
                     h.name.c_str(), angle * 180 / M_PI, s, quantile(r.err, 0.5),
                     quantile(r.err, 0.9), quantile(r.err, 1), r.seconds);
+        std::vector<double> eyes;
+        for (size_t i = 0; i < r.err.size(); ++i)
+          if (r.proposal.points[i].name.rfind("3.", 0) == 0) eyes.push_back(r.err[i]);
+        std::printf("  %-24s   eye points 3.x: median %.2f max %.2f\n", "", quantile(eyes, 0.5),
+                    quantile(eyes, 1));
       }
       posed.insert(posed.end(), errs.begin(), errs.end());
     }
