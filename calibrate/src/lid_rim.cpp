@@ -254,6 +254,17 @@ LidRim findLidRim(const LidRimInput& in) {
     const int u = nearestInX(upperRim, (x0 + x1) / 2);
     if (u >= 0) out.pupil = frontmost(u);
   }
+  // A ring whose points share vertices is not one (the cage needs distinct feature points).
+  std::vector<int> all = out.upper;
+  all.insert(all.end(), out.lower.begin(), out.lower.end());
+  all.push_back(lo);
+  all.push_back(hi);
+  if (out.pupil >= 0) all.push_back(out.pupil);
+  std::sort(all.begin(), all.end());
+  if (std::adjacent_find(all.begin(), all.end()) != all.end()) {
+    out.why = "two ring points fall on one vertex";
+    return out;
+  }
   out.found = true;
   return out;
 }

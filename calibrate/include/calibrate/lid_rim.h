@@ -28,7 +28,8 @@
 // head height), lower than it is wide, both lids have a rim vertex within 15 % of the span of
 // every x asked for, and, where an eyeball is seen, the lids rest on it (skin right at the rim
 // is hidden behind the eyeball over at least half the ring's width: on the generic, whose
-// eyeball is seen deep in a socket behind thick lids, the rule refuses).
+// eyeball is seen deep in a socket behind thick lids, the rule refuses). It also refuses when two
+// of the points it would place fall on one vertex.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
