@@ -3,9 +3,10 @@
 // prints tables, run by hand on a quiet machine.
 //
 //   bench_landmarks [--generic FACE] [--heads a,b,...] [--poses N] [--seed S] [--no-unseen]
-//                   [--no-refuse] [--no-rules] [--no-anchored-fit] [--no-anchor-frame]
-//                   [--anchor-frame-scale] [--anchor-weight W] [--fit DIR] [--learn OUT]
-//                   [--no-proposal-table] [--pose-detail] [--frame-refined N] [--frame-fine N]
+//                   [--no-refuse] [--no-rules] [--no-lid-rule] [--no-anchored-fit]
+//                   [--no-anchor-frame] [--anchor-frame-scale] [--anchor-weight W] [--fit DIR]
+//                   [--learn OUT] [--no-proposal-table] [--pose-detail] [--frame-refined N]
+//                   [--frame-fine N]
 //
 // Per head: per-point error median / p90 / max as % of the head height (top of head to 2.1, the
 // file's head_height_top_to_2.1), the worst points, wall time. Then per point over all heads
@@ -289,6 +290,8 @@ int main(int argc, char** argv) {
       noTable = true;  // carry every point from its landmark vertex
     else if (a == "--no-rules")
       gOptions.rules = false;
+    else if (a == "--no-lid-rule")
+      gOptions.lidRule = false;
     else if (a == "--anchor-frame-scale")
       gOptions.anchorFrameKeepsScale = false;
     else if (a == "--no-anchor-frame")
@@ -408,6 +411,14 @@ int main(int argc, char** argv) {
           ruled += buf;
         }
       std::printf("%-24s   found on the geometry:%s\n", "", ruled.c_str());
+      std::string eyes;
+      for (size_t i = 0; i < r.err.size(); ++i)
+        if (r.proposal.points[i].name.rfind("3.", 0) == 0) {
+          char buf[64];
+          std::snprintf(buf, sizeof buf, " %s %.2f", r.proposal.points[i].name.c_str(), r.err[i]);
+          eyes += buf;
+        }
+      std::printf("%-24s   eye points:%s\n", "", eyes.c_str());
     }
     {
       std::vector<double> rigid;
@@ -534,6 +545,11 @@ int main(int argc, char** argv) {
                       100 * r.proposal.fitResidual, 100 * r.proposal.fitOverlap,
                       100 * r.proposal.bend);
         }
+        std::vector<double> eyes;
+        for (size_t i = 0; i < r.err.size(); ++i)
+          if (r.proposal.points[i].name.rfind("3.", 0) == 0) eyes.push_back(r.err[i]);
+        std::printf("  %-24s   eye points 3.x: median %.2f max %.2f\n", "", quantile(eyes, 0.5),
+                    quantile(eyes, 1));
       }
       posed.insert(posed.end(), errs.begin(), errs.end());
     }
