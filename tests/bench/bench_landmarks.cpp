@@ -537,6 +537,9 @@ int main(int argc, char** argv) {
             quantile(r.err, 1), r.seconds, frameError, 100 * r.proposal.frame.residual,
             100 * r.proposal.frame.faceOverlap);
         if (poseDetail) {
+          std::printf("      axis %.6f %.6f %.6f angle %.6f° scale %.6g t %.6g %.6g %.6g%s\n",
+                      axis.x(), axis.y(), axis.z(), angle * 180 / M_PI, s, t.x(), t.y(), t.z(),
+                      r.proposal.reframed ? "; reframed" : "");
           for (size_t i = 0; i < r.err.size(); ++i)
             if (r.err[i] > 5)
               std::printf("      %s %.2f %s\n", r.proposal.points[i].name.c_str(), r.err[i],

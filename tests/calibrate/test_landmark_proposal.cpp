@@ -299,3 +299,32 @@ TEST(LandmarkProposal, EyesWithoutAnOpeningFromTheLids) {
     EXPECT_LT(quantile(ring, 0.5), c.median) << c.name;
   }
 }
+
+// A rotated head whose frame search settles in the wrong basin (ict_identity_s7 turned 24.6°
+// about a skewed axis: the searched frame 14.5° off, the profile rules then 20 % off and the
+// anchored fit following them, median 4.5 %): the frame refitted to the rule points turns more
+// than ProposalOptions::maxFrameShiftDegrees from it, and the second pass from that frame lands
+// (measured median 0.74, max 3.51 % of the head height).
+TEST(LandmarkProposal, AFrameSearchInTheWrongBasinIsRedoneFromTheRulePoints) {
+  TH_REQUIRE_SHARED(heads, "heads");
+  const face::Face& g = genericFace();
+  const th::Mesh head = th::readObj(heads / "ict_identity_s7.obj");
+  const fs::path lm = heads / "ict_identity_s7.landmarks.json";
+  const calibrate::Landmarks truth = calibrate::readLandmarks(lm, head);
+  const double h = th::readJsonFile(lm).at("head_height_top_to_2.1").get<double>();
+  calibrate::Similarity T;
+  T.R = Eigen::AngleAxisd(24.645327 * std::numbers::pi / 180,
+                          Eigen::Vector3d(-0.271566, 0.769390, -0.578179).normalized())
+            .toRotationMatrix();
+  T.scale = 2.7823;
+  T.t = Eigen::Vector3d(1215.38, 1664.97, 1507.08);
+  const calibrate::LandmarkProposal p =
+      calibrate::proposeLandmarks(posed(head, T), g.mesh, g.landmarks, face::proposalOptions(g));
+  ASSERT_TRUE(p.refusal.empty()) << p.refusal;
+  const std::vector<double> e = errorsPercent(p, truth, h, T);
+  std::printf("ict_identity_s7 at 24.6°: median %.2f max %.2f%s\n", quantile(e, 0.5),
+              quantile(e, 1), p.reframed ? " (reframed)" : "");
+  EXPECT_TRUE(p.reframed);
+  EXPECT_LT(quantile(e, 0.5), 1.5);
+  EXPECT_LT(quantile(e, 1), 6.0);
+}

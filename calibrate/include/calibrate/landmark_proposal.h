@@ -48,6 +48,9 @@ struct ProposalOptions {
   // (the anchors' scale was worse: docs/landmarks.md).
   bool anchorFrame = true;
   bool anchorFrameKeepsScale = true;
+  // When that refitted frame turns more than this from the searched one, the fit, the rules and
+  // the anchored fit run once more from it (LandmarkProposal::reframed).
+  double maxFrameShiftDegrees = 8;
   // Where on the generic a point is carried from (generic units and frame, on or near its skin;
   // taken at its closest skin point, it follows that triangle through the fit): empty, or one
   // entry per landmark, nullopt keeping the landmark vertex. A face folder's `proposal` file
@@ -75,6 +78,7 @@ struct LandmarkProposal {
   double headHeight = 0;  // estimated, head units (the generic's scaled by the alignment)
   double fitResidual = 0, fitOverlap = 0, bend = 0;  // the non-rigid fit, scale-free
   double frameSeconds = 0, fitSeconds = 0;
+  bool reframed = false;  // the second pass ran (ProposalOptions::maxFrameShiftDegrees)
   // The generic's vertices after the last non-rigid fit (its frame, #V×3) and its skin
   // triangles: what the points were carried on (benches learn `carriedFrom` from them).
   th::MatX3d fitted;
