@@ -26,6 +26,7 @@ add_library(th_calibrate STATIC
   src/landmarks.cpp
   src/layer_potentials.cpp
   src/mean_value.cpp
+  src/neck_cut.cpp
   src/nonrigid_icp.cpp
   src/measure.cpp
   src/texture_bake.cpp

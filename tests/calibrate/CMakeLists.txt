@@ -11,6 +11,7 @@ th_add_test(test_calibrate
     test_landmark_slide.cpp
     test_landmarks.cpp
     test_measure.cpp
+    test_neck_cut.cpp
     test_texture_bake.cpp
     test_refined_fit.cpp
     test_part_seating.cpp
