@@ -304,7 +304,8 @@ ActionResult EditSession::commit(State next, const std::string& message) {
       auto fit = std::make_shared<calibrate::FitResult>(calibrate::fitGeneric(
           s.bound.binding, s.generic.mesh, s.generic.landmarks, head, lm, s.bound.topology,
           s.config.options, s.config.input.string(),
-          face::cavityMask(s.generic.manifest.parts, s.generic.mesh.vertexCount())));
+          face::cavityMask(s.generic.manifest.parts, s.generic.mesh.vertexCount()),
+          face::capMask(s.generic.manifest.parts, s.generic.mesh.vertexCount())));
       // As `fit` does: the parts kept clear in animation too (same folder, byte for byte).
       face::seatPartsForAnimation(*fit, s.generic, lm, s.config.options, s.config.input.string());
       const calibrate::Cage& c = fit->inputCage;

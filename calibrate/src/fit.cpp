@@ -65,7 +65,7 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
                      const Landmarks& genericLandmarks, const th::Mesh& input,
                      const Landmarks& inputLandmarks, const CageTopology& topology,
                      const FitOptions& options, const std::string& inputName,
-                     const std::vector<bool>& cavity) {
+                     const std::vector<bool>& cavity, const std::vector<bool>& cap) {
   FitResult out;
   auto t0 = Clock::now();
   CageOptions co = options.cage;
@@ -96,7 +96,8 @@ FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
   }
   out.deformSeconds = th::secondsSince(t0);
   if (options.method == FitMethod::Refined)
-    runRefinedFit(binding, generic, genericLandmarks, input, inputLandmarks, options, out, cavity);
+    runRefinedFit(binding, generic, genericLandmarks, input, inputLandmarks, options, out, cavity,
+                  cap);
   return out;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <initializer_list>
+#include <limits>
 #include <utility>
 
 #include "common/stopwatch.h"
@@ -90,7 +91,7 @@ RepairChoice repairStage(const th::MatX3d& projected, const th::MatX3d& paper,
 void runRefinedFit(const GenericBinding& binding, const th::Mesh& generic,
                    const Landmarks& genericLandmarks, const th::Mesh& input,
                    const Landmarks& inputLandmarks, const FitOptions& options, FitResult& out,
-                   const std::vector<bool>& cavity) {
+                   const std::vector<bool>& cavity, const std::vector<bool>& cap) {
   using th::Clock;
   const Clock::time_point t0 = Clock::now();
   out.paperV = out.V;
@@ -140,6 +141,16 @@ void runRefinedFit(const GenericBinding& binding, const th::Mesh& generic,
     tighten(options.slideTighten, &out.slideTighten, "slide_tighten");
   }
   tighten(options.sampleTighten, &out.sampleTighten, "sample_tighten");
+  if (options.closeNeck && !cap.empty()) {
+    // The input's cut: its lowest open loop below the chin (neck_cut.h).
+    const Landmark* chin = inputLandmarks.find("2.1");
+    const NeckCut cut = findNeckCut(
+        input.V, input.F, chin ? chin->position.y() : std::numeric_limits<double>::infinity());
+    std::vector<bool> fixed(static_cast<size_t>(out.V.rows()), false);
+    for (const LandmarkConstraint& l : in.held) fixed[static_cast<size_t>(l.vertex)] = true;
+    out.neck = closeNeckCut(out.V, generic.F, generic.V, cap, fixed, in.bvh, cut, options.neck);
+    stage("neck");
+  }
   if (options.slideToLandmarks) out.partsPlaced = placePartsOnLandmarks(out.V, in.label, in.held);
   if (options.seatParts) {
     out.seats =

@@ -206,15 +206,25 @@ std::vector<VertexKind> vertexKinds(const FaceParts& parts, int vertexCount) {
   return kinds;
 }
 
-std::vector<bool> cavityMask(const FaceParts& parts, int vertexCount) {
+namespace {
+std::vector<bool> regionMask(const FaceParts& parts, int vertexCount, VertexKind kind) {
   std::vector<bool> mask;
   for (const SkinRegion& r : parts.regions) {
-    if (r.kind != VertexKind::Cavity) continue;
+    if (r.kind != kind) continue;
     mask.resize(static_cast<size_t>(vertexCount), false);
     for (int v : r.vertices)
       if (v >= 0 && v < vertexCount) mask[static_cast<size_t>(v)] = true;
   }
   return mask;
+}
+}  // namespace
+
+std::vector<bool> cavityMask(const FaceParts& parts, int vertexCount) {
+  return regionMask(parts, vertexCount, VertexKind::Cavity);
+}
+
+std::vector<bool> capMask(const FaceParts& parts, int vertexCount) {
+  return regionMask(parts, vertexCount, VertexKind::Cap);
 }
 
 th::Mesh trianglesOfKind(const th::Mesh& mesh, const std::vector<VertexKind>& kinds,

@@ -18,6 +18,7 @@
 #include "calibrate/harmonic.h"
 #include "calibrate/landmark_slide.h"
 #include "calibrate/landmarks.h"
+#include "calibrate/neck_cut.h"
 #include "calibrate/part_seating.h"
 #include "calibrate/rigid_parts.h"
 #include "calibrate/surface_projection.h"
@@ -112,6 +113,11 @@ struct FitOptions {
     o.repairReach = RepairReach::Corners;
     return o;
   }();
+  // refined, after the tightening rounds, with a cap mask (face_parts.h: the neck cap): the
+  // cap's rim moved onto the input (along its neck) or onto its cut (past it), the cap
+  // following harmonically (neck_cut.h; docs/fitted-face.md "The neck").
+  bool closeNeck = true;
+  NeckOptions neck;
   CageOptions cage;
   HarmonicOptions harmonic;
   Rescale rescale = Rescale::PerAxis;
@@ -159,6 +165,7 @@ struct FitResult {
   TightenResult sampleTighten;
   SlideResult slide;            // its V left empty
   int partsPlaced = 0;          // parts translated onto their feature point
+  NeckResult neck;              // refined with closeNeck and a cap
   std::vector<PartSeat> seats;  // refined with seatParts: one per inner part
   // face::fitFace, refined with seatParts on a face with parts: the parts kept clear in the
   // poses of face::seatingPoses (calibrate::seatForPoses), one per inner part.
@@ -171,11 +178,13 @@ struct FitResult {
 
 // cavity (#V of the generic, or empty): skin vertices no viewer sees (socket, mouth-bag and
 // nostril walls; face_parts.h), which seating inner parts may move (part_seating.h).
+// cap (#V or empty): the skin closing the generic's neck (face_parts.h region kind "cap"),
+// which the refine's neck stage makes close the input's cut (neck_cut.h).
 FitResult fitGeneric(const GenericBinding& binding, const th::Mesh& generic,
                      const Landmarks& genericLandmarks, const th::Mesh& input,
                      const Landmarks& inputLandmarks, const CageTopology& topology,
                      const FitOptions& options, const std::string& inputName = "input",
-                     const std::vector<bool>& cavity = {});
+                     const std::vector<bool>& cavity = {}, const std::vector<bool>& cap = {});
 
 // Top of the head (bounding-box y max) to the chin point 2.1, in model units.
 double headHeight(const th::MatX3d& V, const Landmarks& landmarks);

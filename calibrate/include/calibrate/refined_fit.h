@@ -10,6 +10,8 @@
 //   slide     slideToLandmarks, then rounds with the feature points held firmly
 //             (landmark_slide.h)
 //   sample    rounds with face samples, feature points held
+//   neck      closeNeckCut: the cap's rim onto the input or its cut, the cap following
+//             (neck_cut.h; with a cap mask only)
 //   parts     placePartsOnLandmarks                              (rigid_parts.h)
 // Every stage keeps the generic's vertex order and triangles; only the skin (the largest
 // connected component) hugs the input, other parts move rigidly.
@@ -58,10 +60,10 @@ RepairChoice repairStage(const th::MatX3d& projected, const th::MatX3d& paper,
 
 // All stages, in order, on `out` (the paper's fit, its V rescaled): fills out's refined fields
 // (FitResult, with each stage's wall seconds) and leaves the refined face in out.V and
-// out.deformed.
+// out.deformed. cavity, cap: #V masks or empty (fitGeneric).
 void runRefinedFit(const GenericBinding& binding, const th::Mesh& generic,
                    const Landmarks& genericLandmarks, const th::Mesh& input,
                    const Landmarks& inputLandmarks, const FitOptions& options, FitResult& out,
-                   const std::vector<bool>& cavity = {});
+                   const std::vector<bool>& cavity = {}, const std::vector<bool>& cap = {});
 
 }  // namespace calibrate

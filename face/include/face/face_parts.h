@@ -77,6 +77,9 @@ std::vector<VertexKind> vertexKinds(const FaceParts& parts, int vertexCount);
 // Per vertex (#V): whether it is cavity wall (what calibrate::fitGeneric may move to seat the
 // inner parts); empty when no vertex is.
 std::vector<bool> cavityMask(const FaceParts& parts, int vertexCount);
+// Per vertex (#V): whether it is in a cap region (the neck cap: what calibrate::fitGeneric's
+// neck stage makes close the input's cut, calibrate/neck_cut.h); empty when no vertex is.
+std::vector<bool> capMask(const FaceParts& parts, int vertexCount);
 
 // The triangles of `mesh` whose three vertices are all of `kind`, as a mesh of just the vertices
 // they use (in their order; surface sampling counts every vertex, so none unused is kept).
