@@ -11,7 +11,9 @@
 #include <unistd.h>
 
 #include "calibrate/measure.h"
+#include "calibrate/neck_cut.h"
 #include "calibrate/part_seating.h"
+#include "calibrate/triangle_bvh.h"
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "common/gltf_io.h"
@@ -256,7 +258,8 @@ FitReport fitFace(const FitRequest& req) {
   calibrate::FitResult fit =
       calibrate::fitGeneric(bound.binding, generic.mesh, generic.landmarks, input, inputLandmarks,
                             bound.topology, req.options, req.input.string(),
-                            cavityMask(generic.manifest.parts, generic.mesh.vertexCount()));
+                            cavityMask(generic.manifest.parts, generic.mesh.vertexCount()),
+                            capMask(generic.manifest.parts, generic.mesh.vertexCount()));
   timings["input_cage"] = fit.cageSeconds;
   timings["deform_and_rescale"] = fit.deformSeconds;
   if (req.options.method == calibrate::FitMethod::Refined) timings["refine"] = fit.refineSeconds;
@@ -304,6 +307,14 @@ FitReport fitFace(const FitRequest& req) {
     t = Clock::now();
     // Input→fit once, split by where its closest fitted points lie (issue 7: how much of it is
     // input geometry the generic has no counterpart for); its whole is the usual b_to_a.
+    const std::vector<bool> cap = capMask(generic.manifest.parts, generic.mesh.vertexCount());
+    const calibrate::Landmark* chin = inputLandmarks.find("2.1");
+    const calibrate::NeckCut cut =
+        cap.empty() ? calibrate::NeckCut{}
+                    : calibrate::findNeckCut(
+                          input.V, input.F,
+                          chin ? chin->position.y() : std::numeric_limits<double>::infinity());
+    const calibrate::TriangleBvh inputBvh(input.V, input.F);
     const auto measureFit = [&](const th::Mesh& fittedMesh, const th::MatX3d& V) {
       FitQuality q;
       q.inputToFitted = calibrate::oneSidedDistanceSplit(input, fittedMesh);
@@ -322,6 +333,7 @@ FitReport fitFace(const FitRequest& req) {
         q.outerSkin.hausdorff = std::max(q.outerSkin.ab.max, q.outerSkin.ba.max);
       }
       q.outerSkinMax = maxSample(V, fittedMesh.F, kinds, q.outerSkin.ab.maxAt, generic.landmarks);
+      q.neck = calibrate::measureNeck(V, fittedMesh.F, cap, inputBvh, cut);
       q.crossings = partCrossings(V, fittedMesh.F, generic.manifest.parts);
       q.invertedTriangles = invertedTriangles(generic.mesh, V);
       q.landmarks = landmarkErrors(V, generic, inputLandmarks);

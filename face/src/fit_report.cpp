@@ -62,6 +62,24 @@ nlohmann::json qualityJson(const FitQuality& q) {
       {"note",
        "the largest fitted→input sample: its nearest outer-skin vertex (on_border: on the outer "
        "skin's open edge, e.g. the neck cut) and the nearest fitted feature point"}};
+  if (q.neck.measured) {
+    const calibrate::NeckMeasure& n = q.neck;
+    const auto pc = [h](double d) { return h > 0 ? 100 * d / h : 0.0; };
+    j["neck"] = {
+        {"rim_vertices", n.rimVertices},
+        {"rim_to_input_percent_of_height",
+         {{"mean", pc(n.rimToInputMean)}, {"max", pc(n.rimToInputMax)}}},
+        {"rim_to_cut_percent_of_height",
+         {{"mean", pc(n.rimToCutMean)}, {"max", pc(n.rimToCutMax)}}},
+        {"rim_above_cut_max_percent_of_height", pc(n.rimAboveCutMax)},
+        {"cap_below_cut_max_percent_of_height", pc(n.capBelowCutMax)},
+        {"note",
+         "the outer skin's rim at the neck cap against the input's cut (its lowest open loop "
+         "below the chin and that loop's best-fit plane): rim_to_input = rim vertex to its "
+         "closest input point, rim_to_cut = to the loop, rim_above_cut = the rim's highest "
+         "vertex above the plane (where the generic's neck ends along the input's), "
+         "cap_below_cut = how far the cap hangs below the plane"}};
+  }
   return j;
 }
 }  // namespace
@@ -136,6 +154,15 @@ nlohmann::json FitReport::toJson() const {
                        {"front_rays_open", seat.frontRaysOpen},
                        {"front_rays_blocked", seat.frontRaysBlocked}});
     out["refine"]["seat_parts"] = seats;
+    if (fit.neck.rimVertices > 0)
+      out["refine"]["neck"] = {{"rim_vertices", fit.neck.rimVertices},
+                               {"cap_vertices", fit.neck.capVertices},
+                               {"projected", fit.neck.projected},
+                               {"clamped_to_cut", fit.neck.clamped},
+                               {"pulled_back_for_folds", fit.neck.pulledBack},
+                               {"rim_max_move_before", fit.neck.rimMaxBefore},
+                               {"rim_max_left", fit.neck.rimMaxAfter},
+                               {"seconds", fit.neck.seconds}};
     if (!fit.poseSeats.empty()) {
       nlohmann::json posed = nlohmann::json::array();
       for (const calibrate::PartSeat& seat : fit.poseSeats)

@@ -233,6 +233,8 @@ void setOption(calibrate::FitOptions& o, const std::string& key, double v) {
     o.slideTighten.project.stiffness = v;
   } else if (key == "slide.tighten.passes") {
     o.slideTighten.project.passes = static_cast<int>(v);
+  } else if (key == "neck") {
+    o.closeNeck = v != 0;
   } else if (key == "projection") {
     o.projectToSurface = v != 0;
   } else if (auto it = d.find(key); it != d.end() && it->second) {
@@ -411,6 +413,26 @@ int main(int argc, char** argv) {
               100 * split["share_of_samples"]["behind"].get<double>(),
               100 * split["share_of_mean"]["behind"].get<double>(), percent("behind", "max"),
               percent("in_front", "mean"), percent("in_front", "max"));
+        }
+        if (rep["quality"].contains("neck")) {
+          // How the fitted neck meets the input's cut (report.json → quality.neck).
+          const auto& n = rep["quality"]["neck"];
+          std::printf(
+              "    neck: rim→input mean/max %.3f/%.2f, rim→cut mean/max %.2f/%.2f, rim up to "
+              "%.2f above the cut, cap down to %.2f below it",
+              n["rim_to_input_percent_of_height"]["mean"].get<double>(),
+              n["rim_to_input_percent_of_height"]["max"].get<double>(),
+              n["rim_to_cut_percent_of_height"]["mean"].get<double>(),
+              n["rim_to_cut_percent_of_height"]["max"].get<double>(),
+              n["rim_above_cut_max_percent_of_height"].get<double>(),
+              n["cap_below_cut_max_percent_of_height"].get<double>());
+          if (rep["refine"].contains("neck"))
+            std::printf(" (stage: %d projected, %d clamped, %d pulled back, %.3fs)",
+                        rep["refine"]["neck"]["projected"].get<int>(),
+                        rep["refine"]["neck"]["clamped_to_cut"].get<int>(),
+                        rep["refine"]["neck"]["pulled_back_for_folds"].get<int>(),
+                        rep["refine"]["neck"]["seconds"].get<double>());
+          std::printf("\n");
         }
         if (worstLandmarks > 0) {
           // Which feature points miss their landmarks most (fitted vertex vs input landmark).

@@ -48,7 +48,10 @@ struct FitQuality {
   // without the caps, cavities and inner parts the input has no counterpart for. Equal to
   // `distance` for a generic that declares no parts.
   calibrate::HausdorffDistance outerSkin;
-  MaxSample outerSkinMax;                // where outerSkin.ab.max lies
+  MaxSample outerSkinMax;  // where outerSkin.ab.max lies
+  // How the fitted neck meets the input's cut (calibrate/neck_cut.h); `measured` false for a
+  // generic without a cap or an input without a cut.
+  calibrate::NeckMeasure neck;
   std::vector<PartCrossings> crossings;  // inner parts against the fitted skin, at neutral
   double percentOfHeight(double d) const;
 };
