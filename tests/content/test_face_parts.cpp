@@ -232,6 +232,18 @@ void expectClearInAnimation(const face::Face& fitted, const std::string& head) {
   }
 }
 
+// `talkinghead fit` of a shared head with the default face into out/fitted (flags: extra ones).
+void fitSharedHead(const fs::path& obj, const std::string& head, const fs::path& out,
+                   const std::string& flags) {
+  const std::string cmd = std::string(TH_TALKINGHEAD_EXE) + " fit --input " + obj.string() +
+                          " --landmarks " +
+                          th::test::sharedData("heads/" + head + ".landmarks.json").string() +
+                          " --out " + (out / "fitted").string() + " " + flags + " --cache-dir " +
+                          (th::test::binaryDir() / "test_tmp" / "default_face_fit_cache").string() +
+                          " --quiet > /dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
 // A shared head fitted with the default face: the parts survive the fit, no inner part crosses
 // the skin, the outer skin lies on the head (loose versions of issue 16's targets: the bench
 // prints the figures for all six heads).
@@ -239,13 +251,8 @@ void expectSeatedFit(const std::string& head) {
   const fs::path obj = th::test::sharedData("heads/" + head + ".obj");
   if (obj.empty()) GTEST_SKIP() << "../shared/data/heads absent: shared-head fit not checked";
   const fs::path out = th::test::freshTempDir("face_parts_" + head);
-  const std::string cmd = std::string(TH_TALKINGHEAD_EXE) + " fit --input " + obj.string() +
-                          " --landmarks " +
-                          th::test::sharedData("heads/" + head + ".landmarks.json").string() +
-                          " --out " + (out / "fitted").string() + " --seat-animation --cache-dir " +
-                          (th::test::binaryDir() / "test_tmp" / "default_face_fit_cache").string() +
-                          " --quiet > /dev/null 2>&1";
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  fitSharedHead(obj, head, out, "--seat-animation");
+  if (::testing::Test::HasFatalFailure()) return;
   const face::Face fitted = face::loadFace(out / "fitted");
   const face::Face generic = face::loadFace(kFace);
   ASSERT_EQ(fitted.manifest.parts.parts.size(), generic.manifest.parts.parts.size());
@@ -286,6 +293,35 @@ TEST(FacePartsFit, LeePerrySmithsClosedEyesKeepTheEyeballsBehindTheLids) {
 }
 TEST(FacePartsFit, IctNeutralKeepsTeethAndTongueBehindItsLips) {
   expectSeatedFit("ict_neutral");
+}
+
+// Issue 16, deliverable 4 ("the fitted skin ends where the input's neck ends"): on
+// ict_identity_s7 the generic's neck ends along the input's, and the refine left the outer
+// skin's rim at the neck cap 1.7–3.05 % of the head height inside the input's neck (the outer
+// skin's largest fit→input sample, 3.05 %). The neck stage (calibrate/neck_cut.h) puts the rim
+// on the input; report.json's quality.neck measures where it meets the input's cut.
+TEST(FacePartsFit, IctIdentityS7sNeckRimMeetsTheInput) {
+  const std::string head = "ict_identity_s7";
+  const fs::path obj = th::test::sharedData("heads/" + head + ".obj");
+  if (obj.empty()) GTEST_SKIP() << "../shared/data/heads absent: shared-head fit not checked";
+  const fs::path out = th::test::freshTempDir("face_parts_neck_" + head);
+  fitSharedHead(obj, head, out, "");
+  if (HasFatalFailure()) return;
+  const nlohmann::json q = th::readJsonFile(out / "fitted" / "report.json")["quality"];
+  ASSERT_TRUE(q.contains("neck")) << "quality.neck missing";
+  const nlohmann::json& neck = q["neck"];
+  EXPECT_EQ(neck["rim_vertices"], 72);
+  EXPECT_LT(neck["rim_to_input_percent_of_height"]["max"].get<double>(), 1.5);   // was 3.05
+  EXPECT_LT(neck["rim_to_input_percent_of_height"]["mean"].get<double>(), 0.2);  // was 0.33
+  // The generic's neck ends above the input's cut here: the rim stays along the input's neck
+  // and the cap does not hang below the cut.
+  EXPECT_GT(neck["rim_to_cut_percent_of_height"]["mean"].get<double>(), 1.0);
+  EXPECT_LT(neck["cap_below_cut_max_percent_of_height"].get<double>(), 0.5);
+  EXPECT_EQ(q["inverted_triangles"], 0);
+  const nlohmann::json& outer = q["outer_skin"]["a_to_b"];
+  EXPECT_LT(outer["percent_of_height"]["max"].get<double>(), 2.5);  // was 3.05, at the rim
+  EXPECT_FALSE(outer["max_at"]["on_border"].get<bool>()) << "the outer skin's max at a border";
+  EXPECT_LT(outer["percent_of_height"]["mean"].get<double>(), 0.065);
 }
 
 // Issue 16, "eyes seated in every head": on every shared head with open eyes, each eyeball is
