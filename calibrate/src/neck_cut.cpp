@@ -164,6 +164,10 @@ NeckResult closeNeckCut(th::MatX3d& V, const th::MatX3i& F, const th::MatX3d& re
     r.rimMaxBefore = std::max(r.rimMaxBefore, (target - p).norm());
     moving.push_back(v);
   }
+  if (moving.empty()) {
+    r.seconds = th::secondsSince(t0);
+    return r;
+  }
 
   // The cap's fill: L_cc·D_c = −L_cr·D_r over the cap's vertices (uniform Laplacian).
   std::vector<int> capIndex(cap.size(), -1), capVertices;
@@ -248,6 +252,8 @@ NeckResult closeNeckCut(th::MatX3d& V, const th::MatX3i& F, const th::MatX3d& re
       everyone = everyone || !found;
     }
     if (everyone) reduce = moving;
+    std::sort(reduce.begin(), reduce.end());
+    reduce.erase(std::unique(reduce.begin(), reduce.end()), reduce.end());
     bool any = false;
     for (int v : reduce) {
       double& s = share[static_cast<size_t>(v)];

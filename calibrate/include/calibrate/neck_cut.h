@@ -6,19 +6,22 @@
 // the generic's skin is closed there by a cap (face_parts.h region kind "cap"). Its *rim* is
 // the outer-skin vertices that share a triangle with a cap vertex. The refine projects the cap
 // with the rest of the skin (its pull is what brings a generic neck that reaches past the
-// input's cut up to it), but where the generic's neck ends along the input's neck the cap's
-// vertices land on the input's neck wall, fold, and the fold guard and repairs hold the rim
-// back inside the neck (ict_identity_s7: 1.7–3.05 % of the head height, the outer skin's
-// largest fit→input sample; docs/fitted-face.md).
+// input's cut up to it), and leaves the rim inside the input's neck in places (ict_identity_s7:
+// 1.7–3.05 % of the head height at the back, the outer skin's largest fit→input sample; likely
+// the cap's vertices landing on the input's neck wall and the fold handling holding the rim back,
+// not traced stage by stage; docs/fitted-face.md "The neck").
 //
-// closeNeckCut, after the refine's tightening rounds, moves each rim vertex onto the input:
-//   along the input's neck (above the cut's best-fit plane): to its closest input point, as any
-//     outer-skin vertex is projected;
+// closeNeckCut, after the refine's tightening rounds, moves each rim vertex farther than a
+// tolerance from the input onto it:
+//   along the input's neck (above the cut's best-fit plane): onto the input at its own height,
+//     along the ray from the cut's axis through the vertex (the closest point would slide it up
+//     a sloping nape onto the ring above and fold the strip between);
 //   past the input's cut (below that plane): clamped to the cut, its closest point on the loop;
 // and the cap follows the rim harmonically (a uniform-Laplacian fill of the rim's displacement
-// over the cap, the rim fixed), so it closes the input's cut instead of folding on its wall.
-// Only the rim and the cap move: the outer skin above the rim is left where the tightening
-// put it. A rim vertex whose move inverts a triangle is pulled back (halved, then undone).
+// over the cap, the rim fixed, then the slivers that flips untangled by moving cap vertices).
+// Only the rim and the cap move: the outer skin above the rim is left where the tightening put
+// it. A rim move that inverts a triangle is reduced (halved, then undone): the stage never
+// inverts a triangle that was not inverted before.
 #include <Eigen/Core>
 #include <vector>
 
@@ -61,7 +64,7 @@ struct NeckResult {
   int projected = 0;   // rim vertices moved to their closest input point (along the neck)
   int clamped = 0;     // rim vertices past the cut moved onto its loop
   int pulledBack = 0;  // rim vertices whose move was reduced (or undone) for a fold
-  double rimMaxBefore = 0, rimMaxAfter = 0;  // the rim's largest distance to its target
+  double rimMaxBefore = 0, rimMaxAfter = 0;  // largest distance of a moved rim vertex to its target
   double seconds = 0;
 };
 
