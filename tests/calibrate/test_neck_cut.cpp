@@ -77,6 +77,25 @@ Tube tube(const std::vector<double>& heights, bool closed) {
   return t;
 }
 
+// The generic's closed neck (rim at y = −0.5) over an open input neck cut at y = −1 (its rings
+// at `inputHeights`), with the input's BVH and cut.
+struct NeckScene {
+  Tube generic, input;
+  calibrate::TriangleBvh bvh;
+  calibrate::NeckCut cut;
+  explicit NeckScene(std::vector<double> inputHeights)
+      : generic(tube({-0.5, 0, 0.5, 1}, true)),
+        input(tube(std::move(inputHeights), false)),
+        bvh(input.V, input.F),
+        cut(calibrate::findNeckCut(input.V, input.F, 0.0)) {}
+  calibrate::NeckMeasure measure(const th::MatX3d& V) const {
+    return calibrate::measureNeck(V, generic.F, generic.cap, bvh, cut);
+  }
+  calibrate::NeckResult close(th::MatX3d& V) const {
+    return calibrate::closeNeckCut(V, generic.F, generic.V, generic.cap, {}, bvh, cut);
+  }
+};
+
 int newlyInverted(const Tube& generic, const th::MatX3d& before, const th::MatX3d& after) {
   const std::vector<bool> was = calibrate::invertedTriangles(generic.V, generic.F, before),
                           now = calibrate::invertedTriangles(generic.V, generic.F, after);
@@ -111,10 +130,8 @@ TEST(NeckCut, TheRimIsTheOuterSkinAroundTheCap) {
 // the fit left its rim inside the input's neck (radius 0.85): the rim goes onto the input at its
 // own height, the cap follows, nothing folds.
 TEST(NeckCut, ARimInsideTheInputsNeckIsProjectedOntoIt) {
-  const Tube generic = tube({-0.5, 0, 0.5, 1}, true);
-  const Tube input = tube({-1, -0.5, 0, 0.5, 1, 1.5}, false);
-  const calibrate::TriangleBvh bvh(input.V, input.F);
-  const calibrate::NeckCut cut = calibrate::findNeckCut(input.V, input.F, 0.0);
+  const NeckScene scene({-1, -0.5, 0, 0.5, 1, 1.5});
+  const Tube& generic = scene.generic;
   th::MatX3d V = generic.V;
   for (int v : generic.rim) {
     V(v, 0) *= 0.85;
@@ -123,12 +140,11 @@ TEST(NeckCut, ARimInsideTheInputsNeckIsProjectedOntoIt) {
   for (size_t v = 0; v < generic.cap.size(); ++v)
     if (generic.cap[v])
       V.row(static_cast<Eigen::Index>(v)).array() *= Eigen::Array3d(0.85, 1, 0.85).transpose();
-  const calibrate::NeckMeasure before = calibrate::measureNeck(V, generic.F, generic.cap, bvh, cut);
+  const calibrate::NeckMeasure before = scene.measure(V);
   ASSERT_TRUE(before.measured);
   EXPECT_NEAR(before.rimToInputMax, 0.15, 0.02);
   const th::MatX3d start = V;
-  const calibrate::NeckResult r =
-      calibrate::closeNeckCut(V, generic.F, generic.V, generic.cap, {}, bvh, cut);
+  const calibrate::NeckResult r = scene.close(V);
   EXPECT_EQ(r.rimVertices, kSides);
   EXPECT_EQ(r.projected, kSides);
   EXPECT_EQ(r.clamped, 0);
@@ -140,7 +156,7 @@ TEST(NeckCut, ARimInsideTheInputsNeckIsProjectedOntoIt) {
   }
   // The cap followed outward (its inner ring was at 0.85 · 0.5).
   EXPECT_GT(std::hypot(V(1, 0), V(1, 2)), 0.85 * 0.5 + 0.01);
-  const calibrate::NeckMeasure after = calibrate::measureNeck(V, generic.F, generic.cap, bvh, cut);
+  const calibrate::NeckMeasure after = scene.measure(V);
   EXPECT_LT(after.rimToInputMax, 1e-9);
   EXPECT_NEAR(after.rimAboveCutMax, 0.5, 1e-9);
   EXPECT_NEAR(after.rimToCutMean, 0.5, 1e-9);
@@ -157,21 +173,17 @@ TEST(NeckCut, ARimInsideTheInputsNeckIsProjectedOntoIt) {
 // The generic's neck reaches 0.3 past the input's cut: the rim is clamped onto the cut's loop
 // and the cap, which hung 0.3 below the cut, closes it.
 TEST(NeckCut, ARimPastTheInputsCutIsClampedOntoIt) {
-  const Tube generic = tube({-0.5, 0, 0.5, 1}, true);
-  const Tube input = tube({-1, -0.5, 0, 0.5, 1.5}, false);
-  const calibrate::TriangleBvh bvh(input.V, input.F);
-  const calibrate::NeckCut cut = calibrate::findNeckCut(input.V, input.F, 0.0);
+  const NeckScene scene({-1, -0.5, 0, 0.5, 1.5});
+  const Tube& generic = scene.generic;
   th::MatX3d V = generic.V;
   V.col(1).array() -= 0.8;  // the rim at −1.3, the ring above it at −0.8
-  EXPECT_NEAR(calibrate::measureNeck(V, generic.F, generic.cap, bvh, cut).capBelowCutMax, 0.3,
-              1e-9);
+  EXPECT_NEAR(scene.measure(V).capBelowCutMax, 0.3, 1e-9);
   const th::MatX3d start = V;
-  const calibrate::NeckResult r =
-      calibrate::closeNeckCut(V, generic.F, generic.V, generic.cap, {}, bvh, cut);
+  const calibrate::NeckResult r = scene.close(V);
   EXPECT_EQ(r.clamped, kSides);
   EXPECT_EQ(r.projected, 0);
   EXPECT_EQ(newlyInverted(generic, start, V), 0);
-  const calibrate::NeckMeasure after = calibrate::measureNeck(V, generic.F, generic.cap, bvh, cut);
+  const calibrate::NeckMeasure after = scene.measure(V);
   EXPECT_LT(after.rimToCutMax, 1e-9);
   EXPECT_LT(after.rimToInputMax, 1e-9);
   EXPECT_LT(after.capBelowCutMax, 1e-9);
@@ -179,18 +191,15 @@ TEST(NeckCut, ARimPastTheInputsCutIsClampedOntoIt) {
 
 // A rim already on the input (within the tolerance) and a fixed rim vertex stay put.
 TEST(NeckCut, ARimOnTheInputStays) {
-  const Tube generic = tube({-0.5, 0, 0.5, 1}, true);
-  const Tube input = tube({-1, -0.5, 0, 0.5, 1.5}, false);
-  const calibrate::TriangleBvh bvh(input.V, input.F);
-  const calibrate::NeckCut cut = calibrate::findNeckCut(input.V, input.F, 0.0);
+  const NeckScene scene({-1, -0.5, 0, 0.5, 1.5});
+  const Tube& generic = scene.generic;
   th::MatX3d V = generic.V;
-  const calibrate::NeckResult r =
-      calibrate::closeNeckCut(V, generic.F, generic.V, generic.cap, {}, bvh, cut);
+  const calibrate::NeckResult r = scene.close(V);
   EXPECT_EQ(r.projected + r.clamped, 0);
   EXPECT_EQ((V - generic.V).norm(), 0);
   // No cut (a closed input): nothing moves.
-  const calibrate::NeckResult none =
-      calibrate::closeNeckCut(V, generic.F, generic.V, generic.cap, {}, bvh, calibrate::NeckCut{});
+  const calibrate::NeckResult none = calibrate::closeNeckCut(V, generic.F, generic.V, generic.cap,
+                                                             {}, scene.bvh, calibrate::NeckCut{});
   EXPECT_EQ(none.rimVertices, 0);
 }
 
