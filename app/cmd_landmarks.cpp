@@ -1,6 +1,7 @@
 // `talkinghead landmarks --input HEAD --out L.json [--generic FACE]`: proposes the head's 56
 // landmarks from its geometry alone (face/auto_landmarks.h) and writes them atomically; a mesh
 // that is not a head is refused ("no face found: …", exit 2) and nothing is written.
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -25,10 +26,19 @@ void registerLandmarksCommand(CLI::App& cli) {
   cmd->add_option("--out", a->out, "landmarks JSON to write")->required();
   cmd->add_option("--generic", a->generic,
                   "generic face folder (or its face.json); default: the built-in generic face");
-  cmd->add_flag("--quiet", a->quiet, "no summary on stdout");
+  cmd->add_flag("--quiet", a->quiet, "no progress bar on stderr, no summary on stdout");
   cmd->callback([a] {
+    calibrate::ProposalOptions options;
+    if (!a->quiet)
+      options.progress = [](const char* stage, int done, int total) {
+        const int width = 20, filled = width * done / std::max(total, 1);
+        std::cerr << "\rlandmarks [" << std::string(static_cast<size_t>(filled), '#')
+                  << std::string(static_cast<size_t>(width - filled), ' ') << "] " << done << "/"
+                  << total << " " << stage << "          " << (done == total ? "\n" : "")
+                  << std::flush;
+      };
     const face::AutoLandmarks r =
-        face::proposeHeadLandmarks(a->input, face::faceOrDefault(a->generic, "--generic"));
+        face::proposeHeadLandmarks(a->input, face::faceOrDefault(a->generic, "--generic"), options);
     th::writeJsonFile(a->out, r.json);
     if (a->quiet) return;
     const calibrate::LandmarkProposal& p = r.proposal;

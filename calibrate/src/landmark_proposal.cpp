@@ -35,6 +35,13 @@ bool isEarPoint(const std::string& n) {
 LandmarkProposal proposeLandmarks(const th::Mesh& head, const th::Mesh& generic,
                                   const Landmarks& genericLandmarks, const ProposalOptions& o) {
   LandmarkProposal out;
+  // Stages for the progress callback: frame, fit, rules, anchored fit (+3 when reframed).
+  int stagesDone = 0, stagesTotal = 4;
+  const auto stage = [&](const char* next) {
+    if (o.progress) o.progress(next, stagesDone, stagesTotal);
+    ++stagesDone;
+  };
+  stage("frame search");
   auto t = th::Clock::now();
   const th::MatX3i skinF = largestComponentFaces(generic);
   const AlignTarget skin(generic.V, skinF);
@@ -118,6 +125,7 @@ LandmarkProposal proposeLandmarks(const th::Mesh& head, const th::Mesh& generic,
   // and the rule points, found locally, were still right enough to say so.
   for (int pass = 0;; ++pass) {
     const Similarity searched = out.frame.toHead;
+    stage("non-rigid fit");
     const NonrigidResult fit = fitNonrigid(generic.V, skinF, target, out.frame.toHead, o.nonrigid);
     // Bend: how much the face's own shape had to change (the rigid part of the move removed).
     {
@@ -206,6 +214,7 @@ LandmarkProposal proposeLandmarks(const th::Mesh& head, const th::Mesh& generic,
         carried.push_back(p.position);
         names.push_back(p.name);
       }
+      stage("rules");
       const std::vector<RuleAnchor> anchors =
           findRuleAnchors(head, out.frame.toHead, carried, names, genericLandmarks.positions(),
                           out.headHeight, o.lidRule);
@@ -253,6 +262,7 @@ LandmarkProposal proposeLandmarks(const th::Mesh& head, const th::Mesh& generic,
         for (const RuleAnchor& a : anchors)
           na.push_back(
               {vertexOf[static_cast<size_t>(a.index)], out.frame.toHead.inverse(a.position)});
+        stage("anchored fit");
         carry(fitNonrigid(generic.V, skinF, target, out.frame.toHead, o.nonrigid, na));
       }
       for (const RuleAnchor& a : anchors) {
@@ -266,11 +276,14 @@ LandmarkProposal proposeLandmarks(const th::Mesh& head, const th::Mesh& generic,
     if (pass == 0 &&
         rotationDegrees(searched.R.transpose() * out.frame.toHead.R) > o.maxFrameShiftDegrees) {
       out.reframed = true;
+      stagesDone = std::max(stagesDone, 4);
+      stagesTotal = 7;
       continue;
     }
     break;
   }
   out.skinFaces = skinF;
+  if (o.progress) o.progress("done", stagesTotal, stagesTotal);
   out.fitSeconds = th::secondsSince(t);
   return out;
 }

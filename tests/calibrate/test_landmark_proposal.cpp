@@ -152,8 +152,20 @@ TEST(LandmarkProposal, FindsTheWarpedGenericsPointsInAnyPoseAndUnits) {
   calibrate::Landmarks truth;
   const th::Mesh head = warpedGeneric(&truth);
   const double h = calibrate::headHeight(head.V, truth);
-  const calibrate::LandmarkProposal p = calibrate::proposeLandmarks(head, g.mesh, g.landmarks);
+  // The progress callback sees every stage in order and ends at done == total.
+  std::vector<std::pair<std::string, int>> stages;
+  int lastTotal = 0;
+  calibrate::ProposalOptions o;
+  o.progress = [&](const char* stage, int done, int total) {
+    stages.emplace_back(stage, done);
+    lastTotal = total;
+  };
+  const calibrate::LandmarkProposal p = calibrate::proposeLandmarks(head, g.mesh, g.landmarks, o);
   ASSERT_TRUE(p.refusal.empty()) << p.refusal;
+  ASSERT_GE(stages.size(), 5u);
+  EXPECT_EQ(stages.front().first, "frame search");
+  EXPECT_EQ(stages.back(), std::make_pair(std::string("done"), lastTotal));
+  for (size_t i = 1; i < stages.size(); ++i) EXPECT_GT(stages[i].second, stages[i - 1].second);
   const std::vector<double> e = errorsPercent(p, truth, h);
   const double median = quantile(e, 0.5), max = quantile(e, 1);
   const size_t worst = static_cast<size_t>(std::max_element(e.begin(), e.end()) - e.begin());

@@ -15,6 +15,7 @@
 // residual, or needs a rotation beyond `maxTiltDegrees`, or the non-rigid fit has to bend the
 // face more than a face bends, `refusal` says why and no point is given ("no face found: …").
 #include <Eigen/Core>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,6 +58,9 @@ struct ProposalOptions {
   // gives them (face.h): for points the Standardize Me marks define only by the seed generic's
   // proportions (cheeks, hairline, chin corners), where they sit on *this* generic.
   std::vector<std::optional<Eigen::Vector3d>> carriedFrom;
+  // Called before each stage (its name, stages done, stages in all; the total grows from 4 to
+  // 7 when the second pass runs) and once at the end with done == total; may be empty.
+  std::function<void(const char* stage, int done, int total)> progress;
   // Benches only: skip the frame search and start the non-rigid fit from this similarity.
   std::optional<Similarity> knownFrame;
 };
