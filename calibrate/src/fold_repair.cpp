@@ -43,8 +43,14 @@ FoldRepairResult repairFolds(const th::MatX3d& V, const th::MatX3d& reference,
     for (Eigen::Index f = 0; f < F.rows(); ++f) {
       if (!inv[static_cast<size_t>(f)] || allowed[static_cast<size_t>(f)]) continue;
       ++bad;
+      // Corners: a triangle folded because one corner lags (pulled back further than the
+      // others, by a fold next to it) is mended by bringing the others toward it; lowering
+      // the laggard with them keeps their ratio, and with it the fold, until all reach ~0.
+      const double low = std::min({s(F(f, 0)), s(F(f, 1)), s(F(f, 2))});
+      const double high = std::max({s(F(f, 0)), s(F(f, 1)), s(F(f, 2))});
       for (int k = 0; k < 3; ++k) {
         const int v = F(f, k);
+        if (cornersOnly && high > low && s(v) == low) continue;
         marked[static_cast<size_t>(v)] = 1;
         if (!cornersOnly)
           for (int w : nb[static_cast<size_t>(v)]) marked[static_cast<size_t>(w)] = 1;

@@ -87,6 +87,33 @@ TEST(RepairFolds, CornersReachPullsBackOnlyTheFoldsCorners) {
   EXPECT_GT(wide.verticesPulled, corners.verticesPulled + 6);
 }
 
+TEST(RepairFolds, CornersReachBringsTheOthersToALaggingCorner) {
+  // A step that carries the whole sheet 3 cells along x and folds one star on the way: pulling
+  // a fold's corner back makes it lag 1.5 cells behind its neighbours, which folds their
+  // triangles in turn. Halving such a triangle's three corners together keeps the lag's ratio,
+  // and the fold, until all three are ~0: the pull-back cascaded over the sheet. Lowering only
+  // the corners above the laggard keeps the step away from the fold.
+  const int n = 16;
+  const th::Mesh rest = grid(n);
+  const int centre = (n / 2) * (n + 1) + n / 2;
+  th::MatX3d V = rest.V;
+  V.col(0).array() += 3.0;
+  V.row(centre) += Eigen::RowVector3d(1.6, 0.7, 0.0);
+  ASSERT_GT(inverted(rest.V, rest.F, V), 0);
+  const std::vector<bool> movable(static_cast<size_t>(V.rows()), true);
+  const calibrate::FoldRepairResult r = calibrate::repairFolds(V, rest.V, rest.V, rest.F, movable,
+                                                               40, calibrate::RepairReach::Corners);
+  EXPECT_EQ(r.inverted, 0);
+  // The step kept, as a share of the 3-cell carry, on the sheet's border (8 cells from the fold).
+  double leastKept = 1;
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    const double x = rest.V(v, 0), y = rest.V(v, 1);
+    if (x > 0 && x < n && y > 0 && y < n) continue;
+    leastKept = std::min(leastKept, (r.V(v, 0) - rest.V(v, 0)) / 3.0);
+  }
+  EXPECT_GT(leastKept, 0.4);  // 0.50; halving all three corners: 0.25
+}
+
 TEST(UntangleFolds, LeavesVerticesThatMayNotMoveAlone) {
   const th::Mesh rest = grid(4);
   th::MatX3d V = rest.V;

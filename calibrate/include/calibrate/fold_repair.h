@@ -34,7 +34,9 @@ struct FoldRepairResult {
 // What a repair round pulls back: the folds' corners and their 1-ring, faded over two more
 // rings (Neighbourhood), or the folds' corners alone (Corners: a fold next to a held feature
 // point then no longer pulls back the skin around it; a corner's pull that folds a neighbour
-// makes that neighbour a corner of the next round).
+// makes that neighbour a corner of the next round, and of a triangle folded so, whose corners'
+// s differ, only those above its lowest s are lowered: the laggard stays, the others come to
+// it, where halving all three kept the fold until each was ~0: docs/fitted-face.md).
 enum class RepairReach { Neighbourhood, Corners };
 // V, reference, rest: #V×3; movable: #V flags, the vertices the repair may move (the skin;
 // parts stay rigid).
