@@ -120,6 +120,41 @@ LandmarkProposal proposeLandmarks(const th::Mesh& head, const th::Mesh& generic,
   }
 
   t = th::Clock::now();
+  // Each point rides on a generic skin point: its landmark vertex, or the closest skin point
+  // to its `carriedFrom` position (barycentric on a skin triangle).
+  if (!o.carriedFrom.empty() && o.carriedFrom.size() != vertexOf.size())
+    throw std::logic_error("ProposalOptions::carriedFrom: one position per landmark");
+  std::vector<SurfacePoint> carriedOn(vertexOf.size());
+  for (size_t i = 0; i < carriedOn.size(); ++i)
+    if (!o.carriedFrom.empty() && o.carriedFrom[i])
+      carriedOn[i] = skin.bvh().closest(*o.carriedFrom[i]);
+  const auto carriedPoint = [&](const th::MatX3d& V, size_t i) -> Eigen::Vector3d {
+    const SurfacePoint& sp = carriedOn[i];
+    if (sp.face < 0) return V.row(vertexOf[i]).transpose();
+    Eigen::Vector3d q = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) q += sp.barycentric[k] * V.row(skinF(sp.face, k)).transpose();
+    return q;
+  };
+  const auto carry = [&](const NonrigidResult& r) {
+    out.points.assign(genericLandmarks.points.size(), {});
+    out.fitted = r.V;
+    parallelFor(static_cast<long long>(vertexOf.size()), [&](long long i) {
+      const size_t u = static_cast<size_t>(i);
+      ProposedLandmark& p = out.points[u];
+      p.name = genericLandmarks.points[u].name;
+      const Eigen::Vector3d carried = out.frame.toHead.apply(carriedPoint(r.V, u));
+      const SurfacePoint sp = target.bvh().closest(carried);
+      p.position = sp.point;
+      int best = 0;
+      for (int k = 1; k < 3; ++k)
+        if (sp.barycentric[k] > sp.barycentric[best]) best = k;
+      p.vertex = head.F(sp.face, best);
+      p.gap = sp.distance / out.headHeight;
+      p.drift = (carriedPoint(r.V, u) - carriedPoint(r.Vprevious, u)).norm() / H;
+      // 1 % of the head height of gap or drift costs a third of the confidence.
+      p.confidence = std::exp(-(p.gap + p.drift) / 0.025);
+    });
+  };
   // Pass 2 runs only when the frame refitted to the rule points turned far from the one the
   // search found: the search's basin was wrong (a rotated head's ICP can settle 10–15° off),
   // and the rule points, found locally, were still right enough to say so.
@@ -171,41 +206,6 @@ LandmarkProposal proposeLandmarks(const th::Mesh& head, const th::Mesh& generic,
       return out;
     }
 
-    // Each point rides on a generic skin point: its landmark vertex, or the closest skin point
-    // to its `carriedFrom` position (barycentric on a skin triangle).
-    if (!o.carriedFrom.empty() && o.carriedFrom.size() != vertexOf.size())
-      throw std::logic_error("ProposalOptions::carriedFrom: one position per landmark");
-    std::vector<SurfacePoint> carriedOn(vertexOf.size());
-    for (size_t i = 0; i < carriedOn.size(); ++i)
-      if (!o.carriedFrom.empty() && o.carriedFrom[i])
-        carriedOn[i] = skin.bvh().closest(*o.carriedFrom[i]);
-    const auto carriedPoint = [&](const th::MatX3d& V, size_t i) -> Eigen::Vector3d {
-      const SurfacePoint& sp = carriedOn[i];
-      if (sp.face < 0) return V.row(vertexOf[i]).transpose();
-      Eigen::Vector3d q = Eigen::Vector3d::Zero();
-      for (int k = 0; k < 3; ++k) q += sp.barycentric[k] * V.row(skinF(sp.face, k)).transpose();
-      return q;
-    };
-    const auto carry = [&](const NonrigidResult& r) {
-      out.points.assign(genericLandmarks.points.size(), {});
-      out.fitted = r.V;
-      parallelFor(static_cast<long long>(vertexOf.size()), [&](long long i) {
-        const size_t u = static_cast<size_t>(i);
-        ProposedLandmark& p = out.points[u];
-        p.name = genericLandmarks.points[u].name;
-        const Eigen::Vector3d carried = out.frame.toHead.apply(carriedPoint(r.V, u));
-        const SurfacePoint sp = target.bvh().closest(carried);
-        p.position = sp.point;
-        int best = 0;
-        for (int k = 1; k < 3; ++k)
-          if (sp.barycentric[k] > sp.barycentric[best]) best = k;
-        p.vertex = head.F(sp.face, best);
-        p.gap = sp.distance / out.headHeight;
-        p.drift = (carriedPoint(r.V, u) - carriedPoint(r.Vprevious, u)).norm() / H;
-        // 1 % of the head height of gap or drift costs a third of the confidence.
-        p.confidence = std::exp(-(p.gap + p.drift) / 0.025);
-      });
-    };
     carry(fit);
     if (o.rules) {
       std::vector<Eigen::Vector3d> carried;

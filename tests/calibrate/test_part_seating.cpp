@@ -242,8 +242,12 @@ calibrate::PartAnchor stayPut() {
 TEST(PartSeating, ASocketWallClosingTheApertureIsCarriedBackWithTheEyeball) {
   ApertureScene s = apertureScene(true);
   const th::MatX3d before = s.V;
-  const auto seats = calibrate::seatInnerParts(s.V, s.F, s.modelled, s.label,
-                                               Eigen::Vector3d::UnitZ(), s.cavity, {stayPut()});
+  // Seated looking down +Z, the eyeball anchored where it was modelled.
+  const auto seat = [](ApertureScene& scene) {
+    return calibrate::seatInnerParts(scene.V, scene.F, scene.modelled, scene.label,
+                                     Eigen::Vector3d::UnitZ(), scene.cavity, {stayPut()});
+  };
+  const auto seats = seat(s);
   ASSERT_EQ(seats.size(), 1u);
   EXPECT_EQ(seats[0].crossingAfter, 0);
   EXPECT_EQ(seats[0].scale, 1.0);
@@ -267,8 +271,7 @@ TEST(PartSeating, ASocketWallClosingTheApertureIsCarriedBackWithTheEyeball) {
   ApertureScene clear = apertureScene(false);
   for (int v = clear.socket; v < clear.eye; ++v) clear.V(v, 0) += 0.01;  // fitted, not modelled
   const th::MatX3d fitted = clear.V;
-  const auto kept = calibrate::seatInnerParts(clear.V, clear.F, clear.modelled, clear.label,
-                                              Eigen::Vector3d::UnitZ(), clear.cavity, {stayPut()});
+  const auto kept = seat(clear);
   ASSERT_EQ(kept.size(), 1u);
   EXPECT_EQ(kept[0].wallsCarried, 0);
   EXPECT_EQ(kept[0].frontRaysBlocked, 0);
